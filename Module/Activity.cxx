@@ -1,0 +1,156 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "Activity.h"
+
+#include <algorithm>
+#include <stdexcept>
+#include <string>
+
+namespace bvhv
+{
+
+const char* blendModeName(BlendMode mode)
+{
+  switch (mode)
+  {
+    case BlendMode::Composite:
+      return "composite";
+    case BlendMode::MaximumIntensity:
+      return "mip";
+    case BlendMode::MinimumIntensity:
+      return "minip";
+    case BlendMode::AverageIntensity:
+      return "average";
+    case BlendMode::Additive:
+      return "additive";
+    case BlendMode::Isosurface:
+      return "isosurface";
+    case BlendMode::Slice:
+      return "slice";
+  }
+  return "?";
+}
+
+namespace
+{
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+/// One component's rule, prepared once per TF so each region costs O(1)
+/// (O(log k) for k isovalues).
+struct ComponentRule
+{
+  int component = 0;
+  BlendMode blend = BlendMode::Composite;
+  OpacityQuery query;
+  const std::vector<double>* isoValues = nullptr;
+  double avgLo = -kInf;
+  double avgHi = kInf;
+
+  bool active(ValueRange r) const
+  {
+    if (r.empty())
+    {
+      return false;
+    }
+    switch (this->blend)
+    {
+      case BlendMode::Composite:
+      case BlendMode::Additive:
+        return this->query.anyPositive(r.lo, r.hi);
+      case BlendMode::MaximumIntensity:
+        return this->query.anyPositive(-kInf, r.hi);
+      case BlendMode::MinimumIntensity:
+        return this->query.anyPositive(r.lo, kInf);
+      case BlendMode::AverageIntensity:
+        return r.lo <= this->avgHi && r.hi >= this->avgLo;
+      case BlendMode::Isosurface:
+      {
+        auto it = std::lower_bound(this->isoValues->begin(), this->isoValues->end(), double(r.lo));
+        return it != this->isoValues->end() && *it <= r.hi;
+      }
+      case BlendMode::Slice:
+        return true;
+    }
+    return true;
+  }
+};
+
+void checkComponent(int c, const RegionGrid& grid)
+{
+  if (c < 0 || c >= grid.components())
+  {
+    throw std::invalid_argument("computeActivity: component " + std::to_string(c) +
+      " out of range for " + std::to_string(grid.components()) + " components");
+  }
+}
+
+} // namespace
+
+ActivityMask computeActivity(
+  const RegionGrid& grid, const ActivityParams& params, const ParallelFor& parallel)
+{
+  ActivityMask mask(grid.regionCounts(), params.blend == BlendMode::Slice);
+  if (params.blend == BlendMode::Slice)
+  {
+    return mask;
+  }
+
+  std::vector<double> isoSorted;
+  std::vector<ComponentRule> rules;
+  if (params.blend == BlendMode::Isosurface)
+  {
+    checkComponent(params.isoComponent, grid);
+    isoSorted = params.isoValues;
+    std::sort(isoSorted.begin(), isoSorted.end());
+    ComponentRule rule;
+    rule.component = params.isoComponent;
+    rule.blend = params.blend;
+    rule.isoValues = &isoSorted;
+    rules.push_back(rule);
+  }
+  else
+  {
+    if (params.transfers.empty())
+    {
+      throw std::invalid_argument("computeActivity: no transfer function given");
+    }
+    for (const ComponentTransfer& t : params.transfers)
+    {
+      checkComponent(t.component, grid);
+      ComponentRule rule;
+      rule.component = t.component;
+      rule.blend = params.blend;
+      if (params.blend != BlendMode::AverageIntensity)
+      {
+        rule.query = OpacityQuery(t.opacity);
+      }
+      rule.avgLo = params.averageLo;
+      rule.avgHi = params.averageHi;
+      rules.push_back(std::move(rule));
+    }
+  }
+
+  const std::size_t n = grid.regionCount();
+  std::vector<std::uint64_t>& words = mask.words();
+  parallel(words.size(), 256, [&](std::size_t wb, std::size_t we) {
+    for (std::size_t w = wb; w < we; ++w)
+    {
+      std::uint64_t bits = 0;
+      const std::size_t base = w * 64;
+      const std::size_t end = std::min(n, base + 64);
+      for (std::size_t i = base; i < end; ++i)
+      {
+        bool on = grid.forcedActive(i);
+        for (std::size_t k = 0; k < rules.size() && !on; ++k)
+        {
+          on = rules[k].active(grid.range(i, rules[k].component));
+        }
+        bits |= std::uint64_t(on) << (i - base);
+      }
+      words[w] = bits;
+    }
+  });
+  return mask;
+}
+
+} // namespace bvhv

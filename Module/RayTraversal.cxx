@@ -1,0 +1,170 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "RayTraversal.h"
+
+#include <algorithm>
+#include <limits>
+
+namespace bvhv
+{
+
+bool intersectBox(const Ray& ray, glm::vec3 lo, glm::vec3 hi, float tmin, float tmax, Interval& out)
+{
+  float enter = tmin;
+  float exit = tmax;
+  for (int a = 0; a < 3; ++a)
+  {
+    const float o = ray.origin[a];
+    const float d = ray.direction[a];
+    if (d == 0.0f)
+    {
+      if (o < lo[a] || o > hi[a])
+      {
+        return false;
+      }
+      continue;
+    }
+    const float inv = 1.0f / d;
+    const float t0 = (lo[a] - o) * inv;
+    const float t1 = (hi[a] - o) * inv;
+    enter = std::max(enter, std::min(t0, t1));
+    exit = std::min(exit, std::max(t0, t1));
+  }
+  out = { enter, exit };
+  return enter < exit;
+}
+
+namespace
+{
+
+inline void nodeBounds(const GpuBvhNode& n, glm::vec3& lo, glm::vec3& hi)
+{
+  lo = glm::vec3(float(n.lo[0]), float(n.lo[1]), float(n.lo[2]));
+  hi = glm::vec3(float(n.hi[0]), float(n.hi[1]), float(n.hi[2]));
+}
+
+} // namespace
+
+bool nextInterval(const LinearBvh& bvh, const Ray& ray, float t, float tmax, Interval& out,
+  TraversalCounters* counters)
+{
+  if (bvh.nodes.empty())
+  {
+    return false;
+  }
+  if (counters)
+  {
+    counters->queries++;
+  }
+  glm::vec3 lo, hi;
+  Interval hit{ 0.0f, 0.0f };
+  nodeBounds(bvh.nodes[0], lo, hi);
+  if (!intersectBox(ray, lo, hi, t, tmax, hit))
+  {
+    return false;
+  }
+  float best = std::numeric_limits<float>::infinity();
+  bool found = false;
+  // Entries: node index and its enter time; children are pushed far first.
+  unsigned stack[kMaxBvhDepth + 1];
+  float stackT[kMaxBvhDepth + 1];
+  int top = 0;
+  stack[top] = 0;
+  stackT[top++] = hit.enter;
+  while (top > 0)
+  {
+    --top;
+    const unsigned index = stack[top];
+    if (stackT[top] >= best)
+    {
+      continue; // entered no earlier than the best leaf so far
+    }
+    const GpuBvhNode& node = bvh.nodes[index];
+    if (counters)
+    {
+      counters->nodesVisited++;
+    }
+    if (node.link == kLeafLink)
+    {
+      // The node was tested before it was pushed; recompute its interval.
+      nodeBounds(node, lo, hi);
+      intersectBox(ray, lo, hi, t, tmax, hit);
+      best = hit.enter;
+      out = hit;
+      found = true;
+      continue;
+    }
+    const unsigned child[2] = { index + 1, node.link };
+    Interval ci[2];
+    bool ch[2];
+    for (int c = 0; c < 2; ++c)
+    {
+      nodeBounds(bvh.nodes[child[c]], lo, hi);
+      ch[c] = intersectBox(ray, lo, hi, t, tmax, ci[c]) && ci[c].enter < best;
+    }
+    // Push the farther child first so the nearer one is popped next.
+    const int nearFirst = (ch[0] && ch[1] && ci[1].enter < ci[0].enter) ? 1 : 0;
+    for (int k = 1; k >= 0; --k)
+    {
+      const int c = k == 0 ? nearFirst : 1 - nearFirst;
+      if (ch[c])
+      {
+        stack[top] = child[c];
+        stackT[top++] = ci[c].enter;
+      }
+    }
+  }
+  return found;
+}
+
+std::vector<Interval> activeIntervals(
+  const LinearBvh& bvh, const Ray& ray, float tmin, float tmax, TraversalCounters* counters)
+{
+  std::vector<Interval> out;
+  float t = tmin;
+  Interval iv;
+  while (t < tmax && nextInterval(bvh, ray, t, tmax, iv, counters))
+  {
+    if (!out.empty() && iv.enter <= out.back().exit)
+    {
+      out.back().exit = std::max(out.back().exit, iv.exit);
+    }
+    else
+    {
+      out.push_back(iv);
+    }
+    t = iv.exit; // > previous t, so the loop ends
+  }
+  return out;
+}
+
+std::vector<Interval> bruteForceIntervals(
+  const std::vector<VoxelBox>& boxes, const Ray& ray, float tmin, float tmax)
+{
+  std::vector<Interval> hits;
+  for (const VoxelBox& b : boxes)
+  {
+    Interval iv;
+    if (intersectBox(ray, glm::vec3(b.lo), glm::vec3(b.hi), tmin, tmax, iv))
+    {
+      hits.push_back(iv);
+    }
+  }
+  std::sort(hits.begin(), hits.end(), [](const Interval& a, const Interval& b) {
+    return a.enter < b.enter || (a.enter == b.enter && a.exit < b.exit);
+  });
+  std::vector<Interval> out;
+  for (const Interval& iv : hits)
+  {
+    if (!out.empty() && iv.enter <= out.back().exit)
+    {
+      out.back().exit = std::max(out.back().exit, iv.exit);
+    }
+    else
+    {
+      out.push_back(iv);
+    }
+  }
+  return out;
+}
+
+} // namespace bvhv

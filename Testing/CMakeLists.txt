@@ -1,0 +1,6 @@
+# Real volumes are installed into data/ by scripts/setup.sh.
+set(BVHV_DATA_DIR "${PROJECT_SOURCE_DIR}/data" CACHE PATH "Folder with the real test volumes")
+
+add_subdirectory(Data)
+add_subdirectory(Core)
+add_subdirectory(Benchmarks)

@@ -1,0 +1,148 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// The BVH is valid, and the reference traversal over the GPU array returns
+// exactly the brute-force intervals on thousands of rays, including
+// axis-parallel ones, rays along faces, edges and corners, and rays starting
+// inside boxes.
+#include "Bvh.h"
+#include "LinearBvh.h"
+#include "RayTraversal.h"
+
+#include <gtest/gtest.h>
+
+#include <glm/glm.hpp>
+
+#include <random>
+
+using namespace bvhv;
+
+namespace
+{
+
+std::vector<VoxelBox> randomBoxes(std::mt19937& rng, glm::ivec3 regions, glm::ivec3 size, glm::ivec3 dims)
+{
+  // Disjoint region boxes from a random mask, through the real clustering.
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  ActivityMask m(regions);
+  for (std::size_t i = 0; i < m.size(); ++i)
+    m.set(i, u(rng) < 0.3);
+  std::vector<VoxelBox> out;
+  for (const RegionBox& b : clusterRegions(m, { ClusteringMethod::GreedyBoxes, 64, 0.0 }))
+    out.push_back(voxelBounds(b, size, dims));
+  return out;
+}
+
+void expectSame(const std::vector<Interval>& a, const std::vector<Interval>& b, const Ray& r)
+{
+  ASSERT_EQ(a.size(), b.size()) << "ray o=(" << r.origin.x << "," << r.origin.y << "," << r.origin.z
+                                << ") d=(" << r.direction.x << "," << r.direction.y << "," << r.direction.z << ")";
+  for (std::size_t i = 0; i < a.size(); ++i)
+  {
+    EXPECT_EQ(a[i].enter, b[i].enter);
+    EXPECT_EQ(a[i].exit, b[i].exit);
+    if (i)
+      EXPECT_LT(a[i - 1].exit, a[i].enter); // sorted and disjoint
+  }
+}
+
+} // namespace
+
+TEST(Bvh, ValidOnRandomBoxSets)
+{
+  std::mt19937 rng(17);
+  for (int trial = 0; trial < 20; ++trial)
+  {
+    std::uniform_int_distribution<int> d(1, 40);
+    const glm::ivec3 regions(d(rng), d(rng), d(rng));
+    const glm::ivec3 size(8, 4, 16);
+    const auto boxes = randomBoxes(rng, regions, size, regions * size + 1);
+    const Bvh bvh = buildBvh(boxes);
+    EXPECT_EQ(validateBvh(bvh, boxes), "");
+    const LinearBvh lin = linearize(bvh);
+    EXPECT_EQ(lin.nodes.size(), bvh.nodes.size());
+  }
+  EXPECT_TRUE(buildBvh({}).nodes.empty());
+}
+
+TEST(Bvh, TraversalEqualsBruteForce)
+{
+  std::mt19937 rng(23);
+  std::uniform_real_distribution<float> u(0.0f, 1.0f);
+  long rays = 0, intervals = 0;
+  TraversalCounters counters;
+  for (int trial = 0; trial < 12; ++trial)
+  {
+    const glm::ivec3 regions(10 + trial, 12, 9 + 2 * trial);
+    const glm::ivec3 size = trial % 2 ? glm::ivec3(8) : glm::ivec3(3, 5, 7);
+    const glm::ivec3 dims = regions * size - glm::ivec3(trial % 3); // ragged last region
+    const auto boxes = randomBoxes(rng, regions, size, dims);
+    const LinearBvh bvh = linearize(buildBvh(boxes));
+    const glm::vec3 ext = glm::vec3(dims - 1);
+    auto integerPoint = [&]() {
+      return glm::floor(glm::vec3(u(rng), u(rng), u(rng)) * ext);
+    };
+    for (int r = 0; r < 600; ++r)
+    {
+      Ray ray;
+      switch (r % 6)
+      {
+        case 0: // general ray from outside
+          ray.origin = glm::vec3(u(rng), u(rng), u(rng)) * ext * 3.0f - ext;
+          ray.direction = glm::normalize(glm::vec3(u(rng), u(rng), u(rng)) * 2.0f - 1.0f);
+          break;
+        case 1: // axis-parallel, origin on integer (face/edge) coordinates
+        {
+          ray.origin = integerPoint();
+          ray.direction = glm::vec3(0.0f);
+          ray.direction[r % 3] = (r / 3) % 2 ? 1.0f : -1.0f;
+          break;
+        }
+        case 2: // diagonal through lattice corners
+          ray.origin = integerPoint();
+          ray.direction = glm::normalize(glm::vec3(1.0f, (r / 6) % 2 ? 1.0f : -1.0f, 1.0f));
+          break;
+        case 3: // in a coordinate plane: one zero component, origin on a face plane
+          ray.origin = integerPoint();
+          ray.direction = glm::normalize(glm::vec3(u(rng) - 0.5f, 0.0f, u(rng) - 0.5f));
+          break;
+        case 4: // starting inside a box
+        {
+          const VoxelBox& b = boxes[static_cast<std::size_t>(r) % boxes.size()];
+          ray.origin = glm::mix(glm::vec3(b.lo), glm::vec3(b.hi), glm::vec3(u(rng), u(rng), u(rng)));
+          ray.direction = glm::normalize(glm::vec3(u(rng), u(rng), u(rng)) * 2.0f - 1.0f);
+          break;
+        }
+        default: // grazing: origin on a box face, direction along it
+        {
+          const VoxelBox& b = boxes[static_cast<std::size_t>(r) % boxes.size()];
+          ray.origin = glm::vec3(b.lo) - glm::vec3(5.0f, 0.0f, 0.0f);
+          ray.direction = glm::vec3(1.0f, 0.0f, 0.0f);
+          break;
+        }
+      }
+      if (glm::length(ray.direction) == 0.0f)
+        ray.direction = glm::vec3(0.0f, 0.0f, 1.0f);
+      const float tmin = (r % 4 == 0) ? 0.0f : -1e4f;
+      const auto ref = activeIntervals(bvh, ray, tmin, 1e4f, &counters);
+      const auto brute = bruteForceIntervals(boxes, ray, tmin, 1e4f);
+      expectSame(ref, brute, ray);
+      ++rays;
+      intervals += static_cast<long>(ref.size());
+    }
+  }
+  std::printf("%ld rays, %ld intervals, %.1f nodes per query\n", rays, intervals,
+    double(counters.nodesVisited) / double(std::max(1ull, counters.queries)));
+  EXPECT_GT(intervals, rays); // the rays do hit boxes
+}
+
+TEST(Bvh, DeepChainsStayWithinStack)
+{
+  // A long row of unit boxes: a degenerate input for SAH.
+  std::vector<VoxelBox> boxes;
+  for (int i = 0; i < 20000; ++i)
+    boxes.push_back({ glm::ivec3(2 * i, 0, 0), glm::ivec3(2 * i + 1, 1, 1) });
+  const Bvh bvh = buildBvh(boxes);
+  EXPECT_EQ(validateBvh(bvh, boxes), "");
+  EXPECT_LE(bvh.depth, kMaxBvhDepth);
+  Ray ray{ glm::vec3(-1.0f, 0.5f, 0.5f), glm::vec3(1.0f, 0.0f, 0.0f) };
+  EXPECT_EQ(activeIntervals(linearize(bvh), ray, 0.0f, 1e6f).size(), 20000u);
+}

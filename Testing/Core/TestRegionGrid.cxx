@@ -1,0 +1,202 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// RegionGrid against brute force: every scalar type, 1..4 components,
+// cubic and non-cubic regions, slab-wise accumulation, NaN and Inf.
+#include "RegionGrid.h"
+#include "ScalarConvert.h"
+#include "TestHelpers.h"
+
+#include <gtest/gtest.h>
+
+#include <glm/glm.hpp>
+
+#include <limits>
+
+using namespace bvhv;
+
+namespace
+{
+
+template <typename T>
+std::vector<T> randomData(std::size_t n, std::mt19937& rng)
+{
+  std::vector<T> v(n);
+  if constexpr (std::is_floating_point_v<T>)
+  {
+    std::uniform_real_distribution<double> u(-1e6, 1e6);
+    for (auto& x : v)
+      x = static_cast<T>(u(rng));
+  }
+  else
+  {
+    std::uniform_int_distribution<long long> u(std::numeric_limits<T>::lowest(), std::numeric_limits<T>::max());
+    for (auto& x : v)
+      x = static_cast<T>(u(rng));
+  }
+  return v;
+}
+
+/// Exact min/max over a region's apron box, in double.
+template <typename T>
+void bruteRange(const std::vector<T>& v, glm::ivec3 d, int comps, const RegionGrid& g, glm::ivec3 r,
+  int c, double& lo, double& hi)
+{
+  glm::ivec3 blo, bhi;
+  g.regionBounds(r, blo, bhi);
+  const int a = g.config().apron;
+  blo = glm::max(blo - glm::ivec3(a), glm::ivec3(0));
+  bhi = glm::min(bhi + glm::ivec3(a), d - glm::ivec3(1));
+  lo = std::numeric_limits<double>::infinity();
+  hi = -lo;
+  for (int k = blo.z; k <= bhi.z; ++k)
+    for (int j = blo.y; j <= bhi.y; ++j)
+      for (int i = blo.x; i <= bhi.x; ++i)
+      {
+        const double x = double(v[((static_cast<std::size_t>(k) * d.y + j) * d.x + i) * comps + c]);
+        if (x == x)
+        {
+          lo = std::min(lo, x);
+          hi = std::max(hi, x);
+        }
+      }
+}
+
+template <typename T>
+void checkType(ScalarType type)
+{
+  std::mt19937 rng(42 + static_cast<int>(type));
+  const glm::ivec3 dims(23, 17, 11);
+  for (int comps = 1; comps <= 4; ++comps)
+  {
+    const std::vector<T> data = randomData<T>(static_cast<std::size_t>(dims.x) * dims.y * dims.z * comps, rng);
+    VolumeView view;
+    view.data = data.data();
+    view.type = type;
+    view.dims = dims;
+    view.components = comps;
+    for (glm::ivec3 size : { glm::ivec3(8), glm::ivec3(4, 5, 3), glm::ivec3(1), glm::ivec3(32, 2, 7) })
+    {
+      for (int apron : { 0, 1, 2 })
+      {
+        RegionGridConfig cfg;
+        cfg.regionSize = size;
+        cfg.apron = apron;
+        const RegionGrid g = RegionGrid::build(view, cfg);
+        ASSERT_EQ(g.regionCounts(), glm::ivec3(regionsAlongAxis(dims.x, size.x),
+                                      regionsAlongAxis(dims.y, size.y), regionsAlongAxis(dims.z, size.z)));
+        for (int z = 0; z < g.regionCounts().z; ++z)
+          for (int y = 0; y < g.regionCounts().y; ++y)
+            for (int x = 0; x < g.regionCounts().x; ++x)
+              for (int c = 0; c < comps; ++c)
+              {
+                double lo, hi;
+                bruteRange(data, dims, comps, g, glm::ivec3(x, y, z), c, lo, hi);
+                const ValueRange r = g.range(g.index(glm::ivec3(x, y, z)), c);
+                // Conservative and as tight as float allows.
+                ASSERT_EQ(r.lo, floatDown(lo)) << scalarTypeName(type) << " comps " << comps;
+                ASSERT_EQ(r.hi, floatUp(hi)) << scalarTypeName(type) << " comps " << comps;
+                ASSERT_LE(double(r.lo), lo);
+                ASSERT_GE(double(r.hi), hi);
+              }
+      }
+    }
+  }
+}
+
+} // namespace
+
+TEST(RegionGrid, AllScalarTypesMatchBruteForce)
+{
+  checkType<std::int8_t>(ScalarType::Int8);
+  checkType<std::uint8_t>(ScalarType::UInt8);
+  checkType<std::int16_t>(ScalarType::Int16);
+  checkType<std::uint16_t>(ScalarType::UInt16);
+  checkType<std::int32_t>(ScalarType::Int32);
+  checkType<std::uint32_t>(ScalarType::UInt32);
+  checkType<float>(ScalarType::Float32);
+  checkType<double>(ScalarType::Float64);
+}
+
+TEST(RegionGrid, Int32RoundsOutward)
+{
+  // 2^24 + 1 has no float; the stored range must still contain it.
+  std::vector<std::int32_t> v(8, (1 << 24) + 1);
+  VolumeView view{ v.data(), ScalarType::Int32, glm::ivec3(2), 1, glm::ivec3(0) };
+  const RegionGrid g = RegionGrid::build(view, RegionGridConfig{});
+  EXPECT_LT(g.range(0, 0).lo, float((1 << 24) + 2));
+  EXPECT_LE(double(g.range(0, 0).lo), double((1 << 24) + 1));
+  EXPECT_GE(double(g.range(0, 0).hi), double((1 << 24) + 1));
+}
+
+TEST(RegionGrid, SlabsEqualWholeVolume)
+{
+  std::mt19937 rng(7);
+  const glm::ivec3 dims(40, 33, 29);
+  const std::vector<float> v = test::blobVolume(dims, rng);
+  RegionGridConfig cfg;
+  cfg.regionSize = glm::ivec3(8, 6, 5);
+  const RegionGrid whole = RegionGrid::build(test::floatView(v, dims), cfg);
+  RegionGrid parts(dims, 1, cfg);
+  // Uneven slabs, fed in reverse order.
+  const int cuts[] = { 0, 3, 4, 13, 21, 29 };
+  for (int s = 4; s >= 0; --s)
+  {
+    VolumeView part = test::floatView(v, dims);
+    part.offset = glm::ivec3(0, 0, cuts[s]);
+    part.dims = glm::ivec3(dims.x, dims.y, cuts[s + 1] - cuts[s]);
+    part.data = v.data() + static_cast<std::size_t>(cuts[s]) * dims.x * dims.y;
+    parts.accumulate(part, serialFor());
+  }
+  EXPECT_EQ(whole.ranges(), parts.ranges());
+}
+
+TEST(RegionGrid, NaNForcesActiveOrIsIgnored)
+{
+  const glm::ivec3 dims(16, 8, 8);
+  std::vector<float> v(static_cast<std::size_t>(dims.x) * dims.y * dims.z, 1.0f);
+  v[3] = std::numeric_limits<float>::quiet_NaN();           // region x=0 (and only it: apron 1)
+  v[15] = std::numeric_limits<float>::infinity();           // region x=1
+  RegionGridConfig cfg;
+  cfg.regionSize = glm::ivec3(8);
+  const RegionGrid marked = RegionGrid::build(test::floatView(v, dims), cfg);
+  ASSERT_EQ(marked.regionCount(), 2u);
+  EXPECT_TRUE(marked.forcedActive(0));
+  EXPECT_FALSE(marked.forcedActive(1));
+  EXPECT_EQ(marked.forcedActiveCount(), 1u);
+  // NaN never poisons the range itself.
+  EXPECT_EQ(marked.range(0, 0).lo, 1.0f);
+  EXPECT_EQ(marked.range(0, 0).hi, 1.0f);
+  // Inf is an ordinary value.
+  EXPECT_EQ(marked.range(1, 0).hi, std::numeric_limits<float>::infinity());
+  cfg.nanPolicy = NonFinitePolicy::Ignore;
+  const RegionGrid ignored = RegionGrid::build(test::floatView(v, dims), cfg);
+  EXPECT_EQ(ignored.forcedActiveCount(), 0u);
+  // A region of NaN only has an empty range under Ignore.
+  std::vector<float> allNaN(8, std::numeric_limits<float>::quiet_NaN());
+  const RegionGrid g = RegionGrid::build(test::floatView(allNaN, glm::ivec3(2)), cfg);
+  EXPECT_TRUE(g.range(0, 0).empty());
+}
+
+TEST(RegionGrid, DegenerateVolumes)
+{
+  // 1x1x1 and 1-voxel-thick volumes still have one region per axis.
+  std::vector<float> one{ 5.0f };
+  const RegionGrid g1 = RegionGrid::build(test::floatView(one, glm::ivec3(1)), RegionGridConfig{});
+  EXPECT_EQ(g1.regionCount(), 1u);
+  EXPECT_EQ(g1.range(0, 0).lo, 5.0f);
+  std::vector<float> thin(50 * 37, 2.0f);
+  const RegionGrid g2 = RegionGrid::build(test::floatView(thin, glm::ivec3(50, 37, 1)), RegionGridConfig{});
+  EXPECT_EQ(g2.regionCounts(), glm::ivec3(4, 3, 1));
+}
+
+TEST(RegionGrid, RejectsBadInput)
+{
+  RegionGridConfig cfg;
+  cfg.regionSize = glm::ivec3(0, 8, 8);
+  EXPECT_THROW(RegionGrid(glm::ivec3(8), 1, cfg), std::invalid_argument);
+  EXPECT_THROW(RegionGrid(glm::ivec3(8), 5, RegionGridConfig{}), std::invalid_argument);
+  EXPECT_THROW(RegionGrid(glm::ivec3(0, 8, 8), 1, RegionGridConfig{}), std::invalid_argument);
+  RegionGrid g(glm::ivec3(8), 1, RegionGridConfig{});
+  std::vector<float> v(8 * 8 * 9);
+  VolumeView tooBig = test::floatView(v, glm::ivec3(8, 8, 9));
+  EXPECT_THROW(g.accumulate(tooBig), std::invalid_argument);
+}

@@ -1,0 +1,239 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "TestVolumes.h"
+
+#include <vtkDataArray.h>
+#include <vtkImageData.h>
+#include <vtkImageReader2.h>
+#include <vtkMetaImageReader.h>
+#include <vtkNIFTIImageReader.h>
+#include <vtkNew.h>
+#include <vtkNrrdReader.h>
+#include <vtkPointData.h>
+#include <vtkSmartPointer.h>
+#include <vtkType.h>
+#include <vtkXMLImageDataReader.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <fstream>
+#include <map>
+#include <stdexcept>
+
+namespace bvhv::test
+{
+
+namespace
+{
+
+const std::map<std::string, std::string>& fileNames()
+{
+  static const std::map<std::string, std::string> names = {
+    { "ch2", "ch2.nii.gz" },
+    { "ch2better", "ch2better.nii.gz" },
+    { "aal", "aal.nii.gz" },
+    { "inia19", "inia19-t1-brain.nii.gz" },
+    { "mni152", "mni152_2009a.nii.gz" },
+    { "frog", "frog.mha" },
+    { "lung1", "lung1_image.nrrd" },
+    { "lung2", "lung2_image.nrrd" },
+    { "cthead", "cthead.mha" },
+    { "stent", "stent.mha" },
+  };
+  return names;
+}
+
+bool endsWith(const std::string& s, const std::string& suffix)
+{
+  return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+
+ScalarType toScalarType(int vtkType)
+{
+  switch (vtkType)
+  {
+    case VTK_CHAR:
+    case VTK_SIGNED_CHAR:
+      return ScalarType::Int8;
+    case VTK_UNSIGNED_CHAR:
+      return ScalarType::UInt8;
+    case VTK_SHORT:
+      return ScalarType::Int16;
+    case VTK_UNSIGNED_SHORT:
+      return ScalarType::UInt16;
+    case VTK_INT:
+      return ScalarType::Int32;
+    case VTK_UNSIGNED_INT:
+      return ScalarType::UInt32;
+    case VTK_FLOAT:
+      return ScalarType::Float32;
+    case VTK_DOUBLE:
+      return ScalarType::Float64;
+    default:
+      throw std::runtime_error("unsupported VTK scalar type " + std::to_string(vtkType));
+  }
+}
+
+vtkSmartPointer<vtkImageData> readImage(const std::string& path)
+{
+  if (!std::ifstream(path).good())
+  {
+    throw std::runtime_error(
+      "missing volume " + path + " (install the data with scripts/setup.sh)");
+  }
+  vtkSmartPointer<vtkAlgorithm> reader;
+  if (endsWith(path, ".nii") || endsWith(path, ".nii.gz"))
+  {
+    auto r = vtkSmartPointer<vtkNIFTIImageReader>::New();
+    r->SetFileName(path.c_str());
+    reader = r;
+  }
+  else if (endsWith(path, ".nrrd") || endsWith(path, ".nhdr"))
+  {
+    auto r = vtkSmartPointer<vtkNrrdReader>::New();
+    r->SetFileName(path.c_str());
+    reader = r;
+  }
+  else if (endsWith(path, ".mha") || endsWith(path, ".mhd"))
+  {
+    auto r = vtkSmartPointer<vtkMetaImageReader>::New();
+    r->SetFileName(path.c_str());
+    reader = r;
+  }
+  else if (endsWith(path, ".vti"))
+  {
+    auto r = vtkSmartPointer<vtkXMLImageDataReader>::New();
+    r->SetFileName(path.c_str());
+    reader = r;
+  }
+  else
+  {
+    throw std::runtime_error("no reader for " + path);
+  }
+  reader->Update();
+  vtkImageData* image = vtkImageData::SafeDownCast(reader->GetOutputDataObject(0));
+  if (!image || !image->GetPointData()->GetScalars())
+  {
+    throw std::runtime_error("could not read scalars from " + path);
+  }
+  return image;
+}
+
+} // namespace
+
+const std::vector<std::string>& realVolumeNames()
+{
+  static const std::vector<std::string> names = { "ch2", "ch2better", "aal", "inia19", "mni152",
+    "frog", "lung1", "lung2", "cthead", "stent" };
+  return names;
+}
+
+std::string volumePath(const std::string& name)
+{
+  auto it = fileNames().find(name);
+  if (it == fileNames().end())
+  {
+    return name; // a path
+  }
+  return std::string(BVHV_DATA_DIR) + "/" + it->second;
+}
+
+OwnedVolume loadVolume(const std::string& nameOrPath)
+{
+  const std::string path = volumePath(nameOrPath);
+  vtkSmartPointer<vtkImageData> image = readImage(path);
+  vtkDataArray* scalars = image->GetPointData()->GetScalars();
+  OwnedVolume v;
+  v.name = nameOrPath;
+  int dims[3];
+  image->GetDimensions(dims);
+  double spacing[3];
+  image->GetSpacing(spacing);
+  v.spacing = glm::dvec3(spacing[0], spacing[1], spacing[2]);
+  v.view.dims = glm::ivec3(dims[0], dims[1], dims[2]);
+  v.view.components = scalars->GetNumberOfComponents();
+  v.view.type = toScalarType(scalars->GetDataType());
+  const std::size_t bytes = v.view.voxelCount() * v.view.components * scalarSize(v.view.type);
+  v.bytes.resize(bytes);
+  std::memcpy(v.bytes.data(), scalars->GetVoidPointer(0), bytes);
+  v.view.data = v.bytes.data();
+  double range[2];
+  scalars->GetRange(range, 0);
+  v.scalarMin = range[0];
+  v.scalarMax = range[1];
+  return v;
+}
+
+namespace
+{
+
+template <typename T>
+void resampleTyped(const OwnedVolume& src, OwnedVolume& dst)
+{
+  const T* in = static_cast<const T*>(src.view.data);
+  T* out = reinterpret_cast<T*>(dst.bytes.data());
+  const glm::ivec3 s = src.view.dims;
+  const glm::ivec3 d = dst.view.dims;
+  auto coord = [](int i, int dn, int sn) {
+    return dn > 1 ? double(i) * (sn - 1) / (dn - 1) : 0.0;
+  };
+  for (int k = 0; k < d.z; ++k)
+  {
+    const double z = coord(k, d.z, s.z);
+    const int z0 = std::min(int(z), s.z - 1), z1 = std::min(z0 + 1, s.z - 1);
+    const double fz = z - z0;
+    for (int j = 0; j < d.y; ++j)
+    {
+      const double y = coord(j, d.y, s.y);
+      const int y0 = std::min(int(y), s.y - 1), y1 = std::min(y0 + 1, s.y - 1);
+      const double fy = y - y0;
+      for (int i = 0; i < d.x; ++i)
+      {
+        const double x = coord(i, d.x, s.x);
+        const int x0 = std::min(int(x), s.x - 1), x1 = std::min(x0 + 1, s.x - 1);
+        const double fx = x - x0;
+        auto at = [&](int a, int b, int c) {
+          return double(in[(static_cast<std::size_t>(c) * s.y + b) * s.x + a]);
+        };
+        const double v = (1 - fz) * ((1 - fy) * ((1 - fx) * at(x0, y0, z0) + fx * at(x1, y0, z0)) +
+                                      fy * ((1 - fx) * at(x0, y1, z0) + fx * at(x1, y1, z0))) +
+          fz * ((1 - fy) * ((1 - fx) * at(x0, y0, z1) + fx * at(x1, y0, z1)) +
+                 fy * ((1 - fx) * at(x0, y1, z1) + fx * at(x1, y1, z1)));
+        out[(static_cast<std::size_t>(k) * d.y + j) * d.x + i] = static_cast<T>(std::lround(v));
+      }
+    }
+  }
+}
+
+} // namespace
+
+OwnedVolume resampleVolume(const OwnedVolume& src, glm::ivec3 dims)
+{
+  if (src.view.components != 1)
+  {
+    throw std::runtime_error("resampleVolume: one component only");
+  }
+  OwnedVolume dst;
+  dst.name = src.name + "-resampled";
+  dst.view = src.view;
+  dst.view.dims = dims;
+  dst.bytes.resize(dst.view.voxelCount() * scalarSize(src.view.type));
+  dst.view.data = dst.bytes.data();
+  dst.scalarMin = src.scalarMin;
+  dst.scalarMax = src.scalarMax;
+  dst.spacing = src.spacing * glm::dvec3(src.view.dims - 1) / glm::dvec3(glm::max(dims - 1, 1));
+  switch (src.view.type)
+  {
+    case ScalarType::UInt8:
+      resampleTyped<std::uint8_t>(src, dst);
+      break;
+    case ScalarType::Int16:
+      resampleTyped<std::int16_t>(src, dst);
+      break;
+    default:
+      throw std::runtime_error("resampleVolume: uint8 or int16 only");
+  }
+  return dst;
+}
+
+} // namespace bvhv::test

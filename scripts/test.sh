@@ -1,0 +1,14 @@
+#!/usr/bin/env bash
+# Every test, from a fresh Debian 12 machine: installs what is missing
+# (scripts/setup.sh, idempotent), builds against VTK 9.2 (ParaView 5.11) and
+# VTK 9.1 (Debian), and runs CTest in both trees.
+set -euo pipefail
+repo=$(cd "$(dirname "$0")/.." && pwd)
+bash "$repo/scripts/setup.sh"
+status=0
+for flavour in vtk92 vtk91; do
+  echo "=== build and test against $flavour"
+  bash "$repo/scripts/build.sh" "$flavour"
+  (cd "$repo/build/$flavour" && ctest --output-on-failure -j2) || status=1
+done
+exit $status
