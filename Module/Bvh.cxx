@@ -74,12 +74,10 @@ struct Builder
       int bestAxis = -1;
       double bestPos = 0.0;
       double bestCost = std::numeric_limits<double>::max();
-      for (int a = 0; a < 3; ++a)
+      // Binning the longest centroid axis only: a third of the work of all
+      // three, for a small loss in quality (Wald 2007).
+      for (int a = axis; a == axis; ++a)
       {
-        if (ext[a] <= 0.0)
-        {
-          continue;
-        }
         std::array<Bounds, kBins> bins;
         std::array<int, kBins> counts{};
         const double scale = kBins / ext[a];

@@ -110,13 +110,20 @@ std::vector<RegionBox> clusterGreedyBoxes(const ActivityMask& mask, double maxEm
     for (int y = 0; y < n.y; ++y)
     {
       std::uint64_t* a = avail.row(y, z);
-      std::size_t base = mask.index(glm::ivec3(0, y, z));
-      for (int x = 0; x < n.x; ++x, ++base)
+      // Copy the row's n.x bits, which start at any bit of the mask's words.
+      const std::size_t base = mask.index(glm::ivec3(0, y, z));
+      const std::vector<std::uint64_t>& src = mask.words();
+      for (int w = 0; w < avail.words(); ++w)
       {
-        if (mask.test(base))
+        const std::size_t bit = base + static_cast<std::size_t>(w) * 64;
+        const std::size_t sw = bit >> 6;
+        const unsigned sh = bit & 63;
+        std::uint64_t v = src[sw] >> sh;
+        if (sh && sw + 1 < src.size())
         {
-          a[x >> 6] |= std::uint64_t(1) << (x & 63);
+          v |= src[sw + 1] << (64 - sh);
         }
+        a[w] = v & BitRows::span(w, 0, n.x);
       }
       if (partial)
       {

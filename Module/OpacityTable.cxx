@@ -60,6 +60,7 @@ OpacityQuery::OpacityQuery(const OpacityTable& table)
   // A zero-width range leaves the lookup coordinate undefined: any entry may be read.
   this->Degenerate = !(table.rangeMax > table.rangeMin) || !std::isfinite(table.rangeMin) ||
     !std::isfinite(table.rangeMax);
+  this->Scale = this->Degenerate ? 1.0 : static_cast<double>(this->Size) / (table.rangeMax - table.rangeMin);
   this->Count.resize(this->Size + 1);
   this->Count[0] = 0;
   for (std::size_t i = 0; i < this->Size; ++i)
@@ -68,37 +69,6 @@ OpacityQuery::OpacityQuery(const OpacityTable& table)
     const float v = table.values[i];
     this->Count[i + 1] = this->Count[i] + ((v > 0.0f || v != v) ? 1 : 0);
   }
-}
-
-std::pair<long, long> OpacityQuery::entrySpan(double lo, double hi) const
-{
-  const long last = static_cast<long>(this->Size) - 1;
-  if (this->Degenerate)
-  {
-    return { 0, last };
-  }
-  const double scale = static_cast<double>(this->Size) / (this->RangeMax - this->RangeMin);
-  auto position = [&](double s) {
-    // Clamp before converting so +-inf and huge values stay in range.
-    const double p = (s - this->RangeMin) * scale - 0.5;
-    return std::clamp(p, -2.0, static_cast<double>(this->Size) + 1.0);
-  };
-  // Linear filtering reads floor(p) and floor(p)+1; one more entry each side
-  // covers the other centre convention and coordinate rounding.
-  const long first = static_cast<long>(std::floor(position(lo))) - 1;
-  const long end = static_cast<long>(std::floor(position(hi))) + 2;
-  return { std::clamp(first, 0L, last), std::clamp(end, 0L, last) };
-}
-
-bool OpacityQuery::anyPositive(double lo, double hi) const
-{
-  if (!(lo <= hi) || this->Size == 0)
-  {
-    return false;
-  }
-  const auto span = this->entrySpan(lo, hi);
-  return this->Count[static_cast<std::size_t>(span.second) + 1] >
-    this->Count[static_cast<std::size_t>(span.first)];
 }
 
 } // namespace bvhv

@@ -14,6 +14,8 @@
 /// tightness.
 #pragma once
 
+#include <algorithm>
+#include <cmath>
 #include <cstddef>
 #include <utility>
 #include <vector>
@@ -46,13 +48,41 @@ public:
 
   /// Conservative: true if some scalar in the closed interval [lo, hi] may
   /// read a positive opacity. lo and hi may be +-infinity; false if lo > hi.
-  bool anyPositive(double lo, double hi) const;
+  /// Inline: activity calls it once per region.
+  bool anyPositive(double lo, double hi) const
+  {
+    if (!(lo <= hi) || this->Size == 0)
+    {
+      return false;
+    }
+    const auto span = this->entrySpan(lo, hi);
+    return this->Count[static_cast<std::size_t>(span.second) + 1] >
+      this->Count[static_cast<std::size_t>(span.first)];
+  }
 
   /// True when some entry is positive at all.
   bool anyPositive() const { return this->Count.empty() ? false : this->Count.back() > 0; }
 
   /// Entries [first, last] a scalar interval may read (widened, clamped).
-  std::pair<long, long> entrySpan(double lo, double hi) const;
+  std::pair<long, long> entrySpan(double lo, double hi) const
+  {
+    const long last = static_cast<long>(this->Size) - 1;
+    if (this->Degenerate)
+    {
+      return { 0, last };
+    }
+    // Linear filtering reads floor(p) and floor(p)+1 at p = u*N - 0.5; one
+    // more entry each side covers the other centre convention and rounding.
+    // Clamping p first keeps +-inf and huge values in range.
+    const double top = static_cast<double>(this->Size) + 1.0;
+    const double plo = std::clamp((lo - this->RangeMin) * this->Scale - 0.5, -2.0, top);
+    const double phi = std::clamp((hi - this->RangeMin) * this->Scale - 0.5, -2.0, top);
+    // p + 2 >= 0, so truncation is floor (std::floor is a libm call on
+    // baseline x86-64, and this runs once per region).
+    const long first = static_cast<long>(plo + 2.0) - 3;
+    const long end = static_cast<long>(phi + 2.0);
+    return { std::clamp(first, 0L, last), std::clamp(end, 0L, last) };
+  }
 
   std::size_t size() const { return this->Size; }
 
@@ -62,6 +92,7 @@ private:
   std::size_t Size = 0;
   double RangeMin = 0.0;
   double RangeMax = 1.0;
+  double Scale = 1.0; // entries per scalar unit
   bool Degenerate = false;
 };
 
