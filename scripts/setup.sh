@@ -35,7 +35,7 @@ for arg in "$@"; do
     --check) DO_CHECK=1 ;;
     --no-data) DO_DATA=0 ;;
     --force-data) FORCE_DATA=1 ;;
-    -h|--help) sed -n '2,20p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    -h|--help) sed -n '2,18p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; exit 0 ;;
     *) echo "setup.sh: unknown option $arg" >&2; exit 2 ;;
   esac
 done

@@ -36,9 +36,4 @@ std::string volumePath(const std::string& name);
 /// Throws std::runtime_error with a hint to run scripts/setup.sh when missing.
 OwnedVolume loadVolume(const std::string& nameOrPath);
 
-/// A trilinearly resampled copy of `src` with `dims` voxels (uint8/int16 stay
-/// their type; values rounded). Used to build the paper's larger grids from
-/// real data.
-OwnedVolume resampleVolume(const OwnedVolume& src, glm::ivec3 dims);
-
 } // namespace bvhv::test
