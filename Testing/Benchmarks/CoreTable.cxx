@@ -58,7 +58,6 @@ RegionGrid resampledGrid(const test::OwnedVolume& src, int n, const RegionGridCo
   const T* in = static_cast<const T*>(src.view.data);
   RegionGrid grid(glm::ivec3(n), 1, cfg);
   const int slab = 64;
-  const int a = cfg.apron;
   std::vector<T> buf;
   const glm::dvec3 scale = glm::dvec3(s - 1) / double(n - 1);
   for (int z0 = 0; z0 < n; z0 += slab)
@@ -97,7 +96,6 @@ RegionGrid resampledGrid(const test::OwnedVolume& src, int n, const RegionGridCo
     part.components = 1;
     part.offset = glm::ivec3(0, 0, z0);
     grid.accumulate(part, parallel);
-    (void)a;
   }
   return grid;
 }
