@@ -75,6 +75,29 @@ struct ComponentRule
   }
 };
 
+/// Sets each region's bit to forcedActive || rule(region), whole words per
+/// task so parallel chunks never share a word.
+template <typename Rule>
+void fillWords(ActivityMask& mask, const RegionGrid& grid, const ParallelFor& parallel, Rule&& rule)
+{
+  const std::size_t n = grid.regionCount();
+  std::vector<std::uint64_t>& words = mask.words();
+  parallel(words.size(), 1024, [&](std::size_t wb, std::size_t we) {
+    for (std::size_t w = wb; w < we; ++w)
+    {
+      std::uint64_t bits = 0;
+      const std::size_t base = w * 64;
+      const std::size_t end = std::min(n, base + 64);
+      for (std::size_t i = base; i < end; ++i)
+      {
+        const bool on = grid.forcedActive(i) || rule(i);
+        bits |= std::uint64_t(on) << (i - base);
+      }
+      words[w] = bits;
+    }
+  });
+}
+
 void checkComponent(int c, const RegionGrid& grid)
 {
   if (c < 0 || c >= grid.components())
@@ -130,53 +153,33 @@ ActivityMask computeActivity(
     }
   }
 
-  const std::size_t n = grid.regionCount();
-  std::vector<std::uint64_t>& words = mask.words();
   if (rules.size() == 1 && grid.components() == 1 && rules[0].blend != BlendMode::Isosurface &&
     rules[0].blend != BlendMode::AverageIntensity)
   {
-    // The common case (one component, one table) as a tight loop over the
-    // interleaved ranges: the rule reduces to a query interval per region.
+    // The common case (one component, one table): the rule reduces to one
+    // query interval per region, read straight from the interleaved ranges.
     const ComponentRule& rule = rules[0];
     const float* ranges = grid.ranges().data();
     const bool useLo = rule.blend != BlendMode::MaximumIntensity;
     const bool useHi = rule.blend != BlendMode::MinimumIntensity;
-    parallel(words.size(), 1024, [&](std::size_t wb, std::size_t we) {
-      for (std::size_t w = wb; w < we; ++w)
-      {
-        std::uint64_t bits = 0;
-        const std::size_t base = w * 64;
-        const std::size_t end = std::min(n, base + 64);
-        for (std::size_t i = base; i < end; ++i)
-        {
-          const float lo = ranges[2 * i], hi = ranges[2 * i + 1];
-          const bool on = grid.forcedActive(i) ||
-            (lo <= hi && rule.query.anyPositive(useLo ? lo : -kInf, useHi ? hi : kInf));
-          bits |= std::uint64_t(on) << (i - base);
-        }
-        words[w] = bits;
-      }
+    fillWords(mask, grid, parallel, [&](std::size_t i) {
+      const float lo = ranges[2 * i], hi = ranges[2 * i + 1];
+      return lo <= hi && rule.query.anyPositive(useLo ? lo : -kInf, useHi ? hi : kInf);
     });
-    return mask;
   }
-  parallel(words.size(), 256, [&](std::size_t wb, std::size_t we) {
-    for (std::size_t w = wb; w < we; ++w)
-    {
-      std::uint64_t bits = 0;
-      const std::size_t base = w * 64;
-      const std::size_t end = std::min(n, base + 64);
-      for (std::size_t i = base; i < end; ++i)
+  else
+  {
+    fillWords(mask, grid, parallel, [&](std::size_t i) {
+      for (const ComponentRule& rule : rules)
       {
-        bool on = grid.forcedActive(i);
-        for (std::size_t k = 0; k < rules.size() && !on; ++k)
+        if (rule.active(grid.range(i, rule.component)))
         {
-          on = rules[k].active(grid.range(i, rules[k].component));
+          return true;
         }
-        bits |= std::uint64_t(on) << (i - base);
       }
-      words[w] = bits;
-    }
-  });
+      return false;
+    });
+  }
   return mask;
 }
 

@@ -76,8 +76,8 @@ struct Builder
       double bestCost = std::numeric_limits<double>::max();
       // Binning the longest centroid axis only: a third of the work of all
       // three, for a small loss in quality (Wald 2007).
-      for (int a = axis; a == axis; ++a)
       {
+        const int a = axis;
         std::array<Bounds, kBins> bins;
         std::array<int, kBins> counts{};
         const double scale = kBins / ext[a];
