@@ -12,19 +12,34 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
 endif()
 
 option(BVHV_BUILD_TESTING "Build the tests and benchmarks" ON)
+option(BUILD_SHARED_LIBS "Build the mapper module as a shared library" ON)
 
 find_package(glm REQUIRED)
 
 # The VTK-free core.
 add_subdirectory(Module)
 
-# Everything that touches VTK (data readers for tests and benchmarks today,
-# the mapper in Rendering/ next).
+# Everything that touches VTK: the mapper module in Rendering/, its Python
+# wrapping, the tests, examples and benchmarks. Python first: VTK's wrapping
+# needs it (Debian's VTK Python is /usr/bin/python3).
+option(BVHV_WRAP_PYTHON "Wrap the mapper for Python (import bvhvolume)" ON)
+if(BVHV_WRAP_PYTHON)
+  find_package(Python3 REQUIRED COMPONENTS Interpreter Development.Module)
+endif()
 find_package(VTK REQUIRED COMPONENTS
   CommonCore
   CommonDataModel
+  CommonExecutionModel
   IOImage
-  IOXML)
+  IOXML
+  ImagingCore
+  InteractionStyle
+  RenderingCore
+  RenderingOpenGL2
+  RenderingVolume
+  RenderingVolumeOpenGL2
+  TestingRendering
+  glew)
 message(STATUS "BVHVolume: building against VTK ${VTK_VERSION} (${VTK_DIR})")
 
 # A VTK unpacked into a private prefix (Debian's 9.1 beside ParaView's 9.2) is
@@ -35,6 +50,41 @@ get_filename_component(_bvhv_vtk_libdir "${_bvhv_vtk_lib}" DIRECTORY)
 if(NOT _bvhv_vtk_libdir MATCHES "^/usr/lib")
   list(APPEND CMAKE_BUILD_RPATH "${_bvhv_vtk_libdir}")
   add_link_options(LINKER:--disable-new-dtags)
+endif()
+
+# The mapper: a VTK module (Rendering/vtk.module), built standalone here.
+include(GNUInstallDirs)
+vtk_module_scan(
+  MODULE_FILES "${CMAKE_CURRENT_SOURCE_DIR}/Rendering/vtk.module"
+  REQUEST_MODULES BVHVolume::Rendering
+  PROVIDES_MODULES bvhv_modules
+  ENABLE_TESTS OFF)
+vtk_module_build(
+  MODULES ${bvhv_modules}
+  INSTALL_EXPORT BVHVolume
+  HEADERS_DESTINATION "${CMAKE_INSTALL_INCLUDEDIR}/bvhvolume"
+  CMAKE_DESTINATION "${CMAKE_INSTALL_LIBDIR}/cmake/bvhvolume"
+  VERSION "${PROJECT_VERSION}")
+
+if(BVHV_WRAP_PYTHON)
+  if(NOT VTK_WRAP_PYTHON)
+    message(FATAL_ERROR "BVHV_WRAP_PYTHON is ON but this VTK was built without Python wrapping")
+  endif()
+  # build/python/bvhvolume/: the wrapped module plus __init__.py.
+  set(BVHV_PYTHON_DESTINATION "python" CACHE STRING "Where the bvhvolume package goes (relative)")
+  vtk_module_wrap_python(
+    MODULES ${bvhv_modules}
+    TARGET BVHVolume::Python
+    PYTHON_PACKAGE "bvhvolume"
+    MODULE_DESTINATION "${BVHV_PYTHON_DESTINATION}"
+    CMAKE_DESTINATION "${CMAKE_INSTALL_LIBDIR}/cmake/bvhvolume"
+    INSTALL_EXPORT BVHVolumePython
+    BUILD_STATIC OFF
+    INSTALL_HEADERS OFF)
+  configure_file(Wrapping/Python/bvhvolume/__init__.py
+    "${CMAKE_BINARY_DIR}/${BVHV_PYTHON_DESTINATION}/bvhvolume/__init__.py" COPYONLY)
+  install(FILES Wrapping/Python/bvhvolume/__init__.py
+    DESTINATION "${BVHV_PYTHON_DESTINATION}/bvhvolume")
 endif()
 
 if(BVHV_BUILD_TESTING)

@@ -31,3 +31,8 @@ find_package(Threads REQUIRED)
 target_link_libraries(BVHVolumeCore PUBLIC glm::glm PRIVATE Threads::Threads)
 target_compile_options(BVHVolumeCore PRIVATE
   $<$<CXX_COMPILER_ID:GNU,Clang>:-Wall -Wextra -Wpedantic>)
+
+# Installed with the mapper module (a shared library links it privately).
+include(GNUInstallDirs)
+install(TARGETS BVHVolumeCore EXPORT BVHVolume
+  ARCHIVE DESTINATION "${CMAKE_INSTALL_LIBDIR}")

@@ -12,8 +12,12 @@
 ///   exact); the shader maps them to its texture coordinates;
 /// - link: kLeafLink for a leaf; for an interior node, the index of its right
 ///   child (its left child is node i+1: depth-first order);
-/// - payload: a leaf's cluster box index; 0 for interior nodes.
+/// - payload: the skip index, the first node after this node's subtree (the
+///   node count for the last subtree), so a traversal in array order needs
+///   no stack: visit i+1 when the ray enters interior node i, else jump to
+///   its skip index. The root's skip index is the node count.
 /// Node 0 is the root. An empty BVH has no nodes (nothing is active).
+/// The leaf's cluster box is not on the GPU: LinearBvh::leafBox keeps it.
 #pragma once
 
 #include "Bvh.h"
@@ -39,10 +43,15 @@ constexpr std::uint32_t kLeafLink = 0xFFFFFFFFu;
 struct LinearBvh
 {
   std::vector<GpuBvhNode> nodes;
+  /// Per node: its cluster box index for leaves, -1 for interior nodes.
+  std::vector<int> leafBox;
   int depth = 0;
 
   bool empty() const { return this->nodes.empty(); }
-  std::size_t memoryBytes() const { return this->nodes.size() * sizeof(GpuBvhNode); }
+  std::size_t memoryBytes() const
+  {
+    return this->nodes.size() * sizeof(GpuBvhNode) + this->leafBox.size() * sizeof(int);
+  }
 };
 
 /// Lays out `bvh` for the GPU.

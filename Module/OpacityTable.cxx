@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 namespace bvhv
@@ -69,6 +70,65 @@ OpacityQuery::OpacityQuery(const OpacityTable& table)
     const float v = table.values[i];
     this->Count[i + 1] = this->Count[i] + ((v > 0.0f || v != v) ? 1 : 0);
   }
+}
+
+OpacityTable conservativeTable(const std::vector<std::pair<double, double>>& points,
+  bool clampOutside, double lo, double hi, int n)
+{
+  OpacityTable table;
+  n = std::max(n, 2);
+  table.values.assign(static_cast<std::size_t>(n), 0.0f);
+  table.rangeMin = lo;
+  table.rangeMax = hi;
+  if (points.empty())
+  {
+    return table;
+  }
+  // Scalar intervals where the function may be positive.
+  std::vector<std::pair<double, double>> pieces;
+  const double inf = std::numeric_limits<double>::infinity();
+  if (clampOutside && points.front().second > 0.0)
+  {
+    pieces.emplace_back(-inf, points.front().first);
+  }
+  if (clampOutside && points.back().second > 0.0)
+  {
+    pieces.emplace_back(points.back().first, inf);
+  }
+  for (std::size_t i = 0; i < points.size(); ++i)
+  {
+    if (points[i].second > 0.0)
+    {
+      pieces.emplace_back(points[i].first, points[i].first);
+    }
+    if (i + 1 < points.size() && (points[i].second > 0.0 || points[i + 1].second > 0.0))
+    {
+      pieces.emplace_back(points[i].first, points[i + 1].first);
+    }
+  }
+  const double spacing = (hi > lo) ? (hi - lo) / (n - 1) : 0.0;
+  for (const auto& piece : pieces)
+  {
+    if (spacing <= 0.0)
+    {
+      std::fill(table.values.begin(), table.values.end(), 1.0f);
+      break;
+    }
+    // Entries whose scalar lies within one spacing of the piece.
+    const double first = std::floor((piece.first - lo) / spacing) - 1.0;
+    const double last = std::ceil((piece.second - lo) / spacing) + 1.0;
+    const long a = static_cast<long>(std::clamp(first, 0.0, double(n - 1)));
+    const long b = static_cast<long>(std::clamp(last, 0.0, double(n - 1)));
+    if (last < 0.0 || first > double(n - 1))
+    {
+      continue; // no entry the renderer samples lies near the piece
+    }
+    for (long i = a; i <= b; ++i)
+    {
+      table.values[static_cast<std::size_t>(i)] = 1.0f;
+    }
+  }
+  return table;
 }
 
 } // namespace bvhv

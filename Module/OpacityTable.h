@@ -38,6 +38,17 @@ struct OpacityTable
 OpacityTable samplePiecewiseLinear(
   const std::vector<std::pair<double, double>>& points, double lo, double hi, int n);
 
+/// A table for activity that is conservative whatever table size >= n the
+/// renderer samples over [lo, hi]: entry i is 1 when the function can be
+/// positive within one entry spacing of the entry's scalar, else 0.
+/// `points` are (scalar, opacity) nodes sorted by scalar of a function that is
+/// zero on a segment only when both its nodes are zero (piecewise linear, or
+/// VTK's midpoint/sharpness curves); outside the nodes it holds the end values
+/// when `clampOutside`, else zero. Use it when the renderer's own table size
+/// is not known exactly (VTK's GPU mapper samples at least 1024 entries).
+OpacityTable conservativeTable(const std::vector<std::pair<double, double>>& points,
+  bool clampOutside, double lo, double hi, int n);
+
 /// Prefix counts of positive entries: answers "can any scalar in [lo, hi]
 /// read a positive opacity?" in O(1).
 class OpacityQuery

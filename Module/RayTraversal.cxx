@@ -167,4 +167,70 @@ std::vector<Interval> bruteForceIntervals(
   return out;
 }
 
+bool firstLeaves(const LinearBvh& bvh, const Ray& ray, float t, float tmax, int k,
+  std::vector<Interval>& out, TraversalCounters* counters)
+{
+  out.clear();
+  if (bvh.nodes.empty() || k <= 0)
+  {
+    return false;
+  }
+  if (counters)
+  {
+    counters->queries++;
+  }
+  const auto kthEnter = [&]() {
+    return static_cast<int>(out.size()) == k ? out.back().enter
+                                             : std::numeric_limits<float>::infinity();
+  };
+  glm::vec3 lo, hi;
+  Interval hit{ 0.0f, 0.0f };
+  std::uint32_t i = 0;
+  const std::uint32_t end = bvh.nodes[0].payload;
+  while (i != end)
+  {
+    const GpuBvhNode& node = bvh.nodes[i];
+    if (counters)
+    {
+      counters->nodesVisited++;
+    }
+    nodeBounds(node, lo, hi);
+    const bool entered = intersectBox(ray, lo, hi, t, tmax, hit) && hit.enter < kthEnter();
+    if (entered && node.link == kLeafLink)
+    {
+      // Insert by enter; a full list drops its last entry.
+      auto at = std::upper_bound(out.begin(), out.end(), hit.enter,
+        [](float e, const Interval& iv) { return e < iv.enter; });
+      out.insert(at, hit);
+      if (static_cast<int>(out.size()) > k)
+      {
+        out.pop_back();
+      }
+    }
+    i = (entered && node.link != kLeafLink) ? i + 1 : node.payload;
+  }
+  return static_cast<int>(out.size()) == k;
+}
+
+void mergeIntervals(std::vector<Interval>& intervals, float gap)
+{
+  if (intervals.empty())
+  {
+    return;
+  }
+  std::size_t n = 0;
+  for (std::size_t i = 1; i < intervals.size(); ++i)
+  {
+    if (intervals[i].enter <= intervals[n].exit + gap)
+    {
+      intervals[n].exit = std::max(intervals[n].exit, intervals[i].exit);
+    }
+    else
+    {
+      intervals[++n] = intervals[i];
+    }
+  }
+  intervals.resize(n + 1);
+}
+
 } // namespace bvhv

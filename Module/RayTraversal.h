@@ -56,6 +56,16 @@ bool nextInterval(const LinearBvh& bvh, const Ray& ray, float t, float tmax, Int
 std::vector<Interval> activeIntervals(const LinearBvh& bvh, const Ray& ray, float tmin,
   float tmax, TraversalCounters* counters = nullptr);
 
+/// The first `k` leaves the ray enters over [t, tmax], sorted by enter (ties
+/// in array order), by a stackless walk in array order over the skip
+/// indices: what the ray caster collects once per ray. Returns true when
+/// `k` leaves were found (more may follow, none entered before the last).
+bool firstLeaves(const LinearBvh& bvh, const Ray& ray, float t, float tmax, int k,
+  std::vector<Interval>& out, TraversalCounters* counters = nullptr);
+
+/// Merges sorted intervals whose gap is at most `gap`, in place.
+void mergeIntervals(std::vector<Interval>& intervals, float gap);
+
 /// The same answer by testing every box: the brute-force reference.
 std::vector<Interval> bruteForceIntervals(
   const std::vector<VoxelBox>& boxes, const Ray& ray, float tmin, float tmax);

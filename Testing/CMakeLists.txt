@@ -4,3 +4,4 @@ set(BVHV_DATA_DIR "${PROJECT_SOURCE_DIR}/data" CACHE PATH "Folder with the real 
 add_subdirectory(Data)
 add_subdirectory(Core)
 add_subdirectory(Benchmarks)
+add_subdirectory(GLSL)

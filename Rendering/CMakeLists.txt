@@ -1,0 +1,35 @@
+# BVHVolume::Rendering: vtkBVHVolumeMapper, a VTK module (wrapped for Python
+# as bvhvolume.vtkBVHVolumeMapper by the root CMakeLists.txt).
+set(classes
+  vtkBVHVolumeMapper)
+
+set(private_classes
+  vtkBVHVolumeShaderPass)
+
+set(private_sources
+  vtkBVHVolumeActivity.cxx)
+set(private_headers
+  vtkBVHVolumeActivity.h)
+
+# GLSL snippets become C strings (vtkBVHVolumeQueryFS etc.).
+set(shader_files
+  glsl/vtkBVHVolumeQueryFS.glsl
+  glsl/vtkBVHVolumeDecFS.glsl
+  glsl/vtkBVHVolumeInitFS.glsl
+  glsl/vtkBVHVolumeStepFS.glsl
+  glsl/vtkBVHVolumeExitFS.glsl)
+foreach(shader_file IN LISTS shader_files)
+  vtk_encode_string(
+    INPUT "${shader_file}"
+    HEADER_OUTPUT header
+    SOURCE_OUTPUT source)
+  list(APPEND private_sources "${source}")
+  list(APPEND private_headers "${header}")
+endforeach()
+
+vtk_module_add_module(BVHVolume::Rendering
+  CLASSES ${classes}
+  PRIVATE_CLASSES ${private_classes}
+  SOURCES ${private_sources}
+  PRIVATE_HEADERS ${private_headers})
+vtk_module_link(BVHVolume::Rendering PRIVATE BVHVolume::Core)

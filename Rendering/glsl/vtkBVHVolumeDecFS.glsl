@@ -1,0 +1,37 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// BVHVolume: ray state for empty-space skipping (after vtkBVHVolumeQueryFS).
+// Texture coordinates of in_volume[0] map to voxel index space by
+// voxel = tex * in_bvhTexToVoxel - 0.5 (texel centres).
+uniform vec3 in_bvhTexToVoxel;
+// 0 takes every sample (e.g. a partitioned texture this frame).
+uniform int in_bvhActive;
+// Steps kept on each side of an interval (0, or the isovalue count for the
+// isosurface blend mode, whose crossing test looks one sample back).
+uniform float in_bvhPadSteps;
+// Intervals closer than this (in steps) are merged.
+uniform float in_bvhMergeGap;
+uniform float in_bvhDiagnosticScale;
+// Last step index (g_currentT) of the interval the ray is in.
+float g_bvhLastT = -1.0;
+// The ray's upcoming intervals, in absolute steps (g_currentT units).
+int g_bvhNext = 0;
+int g_bvhIntervals = 0;
+bool g_bvhMore = false;
+// True for the first sample after a jump.
+bool g_bvhJumped = false;
+int g_bvhSamples = 0;
+
+// Collects the intervals ahead of the sample at step `t0` (position `pos`).
+void bvhCollect(vec3 pos, float t0)
+{
+  vec3 origin = pos * in_bvhTexToVoxel - 0.5;
+  vec3 dir = g_dirStep * in_bvhTexToVoxel;
+  bvhFirstLeaves(origin, dir, 0.0, g_terminatePointMax - t0 + 1.0);
+  g_bvhMore = g_bvhLeafCount == BVH_K;
+  g_bvhIntervals = bvhMergeLeaves(in_bvhMergeGap);
+  for (int i = 0; i < g_bvhIntervals; ++i)
+  {
+    g_bvhLeaves[i] += vec2(t0);
+  }
+  g_bvhNext = 0;
+}

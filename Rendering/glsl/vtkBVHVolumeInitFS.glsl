@@ -1,0 +1,11 @@
+  // BVHVolume: a new ray (or depth-peeling segment) collects its first
+  // intervals once, before the sample loop.
+  g_bvhLastT = -1.0;
+  g_bvhJumped = false;
+  g_bvhIntervals = 0;
+  g_bvhNext = 0;
+  g_bvhMore = false;
+  if (in_bvhActive != 0)
+  {
+    bvhCollect(g_dataPos, g_currentT);
+  }

@@ -1,0 +1,224 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// BVHVolume: the BVH query the ray caster runs (GLSL 1.50, no VTK tags).
+//
+// The node array is Module/LinearBvh.h's layout, read from an RGBA32UI 2D
+// texture of width in_bvhTexWidth, two texels per node:
+//   texel 2i = (lo.xyz, link), texel 2i+1 = (hi.xyz, skip);
+// link == 0xFFFFFFFF marks a leaf, otherwise it is the right child (the left
+// child is i+1); skip is the first node after the node's subtree. Bounds
+// are closed voxel-index boxes.
+//
+// Rays live in voxel index space (voxel i's centre at i). The slab test has
+// Module/RayTraversal.cxx's rule for zero direction components: the ray is
+// inside that slab iff its origin lies in the closed [lo, hi]; an interval
+// counts only when enter < exit.
+//
+// Two uniforms widen every node the same way (monotone, so parents still
+// hold their children): faces at or beyond in_bvhGridMax (the last voxel
+// index) move out by one voxel, faces at 0 move to -1 (samples there clamp
+// to the edge voxel, which the edge region's range holds), and every face
+// moves out by in_bvhMargin. The reference traversal is the special case
+// in_bvhGridMax >= 1e30 (no grid: neither the 0 nor the gridMax faces move),
+// in_bvhMargin = 0. Widening only adds samples; an added sample lies in
+// inactive space and contributes nothing.
+
+uniform usampler2D in_bvhNodes;
+uniform int in_bvhTexWidth;
+uniform vec3 in_bvhGridMax;
+uniform float in_bvhMargin;
+
+#define BVH_LEAF 0xFFFFFFFFu
+#define BVH_STACK 66
+
+int g_bvhNodesVisited = 0;
+
+uvec4 bvhTexel(int t)
+{
+  return texelFetch(in_bvhNodes, ivec2(t % in_bvhTexWidth, t / in_bvhTexWidth), 0);
+}
+
+void bvhNode(uint index, out vec3 lo, out vec3 hi, out uint link)
+{
+  int t = int(index) * 2;
+  uvec4 a = bvhTexel(t);
+  uvec4 b = bvhTexel(t + 1);
+  link = a.w;
+  lo = vec3(a.xyz) - in_bvhMargin;
+  hi = vec3(b.xyz) + in_bvhMargin;
+  // Faces at 0 widen only on axes that have a grid (in_bvhGridMax < 1e30),
+  // so that in_bvhGridMax = 1e30, in_bvhMargin = 0 is the reference exactly.
+  bvec3 atGridMin =
+    bvec3(uvec3(equal(a.xyz, uvec3(0u))) & uvec3(lessThan(in_bvhGridMax, vec3(1.0e30))));
+  lo = mix(lo, vec3(-1.0 - in_bvhMargin), atGridMin);
+  hi = mix(hi, in_bvhGridMax + (1.0 + in_bvhMargin), greaterThanEqual(vec3(b.xyz), in_bvhGridMax));
+}
+
+// Slab test clipped to [tmin, tmax]; iv = (enter, exit).
+bool bvhIntersect(vec3 o, vec3 d, vec3 invD, bvec3 flatAxis, vec3 lo, vec3 hi, float tmin,
+  float tmax, out vec2 iv)
+{
+  bvec3 outside = bvec3(uvec3(lessThan(o, lo)) | uvec3(greaterThan(o, hi)));
+  if (any(bvec3(uvec3(flatAxis) & uvec3(outside))))
+  {
+    iv = vec2(0.0);
+    return false;
+  }
+  vec3 t0 = (lo - o) * invD;
+  vec3 t1 = (hi - o) * invD;
+  vec3 tn = mix(min(t0, t1), vec3(tmin), flatAxis);
+  vec3 tf = mix(max(t0, t1), vec3(tmax), flatAxis);
+  float enter = max(tmin, max(tn.x, max(tn.y, tn.z)));
+  float exit = min(tmax, min(tf.x, min(tf.y, tf.z)));
+  iv = vec2(enter, exit);
+  return enter < exit;
+}
+
+// The leaf entered first among those whose clipped interval over [t, tmax]
+// is non-empty (Module/RayTraversal.cxx nextInterval, step for step).
+bool bvhNextInterval(vec3 o, vec3 d, float t, float tmax, out vec2 outIv)
+{
+  outIv = vec2(0.0);
+  bvec3 flatAxis = equal(d, vec3(0.0));
+  vec3 invD = 1.0 / mix(d, vec3(1.0), flatAxis);
+  vec3 lo;
+  vec3 hi;
+  uint link;
+  vec2 hit;
+  bvhNode(0u, lo, hi, link);
+  if (!bvhIntersect(o, d, invD, flatAxis, lo, hi, t, tmax, hit))
+  {
+    return false;
+  }
+  float best = 3.0e38;
+  bool found = false;
+  uint stackNode[BVH_STACK];
+  float stackT[BVH_STACK];
+  int top = 0;
+  stackNode[0] = 0u;
+  stackT[0] = hit.x;
+  top = 1;
+  while (top > 0)
+  {
+    --top;
+    uint index = stackNode[top];
+    if (stackT[top] >= best)
+    {
+      continue;
+    }
+    ++g_bvhNodesVisited;
+    bvhNode(index, lo, hi, link);
+    if (link == BVH_LEAF)
+    {
+      bvhIntersect(o, d, invD, flatAxis, lo, hi, t, tmax, hit);
+      best = hit.x;
+      outIv = hit;
+      found = true;
+      continue;
+    }
+    uint c0 = index + 1u;
+    uint c1 = link;
+    vec2 i0;
+    vec2 i1;
+    uint unused;
+    bvhNode(c0, lo, hi, unused);
+    bool h0 = bvhIntersect(o, d, invD, flatAxis, lo, hi, t, tmax, i0) && i0.x < best;
+    bvhNode(c1, lo, hi, unused);
+    bool h1 = bvhIntersect(o, d, invD, flatAxis, lo, hi, t, tmax, i1) && i1.x < best;
+    // Push the farther child first so the nearer one is popped next.
+    bool nearIsRight = h0 && h1 && i1.x < i0.x;
+    if (nearIsRight)
+    {
+      stackNode[top] = c0; stackT[top] = i0.x; ++top;
+      stackNode[top] = c1; stackT[top] = i1.x; ++top;
+    }
+    else
+    {
+      if (h1) { stackNode[top] = c1; stackT[top] = i1.x; ++top; }
+      if (h0) { stackNode[top] = c0; stackT[top] = i0.x; ++top; }
+    }
+  }
+  return found;
+}
+
+// The first BVH_K leaves the ray enters over [t, tmax], sorted by enter,
+// ties in array order (Module/RayTraversal.cxx firstLeaves, step for step). g_bvhLeafCount ==
+// BVH_K means there may be more leaves, all entered at or after the last one.
+#ifndef BVH_K
+#define BVH_K 16
+#endif
+vec2 g_bvhLeaves[BVH_K];
+int g_bvhLeafCount = 0;
+
+void bvhInsertLeaf(vec2 iv)
+{
+  if (g_bvhLeafCount == BVH_K && iv.x >= g_bvhLeaves[BVH_K - 1].x)
+  {
+    return;
+  }
+  int i = min(g_bvhLeafCount, BVH_K - 1);
+  while (i > 0 && g_bvhLeaves[i - 1].x > iv.x)
+  {
+    g_bvhLeaves[i] = g_bvhLeaves[i - 1];
+    --i;
+  }
+  g_bvhLeaves[i] = iv;
+  g_bvhLeafCount = min(g_bvhLeafCount + 1, BVH_K);
+}
+
+float bvhKthEnter()
+{
+  return g_bvhLeafCount == BVH_K ? g_bvhLeaves[BVH_K - 1].x : 3.0e38;
+}
+
+void bvhFirstLeaves(vec3 o, vec3 d, float t, float tmax)
+{
+  g_bvhLeafCount = 0;
+  bvec3 flatAxis = equal(d, vec3(0.0));
+  vec3 invD = 1.0 / mix(d, vec3(1.0), flatAxis);
+  vec3 lo;
+  vec3 hi;
+  uint link;
+  vec2 hit;
+  // Stackless walk in array order: enter an interior node's subtree (i + 1)
+  // or jump over it (its skip index, the texel's w).
+  uint end = bvhTexel(1).w;
+  uint i = 0u;
+  while (i != end)
+  {
+    ++g_bvhNodesVisited;
+    bvhNode(i, lo, hi, link);
+    uint skip = bvhTexel(int(i) * 2 + 1).w;
+    bool entered = bvhIntersect(o, d, invD, flatAxis, lo, hi, t, tmax, hit) &&
+      hit.x < bvhKthEnter();
+    if (entered && link == BVH_LEAF)
+    {
+      bvhInsertLeaf(hit);
+    }
+    i = (entered && link != BVH_LEAF) ? i + 1u : skip;
+  }
+}
+
+// Merges, in place, sorted leaf intervals whose gap is below `gap` (a gap
+// shorter than one step holds at most one sample; taking it costs less than
+// a jump). Returns the number of merged intervals.
+int bvhMergeLeaves(float gap)
+{
+  if (g_bvhLeafCount == 0)
+  {
+    return 0;
+  }
+  int n = 0;
+  for (int i = 1; i < g_bvhLeafCount; ++i)
+  {
+    if (g_bvhLeaves[i].x <= g_bvhLeaves[n].y + gap)
+    {
+      g_bvhLeaves[n].y = max(g_bvhLeaves[n].y, g_bvhLeaves[i].y);
+    }
+    else
+    {
+      ++n;
+      g_bvhLeaves[n] = g_bvhLeaves[i];
+    }
+  }
+  return n + 1;
+}

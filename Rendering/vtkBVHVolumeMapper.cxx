@@ -1,0 +1,476 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "vtkBVHVolumeMapper.h"
+
+#include "vtkBVHVolumeActivity.h"
+#include "vtkBVHVolumeShaderPass.h"
+
+#include "vtkDataArray.h"
+#include "vtkImageData.h"
+#include "vtkInformation.h"
+#include "vtkMultiVolume.h"
+#include "vtkObjectFactory.h"
+#include "vtkOpenGLRenderWindow.h"
+#include "vtkPointData.h"
+#include "vtkRenderer.h"
+#include "vtkSMPTools.h"
+#include "vtkShaderProgram.h"
+#include "vtkTextureObject.h"
+#include "vtkVolume.h"
+#include "vtkVolumeInputHelper.h"
+#include "vtkVolumeProperty.h"
+#include "vtkVolumeTexture.h"
+#include "vtk_glew.h"
+
+#include "EmptySpaceSkipper.h"
+#include "LinearBvh.h"
+#include "RegionGrid.h"
+
+#include <algorithm>
+#include <chrono>
+#include <set>
+#include <sstream>
+#include <vector>
+
+vtkStandardNewMacro(vtkBVHVolumeMapper);
+
+namespace
+{
+double msSince(std::chrono::steady_clock::time_point t0)
+{
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0)
+    .count();
+}
+
+/// The core's parallel loops, run by vtkSMPTools.
+bvhv::ParallelFor smpParallelFor()
+{
+  return [](std::size_t n, std::size_t grain, const bvhv::RangeBody& body) {
+    vtkSMPTools::For(0, static_cast<vtkIdType>(n), static_cast<vtkIdType>(std::max<std::size_t>(grain, 1)),
+      [&body](vtkIdType begin, vtkIdType end) {
+        body(static_cast<std::size_t>(begin), static_cast<std::size_t>(end));
+      });
+  };
+}
+
+constexpr int kNodeTextureWidth = 4096; // texels per row of the node texture
+} // namespace
+
+class vtkBVHVolumeMapper::vtkInternals
+{
+public:
+  vtkInternals()
+    : Skipper(smpParallelFor())
+  {
+  }
+
+  bvhv::EmptySpaceSkipper Skipper;
+  vtkNew<vtkBVHVolumeShaderPass> Pass;
+
+  // What the region grid was built from.
+  bool GridValid = false;
+  vtkDataArray* GridScalars = nullptr;
+  vtkMTimeType GridDataTime = 0;
+  int GridDims[3] = { 0, 0, 0 };
+  int GridRegionSize[3] = { 0, 0, 0 };
+  int GridApron = 0;
+
+  // What the activity bits were computed from.
+  std::string ActivityKey;
+
+  // Node texture.
+  vtkSmartPointer<vtkTextureObject> NodeTexture;
+  unsigned long long UploadedBuild = ~0ull;
+  vtkOpenGLRenderWindow* UploadContext = nullptr;
+
+  // Uniforms.
+  float TexToVoxel[3] = { 1.f, 1.f, 1.f };
+  float GridMax[3] = { 0.f, 0.f, 0.f };
+  float PadSteps = 0.f;
+  int SoftwareGL = -1; // unknown until the first render
+
+  std::set<std::string> Warned;
+};
+
+//------------------------------------------------------------------------------
+vtkBVHVolumeMapper::vtkBVHVolumeMapper()
+  : Internals(new vtkInternals)
+{
+  this->Internals->Pass->SetOwner(this);
+}
+
+//------------------------------------------------------------------------------
+vtkBVHVolumeMapper::~vtkBVHVolumeMapper()
+{
+  // Volumes may outlive the mapper and keep the pass in their keys: make it inert.
+  this->Internals->Pass->SetOwner(nullptr);
+}
+
+//------------------------------------------------------------------------------
+void vtkBVHVolumeMapper::ReleaseGraphicsResources(vtkWindow* window)
+{
+  if (this->Internals->NodeTexture)
+  {
+    this->Internals->NodeTexture->ReleaseGraphicsResources(window);
+  }
+  this->Internals->NodeTexture = nullptr;
+  this->Internals->UploadContext = nullptr;
+  this->Internals->UploadedBuild = ~0ull;
+  this->GPUMemoryBytes = 0;
+  this->Superclass::ReleaseGraphicsResources(window);
+}
+
+//------------------------------------------------------------------------------
+void vtkBVHVolumeMapper::WarnOnce(const std::string& reason)
+{
+  if (this->Internals->Warned.insert(reason).second)
+  {
+    vtkWarningMacro(<< "Empty-space skipping is off: " << reason
+                    << "; rendering as vtkOpenGLGPUVolumeRayCastMapper.");
+  }
+}
+
+//------------------------------------------------------------------------------
+std::string vtkBVHVolumeMapper::UnsupportedReason(vtkVolume* vol)
+{
+  if (vol->IsA("vtkMultiVolume") || this->GetNumberOfInputPorts() > 0 &&
+      this->GetNumberOfInputConnections(0) > 1)
+  {
+    return "vtkMultiVolume and several inputs are not covered";
+  }
+  if (this->GetMaskInput() && this->GetMaskType() == LabelMapMaskType)
+  {
+    return "label-map masks are not covered";
+  }
+  vtkVolumeProperty* prop = vol->GetProperty();
+  if (prop->GetTransferFunctionMode() != vtkVolumeProperty::TF_1D)
+  {
+    return "2D transfer functions are not covered";
+  }
+  if (this->GetBlendMode() == SLICE_BLEND)
+  {
+    return "slice blending samples one plane (nothing to skip)";
+  }
+  for (auto& input : this->AssembledInputs)
+  {
+    if (input.second.Texture)
+    {
+      const auto& parts = input.second.Texture->GetPartitions();
+      if (parts[0] * parts[1] * parts[2] > 1)
+      {
+        return "partitioned volume textures (SetPartitions) are not covered";
+      }
+    }
+  }
+  return std::string();
+}
+
+//------------------------------------------------------------------------------
+void vtkBVHVolumeMapper::UpdateSkipping(vtkRenderer* ren, vtkVolume* vol)
+{
+  vtkInternals& in = *this->Internals;
+
+  // Keep the pass in the volume's keys (appending, never replacing others).
+  vtkInformation* keys = vol->GetPropertyKeys();
+  if (!keys)
+  {
+    vtkNew<vtkInformation> fresh;
+    vol->SetPropertyKeys(fresh);
+    keys = fresh;
+  }
+  bool present = false;
+  for (int i = 0; keys->Has(vtkOpenGLRenderPass::RenderPasses()) &&
+       i < keys->Length(vtkOpenGLRenderPass::RenderPasses());
+       ++i)
+  {
+    present = present || keys->Get(vtkOpenGLRenderPass::RenderPasses(), i) == in.Pass.GetPointer();
+  }
+  if (!present)
+  {
+    keys->Append(vtkOpenGLRenderPass::RenderPasses(), in.Pass);
+  }
+
+  auto off = [&](const std::string& status) {
+    this->SkippingActive = false;
+    this->SkippingStatus = status;
+    in.Pass->Configure(false, false, 0, true);
+  };
+
+  if (!this->EmptySpaceSkipping)
+  {
+    off("off (EmptySpaceSkipping is false)");
+    return;
+  }
+  const std::string reason = this->UnsupportedReason(vol);
+  if (!reason.empty())
+  {
+    this->WarnOnce(reason);
+    off("off: " + reason);
+    return;
+  }
+
+  vtkImageData* input = vtkImageData::SafeDownCast(this->GetInput());
+  int cellFlag = 0;
+  vtkDataArray* scalars = input ? vtkAbstractMapper::GetScalars(input, this->ScalarMode,
+                                    this->ArrayAccessMode, this->ArrayId, this->ArrayName, cellFlag)
+                                : nullptr;
+  bvhv::VolumeView view;
+  std::string viewProblem = scalars ? bvhv::rendering::makeVolumeView(input, scalars, cellFlag, view)
+                                    : std::string("the input has no scalars to render");
+  if (!viewProblem.empty())
+  {
+    this->WarnOnce(viewProblem);
+    off("off: " + viewProblem);
+    return;
+  }
+
+  // Per volume: region min/max.
+  vtkVolumeProperty* prop = vol->GetProperty();
+  const int apron = bvhv::rendering::needsGradients(prop, view.components) ? 2 : 1;
+  int size = this->RegionSize;
+  if (size == 0)
+  {
+    size = 8;
+    while (size < 128 &&
+      std::size_t(bvhv::regionsAlongAxis(view.dims.x, size)) * bvhv::regionsAlongAxis(view.dims.y, size) *
+          bvhv::regionsAlongAxis(view.dims.z, size) > (std::size_t(1) << 18))
+    {
+      size *= 2;
+    }
+  }
+  const vtkMTimeType dataTime = std::max(input->GetMTime(), scalars->GetMTime());
+  if (!in.GridValid || in.GridScalars != scalars || in.GridDataTime != dataTime ||
+    in.GridDims[0] != view.dims.x || in.GridDims[1] != view.dims.y || in.GridDims[2] != view.dims.z ||
+    in.GridRegionSize[0] != size || in.GridApron != apron)
+  {
+    auto t0 = std::chrono::steady_clock::now();
+    bvhv::RegionGridConfig config;
+    config.regionSize = glm::ivec3(size);
+    config.apron = apron;
+    in.Skipper.setRegionGrid(bvhv::RegionGrid::build(view, config, smpParallelFor()));
+    this->LastRegionGridTime = msSince(t0);
+    ++this->RegionGridBuilds;
+    in.GridValid = true;
+    in.GridScalars = scalars;
+    in.GridDataTime = dataTime;
+    in.GridDims[0] = view.dims.x;
+    in.GridDims[1] = view.dims.y;
+    in.GridDims[2] = view.dims.z;
+    in.GridRegionSize[0] = in.GridRegionSize[1] = in.GridRegionSize[2] = size;
+    in.GridApron = apron;
+    in.ActivityKey.clear();
+  }
+  this->EffectiveRegionSize[0] = this->EffectiveRegionSize[1] = this->EffectiveRegionSize[2] = size;
+
+  // Per TF: activity, then clusters and BVH only when the bits changed.
+  bvhv::ActivityParams params;
+  std::string key;
+  viewProblem = bvhv::rendering::makeActivityParams(this, prop, scalars, params, key);
+  if (!viewProblem.empty())
+  {
+    this->WarnOnce(viewProblem);
+    off("off: " + viewProblem);
+    return;
+  }
+  bvhv::ClusteringConfig clustering;
+  clustering.method = this->ClusteringMethod == SAT_CUBES ? bvhv::ClusteringMethod::SatCubes
+                                                          : bvhv::ClusteringMethod::GreedyBoxes;
+  clustering.maxEmptyFraction = this->MaxEmptyFraction;
+  {
+    std::ostringstream k;
+    k << key << "|c" << this->ClusteringMethod << "|e" << this->MaxEmptyFraction;
+    key = k.str();
+  }
+  if (key != in.ActivityKey)
+  {
+    const auto before = in.Skipper.counters();
+    in.Skipper.update(params, clustering);
+    const auto& after = in.Skipper.counters();
+    this->ActivityPasses += after.activityPasses - before.activityPasses;
+    this->ClusteringPasses += after.clusterPasses - before.clusterPasses;
+    this->BVHBuilds += after.bvhBuilds - before.bvhBuilds;
+    this->LastActivityTime = in.Skipper.timings().activityMs;
+    this->LastClusteringTime = in.Skipper.timings().clusteringMs;
+    this->LastBVHBuildTime = in.Skipper.timings().bvhMs;
+    in.ActivityKey = key;
+  }
+  const auto& grid = in.Skipper.regionGrid();
+  this->NumberOfRegions = static_cast<vtkIdType>(grid.regionCount());
+  this->NumberOfActiveRegions = static_cast<vtkIdType>(in.Skipper.activeRegions());
+  this->NumberOfClusters = static_cast<vtkIdType>(in.Skipper.boxes().size());
+  this->NumberOfBVHNodes = static_cast<vtkIdType>(in.Skipper.bvh().nodes.size());
+  this->HostMemoryBytes = static_cast<vtkIdType>(in.Skipper.memoryBytes());
+
+  const double activeFraction =
+    double(this->NumberOfActiveRegions) / double(std::max<vtkIdType>(1, this->NumberOfRegions));
+  if (activeFraction > this->MaxActiveFraction)
+  {
+    std::ostringstream s;
+    s << "off: " << static_cast<int>(activeFraction * 100.0 + 0.5)
+      << "% of the regions are active (more than MaxActiveFraction)";
+    off(s.str());
+    return;
+  }
+
+  // Upload the node array when it changed (or the context did).
+  vtkOpenGLRenderWindow* context = vtkOpenGLRenderWindow::SafeDownCast(ren->GetRenderWindow());
+  const unsigned long long build = in.Skipper.counters().bvhBuilds;
+  if (!in.NodeTexture || in.UploadedBuild != build || in.UploadContext != context)
+  {
+    auto t0 = std::chrono::steady_clock::now();
+    const auto& nodes = in.Skipper.bvh().nodes;
+    std::vector<bvhv::GpuBvhNode> upload(nodes.begin(), nodes.end());
+    if (upload.empty())
+    {
+      // Nothing active: one leaf no ray can enter (lo > hi on every axis).
+      bvhv::GpuBvhNode none{};
+      none.lo[0] = none.lo[1] = none.lo[2] = 0x7FFFFFFFu;
+      none.link = bvhv::kLeafLink;
+      none.payload = 1; // skip index = node count
+      upload.push_back(none);
+    }
+    const int texels = static_cast<int>(upload.size() * 2);
+    const int width = std::min(texels, kNodeTextureWidth);
+    const int height = (texels + width - 1) / width;
+    upload.resize(static_cast<std::size_t>(width) * height / 2); // whole rows
+    if (!in.NodeTexture || in.UploadContext != context)
+    {
+      if (in.NodeTexture && in.UploadContext)
+      {
+        in.NodeTexture->ReleaseGraphicsResources(in.UploadContext);
+      }
+      in.NodeTexture = vtkSmartPointer<vtkTextureObject>::New();
+      in.NodeTexture->SetContext(context);
+    }
+    in.NodeTexture->SetInternalFormat(GL_RGBA32UI);
+    in.NodeTexture->SetFormat(GL_RGBA_INTEGER);
+    in.NodeTexture->SetDataType(GL_UNSIGNED_INT);
+    in.NodeTexture->SetMinificationFilter(vtkTextureObject::Nearest);
+    in.NodeTexture->SetMagnificationFilter(vtkTextureObject::Nearest);
+    in.NodeTexture->SetWrapS(vtkTextureObject::ClampToEdge);
+    in.NodeTexture->SetWrapT(vtkTextureObject::ClampToEdge);
+    if (!in.NodeTexture->Create2DFromRaw(static_cast<unsigned int>(width),
+          static_cast<unsigned int>(height), 4, VTK_UNSIGNED_INT, upload.data()))
+    {
+      in.NodeTexture = nullptr;
+      vtkErrorMacro(<< "Could not upload the BVH node texture (" << width << " x " << height
+                    << " RGBA32UI).");
+      off("off: the BVH node texture could not be created");
+      return;
+    }
+    in.UploadedBuild = build;
+    in.UploadContext = context;
+    this->GPUMemoryBytes = static_cast<vtkIdType>(width) * height * 16;
+    this->LastUploadTime = msSince(t0);
+    ++this->BVHUploads;
+  }
+
+  for (int a = 0; a < 3; ++a)
+  {
+    const int d = in.GridDims[a];
+    in.TexToVoxel[a] = static_cast<float>(d);
+    in.GridMax[a] = static_cast<float>(d - 1);
+  }
+  in.PadSteps = params.blend == bvhv::BlendMode::Isosurface
+    ? static_cast<float>(std::max<std::size_t>(1, params.isoValues.size()))
+    : 0.f;
+  if (in.SoftwareGL < 0)
+  {
+    // Software rasterisers run masked code on every step: see vtkBVHVolumeStepFS.glsl.
+    const char* renderer = reinterpret_cast<const char*>(glGetString(GL_RENDERER));
+    const std::string name = renderer ? renderer : "";
+    in.SoftwareGL = (name.find("llvmpipe") != std::string::npos ||
+                      name.find("softpipe") != std::string::npos ||
+                      name.find("SWR") != std::string::npos)
+      ? 1
+      : 0;
+  }
+  const bool requery = this->InLoopRequery < 0 ? in.SoftwareGL == 0 : this->InLoopRequery > 0;
+  in.Pass->Configure(
+    true, params.blend == bvhv::BlendMode::Isosurface, this->DiagnosticMode, requery);
+  this->SkippingActive = true;
+  this->SkippingStatus = "on";
+}
+
+//------------------------------------------------------------------------------
+void vtkBVHVolumeMapper::SetShaderParameters(vtkShaderProgram* program)
+{
+  vtkInternals& in = *this->Internals;
+  bool usable = in.NodeTexture != nullptr;
+  // A partitioned texture (set after our check, e.g. on the first frame)
+  // has per-block texture coordinates: take every sample this frame.
+  for (auto& input : this->AssembledInputs)
+  {
+    if (input.second.Texture)
+    {
+      const auto& parts = input.second.Texture->GetPartitions();
+      usable = usable && parts[0] * parts[1] * parts[2] == 1;
+    }
+  }
+  program->SetUniformi("in_bvhActive", usable ? 1 : 0);
+  if (!usable)
+  {
+    return;
+  }
+  in.NodeTexture->Activate();
+  program->SetUniformi("in_bvhNodes", in.NodeTexture->GetTextureUnit());
+  program->SetUniformi("in_bvhTexWidth", static_cast<int>(in.NodeTexture->GetWidth()));
+  program->SetUniform3f("in_bvhGridMax", in.GridMax);
+  program->SetUniformf("in_bvhMargin", 1.0f / 64.0f);
+  program->SetUniform3f("in_bvhTexToVoxel", in.TexToVoxel);
+  program->SetUniformf("in_bvhPadSteps", in.PadSteps);
+  program->SetUniformf("in_bvhMergeGap", 1.0f + 2.0f * in.PadSteps);
+  program->SetUniformf("in_bvhDiagnosticScale", static_cast<float>(this->DiagnosticScale));
+}
+
+//------------------------------------------------------------------------------
+void vtkBVHVolumeMapper::GPURender(vtkRenderer* ren, vtkVolume* vol)
+{
+  this->UpdateSkipping(ren, vol);
+  this->Superclass::GPURender(ren, vol);
+  if (this->Internals->NodeTexture)
+  {
+    this->Internals->NodeTexture->Deactivate();
+  }
+  if (this->SkippingActive && !this->Internals->Pass->GetLastInjectionOk())
+  {
+    this->WarnOnce("the stock shader template lacks an insertion point");
+    this->SkippingActive = false;
+    this->SkippingStatus = "off: the stock shader template lacks an insertion point";
+  }
+}
+
+//------------------------------------------------------------------------------
+void vtkBVHVolumeMapper::PrintSelf(ostream& os, vtkIndent indent)
+{
+  this->Superclass::PrintSelf(os, indent);
+  os << indent << "EmptySpaceSkipping: " << this->EmptySpaceSkipping << "\n";
+  os << indent << "RegionSize: " << this->RegionSize << (this->RegionSize ? "" : " (automatic)")
+     << "\n";
+  os << indent << "ClusteringMethod: "
+     << (this->ClusteringMethod == SAT_CUBES ? "SAT_CUBES" : "GREEDY_BOXES") << "\n";
+  os << indent << "MaxEmptyFraction: " << this->MaxEmptyFraction << "\n";
+  os << indent << "MaxActiveFraction: " << this->MaxActiveFraction << "\n";
+  os << indent << "DiagnosticMode: " << this->DiagnosticMode << "\n";
+  os << indent << "InLoopRequery: " << this->InLoopRequery << "\n";
+  os << indent << "DiagnosticScale: " << this->DiagnosticScale << "\n";
+  os << indent << "SkippingActive: " << this->SkippingActive << "\n";
+  os << indent << "SkippingStatus: " << this->SkippingStatus << "\n";
+  os << indent << "EffectiveRegionSize: " << this->EffectiveRegionSize[0] << " "
+     << this->EffectiveRegionSize[1] << " " << this->EffectiveRegionSize[2] << "\n";
+  os << indent << "NumberOfRegions: " << this->NumberOfRegions << "\n";
+  os << indent << "NumberOfActiveRegions: " << this->NumberOfActiveRegions << "\n";
+  os << indent << "NumberOfClusters: " << this->NumberOfClusters << "\n";
+  os << indent << "NumberOfBVHNodes: " << this->NumberOfBVHNodes << "\n";
+  os << indent << "LastRegionGridTime: " << this->LastRegionGridTime << " ms\n";
+  os << indent << "LastActivityTime: " << this->LastActivityTime << " ms\n";
+  os << indent << "LastClusteringTime: " << this->LastClusteringTime << " ms\n";
+  os << indent << "LastBVHBuildTime: " << this->LastBVHBuildTime << " ms\n";
+  os << indent << "LastUploadTime: " << this->LastUploadTime << " ms\n";
+  os << indent << "RegionGridBuilds: " << this->RegionGridBuilds << "\n";
+  os << indent << "ActivityPasses: " << this->ActivityPasses << "\n";
+  os << indent << "ClusteringPasses: " << this->ClusteringPasses << "\n";
+  os << indent << "BVHBuilds: " << this->BVHBuilds << "\n";
+  os << indent << "BVHUploads: " << this->BVHUploads << "\n";
+  os << indent << "HostMemoryBytes: " << this->HostMemoryBytes << "\n";
+  os << indent << "GPUMemoryBytes: " << this->GPUMemoryBytes << "\n";
+}

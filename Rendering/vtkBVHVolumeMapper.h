@@ -1,0 +1,198 @@
+// SPDX-License-Identifier: BSD-3-Clause
+/**
+ * @class vtkBVHVolumeMapper
+ * @brief VTK's GPU ray caster with lossless region-clustered BVH empty-space skipping.
+ *
+ * A drop-in replacement for vtkOpenGLGPUVolumeRayCastMapper (same inputs,
+ * same vtkVolumeProperty, same image). Per volume it keeps the min/max of
+ * every region of the input scalars; on every transfer-function edit it marks
+ * the regions that can contribute under the current blend mode, clusters them
+ * into boxes (re-clustering only when the marks changed), builds a BVH over
+ * the boxes and uploads it as an RGBA32UI texture. The stock shader is
+ * extended through VTK's own render-pass hook (vtkOpenGLRenderPass in the
+ * volume's property keys, never the user's vtkShaderProperty): at ray start
+ * and whenever the ray leaves a box, it asks the BVH for the next box and
+ * jumps a whole number of steps, so every sample it takes is one the stock
+ * mapper takes; with no box left the ray ends.
+ *
+ * Skipping is left out (the shader has no skipping code) when it is off, when
+ * it cannot pay (more than MaxActiveFraction of the regions active), and on
+ * paths it does not cover: partitioned textures, label-map masks, 2D transfer
+ * functions, slice blending, scalar types other than 8/16/32-bit ints, float
+ * and double, and more than 4 components. Those render exactly as the stock
+ * mapper does and warn once; SkippingActive and SkippingStatus say why.
+ *
+ * Statistics (read-only) describe the last render.
+ */
+#ifndef vtkBVHVolumeMapper_h
+#define vtkBVHVolumeMapper_h
+
+#include "vtkBVHVolumeRenderingModule.h" // for export macro
+#include "vtkOpenGLGPUVolumeRayCastMapper.h"
+
+#include <memory> // for std::unique_ptr
+#include <string> // for std::string
+
+class vtkBVHVolumeShaderPass;
+class vtkShaderProgram;
+
+class VTKBVHVOLUMERENDERING_EXPORT vtkBVHVolumeMapper : public vtkOpenGLGPUVolumeRayCastMapper
+{
+public:
+  static vtkBVHVolumeMapper* New();
+  vtkTypeMacro(vtkBVHVolumeMapper, vtkOpenGLGPUVolumeRayCastMapper);
+  void PrintSelf(ostream& os, vtkIndent indent) override;
+
+  enum ClusteringMethods
+  {
+    SAT_CUBES = 0,   ///< the paper's: fully active cubes from a 3D summed-area table
+    GREEDY_BOXES = 1 ///< ours: greedy non-cubic boxes (fewer, built faster)
+  };
+
+  enum DiagnosticModes
+  {
+    DIAGNOSTIC_OFF = 0,
+    DIAGNOSTIC_BVH_NODES = 1, ///< per-pixel BVH nodes visited, as a heat ramp
+    DIAGNOSTIC_SAMPLES = 2    ///< per-pixel samples taken, as a heat ramp
+  };
+
+  ///@{
+  /// Empty-space skipping on (default) or off. Off renders exactly the stock
+  /// mapper's shader.
+  vtkSetMacro(EmptySpaceSkipping, bool);
+  vtkGetMacro(EmptySpaceSkipping, bool);
+  vtkBooleanMacro(EmptySpaceSkipping, bool);
+  ///@}
+
+  ///@{
+  /// Voxels per region edge, 1..1024; 0 (default) picks the smallest of
+  /// 8, 16, 32, 64, 128 that keeps the grid at or below 2^18 regions.
+  vtkSetClampMacro(RegionSize, int, 0, 1024);
+  vtkGetMacro(RegionSize, int);
+  ///@}
+
+  ///@{
+  /// How active regions become boxes (default GREEDY_BOXES).
+  vtkSetClampMacro(ClusteringMethod, int, SAT_CUBES, GREEDY_BOXES);
+  vtkGetMacro(ClusteringMethod, int);
+  void SetClusteringMethodToSatCubes() { this->SetClusteringMethod(SAT_CUBES); }
+  void SetClusteringMethodToGreedyBoxes() { this->SetClusteringMethod(GREEDY_BOXES); }
+  ///@}
+
+  ///@{
+  /// GREEDY_BOXES only: the largest fraction of inactive regions a box may
+  /// hold, in [0, 0.9] (default 0: boxes are fully active). Any value keeps
+  /// the image; larger values trade empty samples for fewer boxes.
+  vtkSetClampMacro(MaxEmptyFraction, double, 0.0, 0.9);
+  vtkGetMacro(MaxEmptyFraction, double);
+  ///@}
+
+  ///@{
+  /// Skipping turns itself off for a transfer function that leaves more than
+  /// this fraction of the regions active (default 0.9).
+  vtkSetClampMacro(MaxActiveFraction, double, 0.0, 1.0);
+  vtkGetMacro(MaxActiveFraction, double);
+  ///@}
+
+  ///@{
+  /// Diagnostic image instead of the rendering: BVH nodes visited or samples
+  /// taken per pixel, black (0) to white (DiagnosticScale).
+  vtkSetClampMacro(DiagnosticMode, int, DIAGNOSTIC_OFF, DIAGNOSTIC_SAMPLES);
+  vtkGetMacro(DiagnosticMode, int);
+  vtkSetClampMacro(DiagnosticScale, double, 1.0, 1.0e9);
+  vtkGetMacro(DiagnosticScale, double);
+  ///@}
+
+  ///@{
+  /// A ray collects its first 16 intervals before its sample loop. When they
+  /// run out: 1 collects more inside the loop, 0 takes every remaining sample
+  /// (cheaper on software GL, where loop code costs on every step whether it
+  /// runs or not), -1 (default) picks 0 on llvmpipe/softpipe/SWR, else 1.
+  /// All three give the same image.
+  vtkSetClampMacro(InLoopRequery, int, -1, 1);
+  vtkGetMacro(InLoopRequery, int);
+  ///@}
+
+  ///@{
+  /// Statistics of the last render.
+  /// Whether the last render skipped empty space, and why not when it did not.
+  vtkGetMacro(SkippingActive, bool);
+  const char* GetSkippingStatus() const { return this->SkippingStatus.c_str(); }
+  /// Region edge used (after the automatic choice), regions, active regions.
+  vtkGetVector3Macro(EffectiveRegionSize, int);
+  vtkGetMacro(NumberOfRegions, vtkIdType);
+  vtkGetMacro(NumberOfActiveRegions, vtkIdType);
+  vtkGetMacro(NumberOfClusters, vtkIdType);
+  vtkGetMacro(NumberOfBVHNodes, vtkIdType);
+  /// Milliseconds of the last pass of each kind.
+  vtkGetMacro(LastRegionGridTime, double);
+  vtkGetMacro(LastActivityTime, double);
+  vtkGetMacro(LastClusteringTime, double);
+  vtkGetMacro(LastBVHBuildTime, double);
+  vtkGetMacro(LastUploadTime, double);
+  /// How many times each pass ran since the mapper was created.
+  vtkGetMacro(RegionGridBuilds, vtkIdType);
+  vtkGetMacro(ActivityPasses, vtkIdType);
+  vtkGetMacro(ClusteringPasses, vtkIdType);
+  vtkGetMacro(BVHBuilds, vtkIdType);
+  vtkGetMacro(BVHUploads, vtkIdType);
+  /// Host bytes held for skipping (grid, bits, boxes, nodes), and GPU bytes
+  /// of the node texture.
+  vtkGetMacro(HostMemoryBytes, vtkIdType);
+  vtkGetMacro(GPUMemoryBytes, vtkIdType);
+  ///@}
+
+  void ReleaseGraphicsResources(vtkWindow* window) override;
+
+protected:
+  vtkBVHVolumeMapper();
+  ~vtkBVHVolumeMapper() override;
+
+  void GPURender(vtkRenderer* ren, vtkVolume* vol) override;
+
+  bool EmptySpaceSkipping = true;
+  int RegionSize = 0;
+  int ClusteringMethod = GREEDY_BOXES;
+  double MaxEmptyFraction = 0.0;
+  double MaxActiveFraction = 0.9;
+  int DiagnosticMode = DIAGNOSTIC_OFF;
+  double DiagnosticScale = 64.0;
+  int InLoopRequery = -1;
+
+  bool SkippingActive = false;
+  std::string SkippingStatus = "not rendered yet";
+  int EffectiveRegionSize[3] = { 0, 0, 0 };
+  vtkIdType NumberOfRegions = 0;
+  vtkIdType NumberOfActiveRegions = 0;
+  vtkIdType NumberOfClusters = 0;
+  vtkIdType NumberOfBVHNodes = 0;
+  double LastRegionGridTime = 0.0;
+  double LastActivityTime = 0.0;
+  double LastClusteringTime = 0.0;
+  double LastBVHBuildTime = 0.0;
+  double LastUploadTime = 0.0;
+  vtkIdType RegionGridBuilds = 0;
+  vtkIdType ActivityPasses = 0;
+  vtkIdType ClusteringPasses = 0;
+  vtkIdType BVHBuilds = 0;
+  vtkIdType BVHUploads = 0;
+  vtkIdType HostMemoryBytes = 0;
+  vtkIdType GPUMemoryBytes = 0;
+
+private:
+  vtkBVHVolumeMapper(const vtkBVHVolumeMapper&) = delete;
+  void operator=(const vtkBVHVolumeMapper&) = delete;
+
+  friend class vtkBVHVolumeShaderPass;
+  /// Decides whether this frame skips, brings the BVH up to date and uploads it.
+  void UpdateSkipping(vtkRenderer* ren, vtkVolume* vol);
+  /// Why skipping cannot run for this input and property; empty if it can.
+  std::string UnsupportedReason(vtkVolume* vol);
+  void SetShaderParameters(vtkShaderProgram* program);
+  void WarnOnce(const std::string& reason);
+
+  class vtkInternals;
+  std::unique_ptr<vtkInternals> Internals;
+};
+
+#endif

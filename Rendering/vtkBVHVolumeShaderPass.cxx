@@ -1,0 +1,113 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "vtkBVHVolumeShaderPass.h"
+
+#include "vtkBVHVolumeMapper.h"
+#include "vtkObjectFactory.h"
+#include "vtkShaderProgram.h"
+
+#include "vtkBVHVolumeDecFS.h"
+#include "vtkBVHVolumeExitFS.h"
+#include "vtkBVHVolumeInitFS.h"
+#include "vtkBVHVolumeQueryFS.h"
+#include "vtkBVHVolumeStepFS.h"
+
+#include <string>
+
+vtkStandardNewMacro(vtkBVHVolumeShaderPass);
+
+namespace
+{
+// Inserts `code` after the first occurrence of `tag`, keeping the tag.
+bool insertAfter(std::string& source, const std::string& tag, const std::string& code)
+{
+  const auto at = source.find(tag);
+  if (at == std::string::npos)
+  {
+    return false;
+  }
+  source.insert(at + tag.size(), "\n" + code + "\n");
+  return true;
+}
+} // namespace
+
+void vtkBVHVolumeShaderPass::Configure(
+  bool skipping, bool isosurface, int diagnosticMode, bool inLoopRequery)
+{
+  if (!skipping)
+  {
+    isosurface = false;
+    diagnosticMode = 0;
+    inLoopRequery = true;
+  }
+  if (skipping != this->Skipping || isosurface != this->Isosurface ||
+    diagnosticMode != this->DiagnosticMode || inLoopRequery != this->InLoopRequery)
+  {
+    this->Skipping = skipping;
+    this->Isosurface = isosurface;
+    this->DiagnosticMode = diagnosticMode;
+    this->InLoopRequery = inLoopRequery;
+    this->ShaderStage.Modified();
+  }
+}
+
+bool vtkBVHVolumeShaderPass::Acts(vtkAbstractMapper* mapper) const
+{
+  return this->Owner && mapper == this->Owner && this->Skipping;
+}
+
+bool vtkBVHVolumeShaderPass::PreReplaceShaderValues(std::string&, std::string&,
+  std::string& fs, vtkAbstractMapper* mapper, vtkProp*)
+{
+  if (!this->Acts(mapper))
+  {
+    return true;
+  }
+  const bool tagsPresent = fs.find("//VTK::Termination::Dec") != std::string::npos &&
+    fs.find("//VTK::Shading::Init") != std::string::npos &&
+    fs.find("//VTK::Base::Impl") != std::string::npos &&
+    fs.find("//VTK::Picking::Exit") != std::string::npos;
+  this->LastInjectionOk = tagsPresent;
+  if (!tagsPresent)
+  {
+    return true; // leave the stock shader as it is; the mapper reports it
+  }
+  const std::string dec = "#define BVH_DIAGNOSTIC " + std::to_string(this->DiagnosticMode) +
+    "\n#define BVH_INLOOP_REQUERY " + (this->InLoopRequery ? "1" : "0") + "\n" +
+    vtkBVHVolumeQueryFS + "\n" + vtkBVHVolumeDecFS;
+  insertAfter(fs, "//VTK::Termination::Dec", dec);
+  insertAfter(fs, "//VTK::Shading::Init", vtkBVHVolumeInitFS);
+  insertAfter(fs, "//VTK::Base::Impl", vtkBVHVolumeStepFS);
+  insertAfter(fs, "//VTK::Picking::Exit", vtkBVHVolumeExitFS);
+  return true;
+}
+
+bool vtkBVHVolumeShaderPass::PostReplaceShaderValues(std::string&, std::string&,
+  std::string& fs, vtkAbstractMapper* mapper, vtkProp*)
+{
+  if (!this->Acts(mapper) || !this->LastInjectionOk || !this->Isosurface)
+  {
+    return true;
+  }
+  // The stock isosurface test finds the sample's bracket among the isovalues
+  // at the first sample and then follows crossings sample to sample; after a
+  // jump the previous sample is far behind, so the bracket is found afresh
+  // (the padding steps make that bracket the one the stock ray holds there).
+  const std::string firstSample = "if (g_currentT == 0)";
+  if (fs.find(firstSample) == std::string::npos)
+  {
+    this->LastInjectionOk = false;
+    return true;
+  }
+  vtkShaderProgram::Substitute(fs, firstSample, "if (g_currentT == 0 || g_bvhJumped)", true);
+  return true;
+}
+
+bool vtkBVHVolumeShaderPass::SetShaderParameters(
+  vtkShaderProgram* program, vtkAbstractMapper* mapper, vtkProp*, vtkOpenGLVertexArrayObject*)
+{
+  if (this->Acts(mapper) && this->LastInjectionOk)
+  {
+    this->Owner->SetShaderParameters(program);
+  }
+  return true;
+}

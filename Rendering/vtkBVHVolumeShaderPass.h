@@ -1,0 +1,76 @@
+// SPDX-License-Identifier: BSD-3-Clause
+/**
+ * @class vtkBVHVolumeShaderPass
+ * @brief Injects BVH skipping into the stock GPU ray-cast shader (internal).
+ *
+ * A vtkOpenGLRenderPass that vtkBVHVolumeMapper places in its volume's
+ * property keys (vtkOpenGLRenderPass::RenderPasses()), VTK's sanctioned hook
+ * for editing a mapper's shader: the stock mapper calls
+ * PreReplaceShaderValues before it fills its template tags,
+ * PostReplaceShaderValues after, and SetShaderParameters before drawing, and
+ * rebuilds its shader when GetShaderStageMTime changes. The pass only acts
+ * for the mapper that owns it, and only while that mapper skips: otherwise it
+ * leaves the shader untouched (no skipping code at all).
+ *
+ * Insertion points (tags of raycasterfs.glsl, kept so the stock mapper still
+ * fills them): declarations after //VTK::Termination::Dec, ray start after
+ * //VTK::Shading::Init (inside castRay, before the loop), the per-sample step
+ * after //VTK::Base::Impl (first statement of the loop), the diagnostic
+ * output after //VTK::Picking::Exit. For the isosurface blend mode the stock
+ * crossing test's "first sample" condition also holds after a jump.
+ */
+#ifndef vtkBVHVolumeShaderPass_h
+#define vtkBVHVolumeShaderPass_h
+
+#include "vtkOpenGLRenderPass.h"
+
+class vtkBVHVolumeMapper;
+
+class vtkBVHVolumeShaderPass : public vtkOpenGLRenderPass
+{
+public:
+  static vtkBVHVolumeShaderPass* New();
+  vtkTypeMacro(vtkBVHVolumeShaderPass, vtkOpenGLRenderPass);
+
+  /// The mapper this pass serves; nullptr makes the pass inert.
+  void SetOwner(vtkBVHVolumeMapper* mapper) { this->Owner = mapper; }
+
+  /// Shader variant; a change makes the mapper rebuild its shader.
+  /// inLoopRequery: collect more intervals inside the sample loop when a
+  /// ray's list runs out (hardware GL) or take the remaining samples (software GL).
+  void Configure(bool skipping, bool isosurface, int diagnosticMode, bool inLoopRequery);
+  bool GetSkipping() const { return this->Skipping; }
+
+  /// True if the last built shader held every insertion point; false means
+  /// the stock template changed and skipping had to stay out.
+  bool GetLastInjectionOk() const { return this->LastInjectionOk; }
+
+  void Render(const vtkRenderState*) override {}
+  bool PreReplaceShaderValues(std::string& vertexShader, std::string& geometryShader,
+    std::string& fragmentShader, vtkAbstractMapper* mapper, vtkProp* prop) override;
+  bool PostReplaceShaderValues(std::string& vertexShader, std::string& geometryShader,
+    std::string& fragmentShader, vtkAbstractMapper* mapper, vtkProp* prop) override;
+  bool SetShaderParameters(vtkShaderProgram* program, vtkAbstractMapper* mapper, vtkProp* prop,
+    vtkOpenGLVertexArrayObject* vao = nullptr) override;
+  vtkMTimeType GetShaderStageMTime() override { return this->ShaderStage.GetMTime(); }
+
+protected:
+  vtkBVHVolumeShaderPass() = default;
+  ~vtkBVHVolumeShaderPass() override = default;
+
+private:
+  vtkBVHVolumeShaderPass(const vtkBVHVolumeShaderPass&) = delete;
+  void operator=(const vtkBVHVolumeShaderPass&) = delete;
+
+  bool Acts(vtkAbstractMapper* mapper) const;
+
+  vtkBVHVolumeMapper* Owner = nullptr;
+  bool Skipping = false;
+  bool Isosurface = false;
+  int DiagnosticMode = 0;
+  bool InLoopRequery = true;
+  bool LastInjectionOk = true;
+  vtkTimeStamp ShaderStage;
+};
+
+#endif
