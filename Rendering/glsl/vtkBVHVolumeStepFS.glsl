@@ -20,7 +20,14 @@
         float bvhJump = max(ceil(bvhIv.x) - in_bvhPadSteps - g_currentT, 0.0);
         if (bvhJump > 0.0)
         {
-          g_dataPos += bvhJump * g_dirStep;
+          // Step by step, as the stock loop advances: the same float
+          // additions give bit-identical sample positions (bvhJump * g_dirStep
+          // would round differently, and a MIP maximum or an isosurface
+          // crossing near a step can move by that rounding).
+          for (float bvhStep = 0.0; bvhStep < bvhJump; bvhStep += 1.0)
+          {
+            g_dataPos += g_dirStep;
+          }
           g_currentT += bvhJump;
           g_bvhJumped = true;
           // The stock loop stops after the sample at T when T >= g_terminatePointMax,
