@@ -24,7 +24,8 @@
           // additions give bit-identical sample positions (bvhJump * g_dirStep
           // would round differently, and a MIP maximum or an isosurface
           // crossing near a step can move by that rounding).
-          for (float bvhStep = 0.0; bvhStep < bvhJump; bvhStep += 1.0)
+          int bvhSteps = int(bvhJump);
+          for (int bvhStep = 0; bvhStep < bvhSteps; ++bvhStep)
           {
             g_dataPos += g_dirStep;
           }
