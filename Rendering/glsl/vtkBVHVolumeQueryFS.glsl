@@ -11,13 +11,17 @@
 // Rays live in voxel index space (voxel i's centre at i). The slab test has
 // Module/RayTraversal.cxx's rule for zero direction components: the ray is
 // inside that slab iff its origin lies in the closed [lo, hi]; an interval
-// counts only when enter < exit.
+// counts only when enter < exit. A box with lo > hi on some axis is empty:
+// no ray enters it (the renderer's one-node array when nothing is active;
+// the slab test alone would swap its planes and enter it).
 //
 // Two uniforms widen every node the same way (monotone, so parents still
-// hold their children): faces at or beyond in_bvhGridMax (the last voxel
-// index) move out by one voxel, faces at 0 move to -1 (samples there clamp
-// to the edge voxel, which the edge region's range holds), and every face
-// moves out by in_bvhMargin. The reference traversal is the special case
+// hold their children): faces on the volume's boundary (at 0, or at or beyond
+// in_bvhGridMax, the last voxel index) move out to +-BVH_OUTSIDE, and every
+// other face moves out by in_bvhMargin. VTK's ray caster takes samples
+// outside [0, dims-1] (its rays start on a proxy box and only the direction
+// of travel is checked against the texture box); they read clamped edge
+// voxels, which the edge regions' ranges hold. The reference traversal is the special case
 // in_bvhGridMax >= 1e30 (no grid: neither the 0 nor the gridMax faces move),
 // in_bvhMargin = 0. Widening only adds samples; an added sample lies in
 // inactive space and contributes nothing.
@@ -28,6 +32,7 @@ uniform vec3 in_bvhGridMax;
 uniform float in_bvhMargin;
 
 #define BVH_LEAF 0xFFFFFFFFu
+#define BVH_OUTSIDE 1.0e6
 #define BVH_STACK 66
 
 int g_bvhNodesVisited = 0;
@@ -49,8 +54,8 @@ void bvhNode(uint index, out vec3 lo, out vec3 hi, out uint link)
   // so that in_bvhGridMax = 1e30, in_bvhMargin = 0 is the reference exactly.
   bvec3 atGridMin =
     bvec3(uvec3(equal(a.xyz, uvec3(0u))) & uvec3(lessThan(in_bvhGridMax, vec3(1.0e30))));
-  lo = mix(lo, vec3(-1.0 - in_bvhMargin), atGridMin);
-  hi = mix(hi, in_bvhGridMax + (1.0 + in_bvhMargin), greaterThanEqual(vec3(b.xyz), in_bvhGridMax));
+  lo = mix(lo, vec3(-BVH_OUTSIDE), atGridMin);
+  hi = mix(hi, vec3(BVH_OUTSIDE), greaterThanEqual(vec3(b.xyz), in_bvhGridMax));
 }
 
 // Slab test clipped to [tmin, tmax]; iv = (enter, exit).
@@ -58,7 +63,7 @@ bool bvhIntersect(vec3 o, vec3 d, vec3 invD, bvec3 flatAxis, vec3 lo, vec3 hi, f
   float tmax, out vec2 iv)
 {
   bvec3 outside = bvec3(uvec3(lessThan(o, lo)) | uvec3(greaterThan(o, hi)));
-  if (any(bvec3(uvec3(flatAxis) & uvec3(outside))))
+  if (any(bvec3(uvec3(flatAxis) & uvec3(outside))) || any(greaterThan(lo, hi)))
   {
     iv = vec2(0.0);
     return false;

@@ -74,7 +74,7 @@ ScalarType toScalarType(int vtkType)
   }
 }
 
-vtkSmartPointer<vtkImageData> readImage(const std::string& path)
+vtkSmartPointer<vtkImageData> readImagePath(const std::string& path)
 {
   if (!std::ifstream(path).good())
   {
@@ -141,7 +141,7 @@ std::string volumePath(const std::string& name)
 OwnedVolume loadVolume(const std::string& nameOrPath)
 {
   const std::string path = volumePath(nameOrPath);
-  vtkSmartPointer<vtkImageData> image = readImage(path);
+  vtkSmartPointer<vtkImageData> image = readImagePath(path);
   vtkDataArray* scalars = image->GetPointData()->GetScalars();
   OwnedVolume v;
   v.name = nameOrPath;
@@ -162,6 +162,11 @@ OwnedVolume loadVolume(const std::string& nameOrPath)
   v.scalarMin = range[0];
   v.scalarMax = range[1];
   return v;
+}
+
+vtkSmartPointer<vtkImageData> readImage(const std::string& nameOrPath)
+{
+  return readImagePath(volumePath(nameOrPath));
 }
 
 } // namespace bvhv::test

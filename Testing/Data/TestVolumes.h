@@ -5,11 +5,15 @@
 
 #include "VolumeView.h"
 
+#include <vtkSmartPointer.h>
+
 #include <glm/glm.hpp>
 
 #include <cstdint>
 #include <string>
 #include <vector>
+
+class vtkImageData;
 
 namespace bvhv::test
 {
@@ -35,5 +39,8 @@ std::string volumePath(const std::string& name);
 /// Reads a named volume (or a path to .nii/.nii.gz/.nrrd/.mha/.mhd/.vti).
 /// Throws std::runtime_error with a hint to run scripts/setup.sh when missing.
 OwnedVolume loadVolume(const std::string& nameOrPath);
+
+/// The same volume as VTK image data (for rendering tests).
+vtkSmartPointer<vtkImageData> readImage(const std::string& nameOrPath);
 
 } // namespace bvhv::test
