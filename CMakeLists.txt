@@ -30,6 +30,7 @@ find_package(VTK REQUIRED COMPONENTS
   CommonCore
   CommonDataModel
   CommonExecutionModel
+  FiltersSources
   IOImage
   IOXML
   ImagingCore
@@ -87,7 +88,19 @@ if(BVHV_WRAP_PYTHON)
     DESTINATION "${BVHV_PYTHON_DESTINATION}/bvhvolume")
 endif()
 
+option(BVHV_BUILD_EXAMPLES "Build the examples (Examples/)" ON)
+if(BVHV_BUILD_EXAMPLES)
+  add_subdirectory(Examples)
+endif()
+
 if(BVHV_BUILD_TESTING)
   enable_testing()
   add_subdirectory(Testing)
+endif()
+
+# ParaView plugin ("BVH Volume" representation): only against ParaView 5.11's
+# VTK 9.2 (scripts/build.sh vtk92 -DBVHV_BUILD_PARAVIEW_PLUGIN=ON).
+option(BVHV_BUILD_PARAVIEW_PLUGIN "Build the ParaView plugin (paraview-plugin/; needs paraview-dev, VTK from ParaView)" OFF)
+if(BVHV_BUILD_PARAVIEW_PLUGIN)
+  add_subdirectory(paraview-plugin)
 endif()

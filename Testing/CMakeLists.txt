@@ -4,5 +4,6 @@ set(BVHV_DATA_DIR "${PROJECT_SOURCE_DIR}/data" CACHE PATH "Folder with the real 
 add_subdirectory(Data)
 add_subdirectory(Core)
 add_subdirectory(Rendering)
+add_subdirectory(Python)
 add_subdirectory(Benchmarks)
 add_subdirectory(GLSL)

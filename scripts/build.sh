@@ -9,11 +9,15 @@ flavour=${1:?usage: scripts/build.sh vtk92|vtk91 [cmake args]}
 shift
 # shellcheck disable=SC1091
 source "$repo/.deps/vtk-dirs.env"
+extra=()
 case "$flavour" in
   vtk92) vtk_dir=$VTK92_DIR ;;
-  vtk91) vtk_dir=$VTK91_DIR ;;
+  vtk91) vtk_dir=$VTK91_DIR
+    # Its Python modules and libraries live in the private prefix.
+    extra=(-DBVHV_VTK_PYTHONPATH="$VTK91_PYTHONPATH" -DBVHV_VTK_LIBRARY_PATH="$VTK91_LD_LIBRARY_PATH") ;;
   *) echo "unknown flavour $flavour (vtk92 or vtk91)" >&2; exit 2 ;;
 esac
 cmake -S "$repo" -B "$repo/build/$flavour" -G Ninja -DCMAKE_BUILD_TYPE=Release \
-  -DVTK_DIR="$vtk_dir" -DBVHV_DATA_DIR="$repo/data" "$@"
+  -DVTK_DIR="$vtk_dir" -DBVHV_DATA_DIR="$repo/data" -DPython3_EXECUTABLE="$PYTHON3_EXECUTABLE" \
+  "${extra[@]}" "$@"
 cmake --build "$repo/build/$flavour"

@@ -9,6 +9,7 @@ status=0
 for flavour in vtk92 vtk91; do
   echo "=== build and test against $flavour"
   bash "$repo/scripts/build.sh" "$flavour"
-  (cd "$repo/build/$flavour" && ctest --output-on-failure -j2) || status=1
+  # The mapper tests render: Debian's VTK needs an X display (Xvfb here).
+  (cd "$repo/build/$flavour" && xvfb-run -a ctest --output-on-failure -j2) || status=1
 done
 exit $status

@@ -3,6 +3,6 @@
 add_library(BVHVolumeTestData STATIC TestVolumes.cxx TestVolumes.h)
 target_include_directories(BVHVolumeTestData PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(BVHVolumeTestData
-  PUBLIC BVHVolume::Core
-  PRIVATE VTK::CommonCore VTK::CommonDataModel VTK::IOImage VTK::IOXML)
+  PUBLIC BVHVolume::Core VTK::CommonCore
+  PRIVATE VTK::CommonDataModel VTK::IOImage VTK::IOXML)
 target_compile_definitions(BVHVolumeTestData PUBLIC BVHV_DATA_DIR="${BVHV_DATA_DIR}")

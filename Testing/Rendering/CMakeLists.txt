@@ -11,3 +11,36 @@ target_link_libraries(TestLossless PRIVATE
 vtk_module_autoinit(TARGETS TestLossless MODULES
   VTK::RenderingOpenGL2 VTK::RenderingVolumeOpenGL2 VTK::InteractionStyle)
 gtest_discover_tests(TestLossless DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900 LABELS rendering)
+
+# VTK regression-image tests (vtkRegressionTestImage) against committed
+# baselines rendered by the stock mapper: see TestRegressionImages.cxx.
+add_executable(TestRegressionImages TestRegressionImages.cxx)
+target_link_libraries(TestRegressionImages PRIVATE
+  BVHVolume::Rendering BVHVolumeTestData
+  VTK::CommonCore VTK::CommonDataModel VTK::FiltersSources VTK::IOImage VTK::ImagingCore
+  VTK::RenderingCore VTK::RenderingOpenGL2 VTK::RenderingVolumeOpenGL2 VTK::InteractionStyle
+  VTK::TestingRendering)
+vtk_module_autoinit(TARGETS TestRegressionImages MODULES
+  VTK::RenderingOpenGL2 VTK::RenderingVolumeOpenGL2 VTK::InteractionStyle)
+set(bvhv_regression_cases
+  CompositeShaded MaximumIntensity MinimumIntensity AverageIntensity Additive Isosurface
+  Cropping ClippingPlane Jittering CameraInside ParallelProjection IndependentComponents
+  OpaqueGeometry BinaryMask DiagnosticNodes DiagnosticSamples)
+set(bvhv_baselines "${CMAKE_CURRENT_SOURCE_DIR}/../Data/Baseline")
+file(MAKE_DIRECTORY "${CMAKE_BINARY_DIR}/Testing/Temporary")
+foreach(c IN LISTS bvhv_regression_cases)
+  add_test(NAME Regression.${c}
+    COMMAND TestRegressionImages ${c} -V "${bvhv_baselines}/${c}.png"
+      -T "${CMAKE_BINARY_DIR}/Testing/Temporary")
+  set_tests_properties(Regression.${c} PROPERTIES LABELS rendering TIMEOUT 300)
+endforeach()
+# Regenerates the baselines (stock mapper): cmake --build . --target bvhv_make_baselines
+add_custom_target(bvhv_make_baselines
+  COMMAND ${CMAKE_COMMAND} -E make_directory "${bvhv_baselines}"
+  VERBATIM)
+foreach(c IN LISTS bvhv_regression_cases)
+  add_custom_command(TARGET bvhv_make_baselines POST_BUILD
+    COMMAND TestRegressionImages ${c} --make-baseline "${bvhv_baselines}/${c}.png"
+    VERBATIM)
+endforeach()
+add_dependencies(bvhv_make_baselines TestRegressionImages)

@@ -6,6 +6,7 @@
 #include <vtkCamera.h>
 #include <vtkColorTransferFunction.h>
 #include <vtkContourValues.h>
+#include <vtkDataArray.h>
 #include <vtkGPUVolumeRayCastMapper.h>
 #include <vtkImageData.h>
 #include <vtkNew.h>
@@ -50,30 +51,51 @@ inline vtkRenderer* sharedRenderer(vtkRenderWindow* window)
 }
 
 /// A random transfer function over [lo, hi] with zero gaps: 1-3 bumps of
-/// positive opacity separated (and surrounded) by zero.
-inline void randomTransfer(vtkVolumeProperty* property, double lo, double hi, std::mt19937& rng)
+/// positive opacity separated (and surrounded) by zero, each centred on the
+/// value of a random voxel above the data minimum (so the scene shows
+/// something), 2-20% of the range wide.
+inline void randomTransfer(vtkVolumeProperty* property, vtkDataArray* scalars, std::mt19937& rng)
 {
+  double range[2];
+  scalars->GetRange(range, 0);
+  const double lo = range[0];
+  const double hi = range[1];
   std::uniform_real_distribution<double> u(0.0, 1.0);
+  std::uniform_int_distribution<vtkIdType> pick(0, scalars->GetNumberOfTuples() - 1);
   vtkNew<vtkPiecewiseFunction> opacity;
   vtkNew<vtkColorTransferFunction> color;
   const int bumps = 1 + static_cast<int>(u(rng) * 3.0) % 3;
-  std::vector<double> cuts;
-  for (int i = 0; i < 2 * bumps; ++i)
-  {
-    cuts.push_back(0.15 + 0.85 * u(rng));
-  }
-  std::sort(cuts.begin(), cuts.end());
-  opacity->AddPoint(lo, 0.0);
+  std::vector<std::pair<double, double>> spans;
   for (int b = 0; b < bumps; ++b)
   {
-    const double a = lo + cuts[2 * b] * (hi - lo);
-    const double e = lo + cuts[2 * b + 1] * (hi - lo);
-    const double peak = 0.05 + 0.6 * u(rng);
-    opacity->AddPoint(a, 0.0);
-    opacity->AddPoint(0.5 * (a + e), peak);
-    opacity->AddPoint(e, 0.0);
+    double centre = lo;
+    for (int tries = 0; tries < 1000 && centre <= lo + 0.02 * (hi - lo); ++tries)
+    {
+      centre = scalars->GetComponent(pick(rng), 0);
+    }
+    const double half = (0.01 + 0.09 * u(rng)) * (hi - lo);
+    spans.emplace_back(std::max(lo + 1e-3 * (hi - lo), centre - half), std::min(hi, centre + half));
   }
-  opacity->AddPoint(hi, 0.0);
+  std::sort(spans.begin(), spans.end());
+  opacity->AddPoint(lo, 0.0);
+  double last = lo;
+  for (const auto& span : spans)
+  {
+    const double a = std::max(span.first, last + 1e-6 * (hi - lo));
+    const double e = span.second;
+    if (e <= a)
+    {
+      continue;
+    }
+    opacity->AddPoint(a, 0.0);
+    opacity->AddPoint(0.5 * (a + e), 0.05 + 0.6 * u(rng));
+    opacity->AddPoint(e, 0.0);
+    last = e;
+  }
+  if (last < hi)
+  {
+    opacity->AddPoint(hi, 0.0);
+  }
   for (int i = 0; i < 4; ++i)
   {
     color->AddRGBPoint(lo + i * (hi - lo) / 3.0, u(rng), u(rng), u(rng));

@@ -92,7 +92,8 @@ const std::vector<Scene>& scenes()
     { vtkVolumeMapper::AVERAGE_INTENSITY_BLEND, false, false, false, true, 1.0 },
     { vtkVolumeMapper::ADDITIVE_BLEND, false, false, true, false, 1.1 },
     { vtkVolumeMapper::ISOSURFACE_BLEND, true, false, false, false, 1.0 },
-    { vtkVolumeMapper::ISOSURFACE_BLEND, false, false, true, true, 2.5 },
+    { vtkVolumeMapper::ISOSURFACE_BLEND, false, false, true, false, 2.5 },
+    { vtkVolumeMapper::ISOSURFACE_BLEND, false, true, false, true, 0.9 },
   };
   return all;
 }
@@ -179,15 +180,60 @@ TEST_P(Lossless, EssOnEqualsEssOffAndStock)
   {
     const Scene& scene = scenes()[i];
     vtkNew<vtkVolumeProperty> property;
-    randomTransfer(property, range[0], range[1], rng);
+    randomTransfer(property, image->GetPointData()->GetScalars(), rng);
+    if (scene.blend == vtkVolumeMapper::MINIMUM_INTENSITY_BLEND)
+    {
+      // MinIP shows the ray's minimum: make low values visible, high ones not.
+      vtkPiecewiseFunction* o = property->GetScalarOpacity();
+      o->RemoveAllPoints();
+      o->AddPoint(range[0], 0.8);
+      o->AddPoint(range[0] + 0.4 * (range[1] - range[0]), 0.5);
+      o->AddPoint(range[0] + 0.45 * (range[1] - range[0]), 0.0);
+      o->AddPoint(range[1], 0.0);
+    }
+    if (scene.blend == vtkVolumeMapper::MAXIMUM_INTENSITY_BLEND)
+    {
+      // MIP shows the ray's maximum: zero below a random voxel's value, a
+      // ramp above it.
+      vtkDataArray* s = image->GetPointData()->GetScalars();
+      std::uniform_int_distribution<vtkIdType> any(0, s->GetNumberOfTuples() - 1);
+      double v = range[0];
+      for (int tries = 0; tries < 1000 && v <= range[0] + 0.05 * (range[1] - range[0]); ++tries)
+      {
+        v = s->GetComponent(any(rng), 0);
+      }
+      vtkPiecewiseFunction* o = property->GetScalarOpacity();
+      o->RemoveAllPoints();
+      o->AddPoint(range[0], 0.0);
+      o->AddPoint(v, 0.0);
+      o->AddPoint(v + 0.5 * (range[1] - v), 0.7);
+      o->AddPoint(range[1], 1.0);
+    }
+    if (scene.blend == vtkVolumeMapper::ISOSURFACE_BLEND)
+    {
+      // The surface takes the opacity at the isovalue: keep it visible.
+      vtkPiecewiseFunction* o = property->GetScalarOpacity();
+      o->RemoveAllPoints();
+      o->AddPoint(range[0], 0.9);
+      o->AddPoint(range[1], 0.9);
+    }
     property->SetInterpolationTypeToLinear();
     property->SetShade(scene.shade ? 1 : 0);
-    std::uniform_real_distribution<double> u(0.2, 0.9);
-    const double iso1 = range[0] + u(rng) * (range[1] - range[0]);
-    property->GetIsoSurfaceValues()->SetValue(0, iso1);
+    // Isovalues: values of random voxels above the minimum (surfaces exist).
+    vtkDataArray* scalars = image->GetPointData()->GetScalars();
+    std::uniform_int_distribution<vtkIdType> pick(0, scalars->GetNumberOfTuples() - 1);
+    auto someValue = [&]() {
+      double v = range[0];
+      for (int tries = 0; tries < 1000 && v <= range[0] + 0.02 * (range[1] - range[0]); ++tries)
+      {
+        v = scalars->GetComponent(pick(rng), 0);
+      }
+      return v;
+    };
+    property->GetIsoSurfaceValues()->SetValue(0, someValue());
     if (i % 2 == 1)
     {
-      property->GetIsoSurfaceValues()->SetValue(1, range[0] + u(rng) * (range[1] - range[0]));
+      property->GetIsoSurfaceValues()->SetValue(1, someValue());
     }
     vtkNew<vtkCamera> camera;
     setupCamera(camera, image, scene, rng);
@@ -249,6 +295,7 @@ TEST_P(Lossless, EssOnEqualsEssOffAndStock)
         }
       }
     }
+    EXPECT_GT(onStock.covered, 0) << describe(scene) << ": the scene shows nothing";
     EXPECT_TRUE(on->GetSkippingActive()) << describe(scene) << ": " << on->GetSkippingStatus();
     EXPECT_LE(onOff.maxAbs, kBound) << describe(scene);
     EXPECT_LE(onStock.maxAbs, kBound) << describe(scene);

@@ -1,0 +1,287 @@
+# SPDX-License-Identifier: BSD-3-Clause
+"""Python tests of the wrapped vtkBVHVolumeMapper: settings, statistics and
+what each kind of edit rebuilds (the rebuild counters), fallbacks, and that
+the images equal the stock mapper's.
+
+Run with the VTK the module was built against, e.g.
+  PYTHONPATH=build/vtk92/python xvfb-run -a /usr/bin/python3 Testing/Python/TestBVHVolumeAPI.py
+BVHV_DATA_DIR points at the real volumes (default: <repo>/data).
+"""
+import os
+import sys
+import unittest
+
+from vtkmodules.vtkCommonCore import vtkFloatArray, vtkLongLongArray, vtkObject
+from vtkmodules.vtkCommonDataModel import vtkImageData, vtkPiecewiseFunction
+from vtkmodules.vtkIOImage import vtkMetaImageReader
+from vtkmodules.vtkRenderingCore import (vtkCamera, vtkColorTransferFunction,
+                                         vtkRenderer, vtkRenderWindow, vtkVolume,
+                                         vtkVolumeProperty)
+from vtkmodules.vtkRenderingVolumeOpenGL2 import vtkOpenGLGPUVolumeRayCastMapper
+import vtkmodules.vtkRenderingOpenGL2  # noqa: F401 (OpenGL factory overrides)
+from vtkmodules.vtkCommonCore import vtkUnsignedCharArray
+
+import bvhvolume
+
+DATA = os.environ.get("BVHV_DATA_DIR", os.path.join(os.path.dirname(__file__), "..", "..", "data"))
+
+_window = None
+
+
+def window():
+    global _window
+    if _window is None:
+        _window = vtkRenderWindow()
+        _window.SetOffScreenRendering(1)
+        _window.SetMultiSamples(0)
+        _window.SetSize(128, 128)
+        _window.AddRenderer(vtkRenderer())
+    return _window
+
+
+def read_stent():
+    r = vtkMetaImageReader()
+    r.SetFileName(os.path.join(DATA, "stent.mha"))
+    r.Update()
+    img = vtkImageData()
+    img.DeepCopy(r.GetOutput())
+    return img
+
+
+def make_property(lo, hi, ramp_start=0.3, ramp_end=0.5, peak=0.3):
+    p = vtkVolumeProperty()
+    o = vtkPiecewiseFunction()
+    o.AddPoint(lo, 0.0)
+    o.AddPoint(lo + ramp_start * (hi - lo), 0.0)
+    o.AddPoint(lo + ramp_end * (hi - lo), peak)
+    o.AddPoint(hi, peak)
+    c = vtkColorTransferFunction()
+    c.AddRGBPoint(lo, 0.0, 0.0, 0.0)
+    c.AddRGBPoint(hi, 1.0, 0.9, 0.8)
+    p.SetScalarOpacity(o)
+    p.SetColor(c)
+    p.SetInterpolationTypeToLinear()
+    return p
+
+
+class Scene:
+    """One volume in the shared window; render() draws it again as it is."""
+
+    def __init__(self, mapper, image, prop):
+        self.mapper = mapper
+        mapper.SetInputData(image)
+        mapper.SetAutoAdjustSampleDistances(0)
+        mapper.SetSampleDistance(0.8)
+        self.volume = vtkVolume()
+        self.volume.SetMapper(mapper)
+        self.volume.SetProperty(prop)
+        self.camera = vtkCamera()
+
+    def render(self):
+        w = window()
+        ren = w.GetRenderers().GetFirstRenderer()
+        if not ren.HasViewProp(self.volume):
+            ren.RemoveAllViewProps()
+            ren.AddVolume(self.volume)
+            ren.SetActiveCamera(self.camera)
+            ren.ResetCamera()
+            self.camera.Azimuth(30)
+            self.camera.Elevation(20)
+            ren.ResetCameraClippingRange()
+        w.Render()
+        pixels = vtkUnsignedCharArray()
+        w.GetRGBACharPixelData(0, 0, 127, 127, 0, pixels)
+        return bytes(memoryview(pixels))
+
+
+def render(mapper, image, prop):
+    return Scene(mapper, image, prop).render()
+
+
+def max_diff(a, b):
+    return max(abs(x - y) for x, y in zip(a, b))
+
+
+def counters(m):
+    return dict(grid=m.GetRegionGridBuilds(), activity=m.GetActivityPasses(),
+                clustering=m.GetClusteringPasses(), bvh=m.GetBVHBuilds(),
+                upload=m.GetBVHUploads())
+
+
+class Api(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        cls.image = read_stent()
+        cls.lo, cls.hi = cls.image.GetScalarRange()
+
+    def test_defaults_and_printself(self):
+        m = bvhvolume.vtkBVHVolumeMapper()
+        self.assertTrue(m.IsA("vtkOpenGLGPUVolumeRayCastMapper"))
+        self.assertTrue(m.GetEmptySpaceSkipping())
+        self.assertEqual(m.GetRegionSize(), 0)
+        self.assertEqual(m.GetClusteringMethod(), bvhvolume.vtkBVHVolumeMapper.GREEDY_BOXES)
+        m.SetRegionSize(5000)  # clamped
+        self.assertEqual(m.GetRegionSize(), 1024)
+        text = str(m)
+        for key in ("EmptySpaceSkipping", "RegionSize", "ClusteringMethod", "MaxEmptyFraction",
+                    "MaxActiveFraction", "DiagnosticMode", "NumberOfActiveRegions",
+                    "LastActivityTime", "BVHUploads", "GPUMemoryBytes"):
+            self.assertIn(key, text)
+
+    def test_image_equals_stock_and_stats(self):
+        prop = make_property(self.lo, self.hi)
+        stock = render(vtkOpenGLGPUVolumeRayCastMapper(), self.image, prop)
+        m = bvhvolume.vtkBVHVolumeMapper()
+        scene = Scene(m, self.image, prop)
+        on = scene.render()
+        print("stent: %d regions (size %d), %d active, %d clusters, %d nodes, activity %.3f ms, "
+              "clustering %.3f ms, BVH %.3f ms, upload %.3f ms, host %d B, GPU %d B; max diff %d"
+              % (m.GetNumberOfRegions(), m.GetEffectiveRegionSize()[0], m.GetNumberOfActiveRegions(),
+                 m.GetNumberOfClusters(), m.GetNumberOfBVHNodes(), m.GetLastActivityTime(),
+                 m.GetLastClusteringTime(), m.GetLastBVHBuildTime(), m.GetLastUploadTime(),
+                 m.GetHostMemoryBytes(), m.GetGPUMemoryBytes(), max_diff(on, stock)))
+        self.assertTrue(m.GetSkippingActive(), m.GetSkippingStatus())
+        self.assertLessEqual(max_diff(on, stock), 2)
+        self.assertGreater(sum(on[3::4]), 0)
+        dims = self.image.GetDimensions()
+        s = m.GetEffectiveRegionSize()[0]
+        expect = 1
+        for d in dims:
+            expect *= max(1, -(-(d - 1) // s))
+        self.assertEqual(m.GetNumberOfRegions(), expect)
+        self.assertLess(m.GetNumberOfActiveRegions(), m.GetNumberOfRegions())
+        self.assertGreater(m.GetNumberOfClusters(), 0)
+        self.assertEqual(m.GetNumberOfBVHNodes(), 2 * m.GetNumberOfClusters() - 1)
+        self.assertGreater(m.GetGPUMemoryBytes(), 0)
+
+    def test_edit_counters(self):
+        prop = make_property(self.lo, self.hi)
+        m = bvhvolume.vtkBVHVolumeMapper()
+        scene = Scene(m, self.image, prop)
+        scene.render()
+        c0 = counters(m)
+        self.assertEqual(c0, dict(grid=1, activity=1, clustering=1, bvh=1, upload=1))
+        # Same frame again: nothing.
+        scene.render()
+        self.assertEqual(counters(m), c0)
+        # Colour-only edit: nothing rebuilt.
+        prop.GetRGBTransferFunction().AddRGBPoint(0.5 * (self.lo + self.hi), 1.0, 0.0, 0.0)
+        scene.render()
+        self.assertEqual(counters(m), c0, "a colour edit must rebuild nothing")
+        # Opacity edit that keeps every zero where it was: activity only.
+        o = prop.GetScalarOpacity()
+        o.AddPoint(self.hi, 0.6)
+        scene.render()
+        c1 = counters(m)
+        self.assertEqual(c1["activity"], c0["activity"] + 1)
+        self.assertEqual((c1["clustering"], c1["bvh"], c1["upload"]),
+                         (c0["clustering"], c0["bvh"], c0["upload"]),
+                         "unchanged bits must not re-cluster")
+        # Opacity edit that moves the ramp: new bits, clusters, BVH, upload.
+        active_before = m.GetNumberOfActiveRegions()
+        o.RemoveAllPoints()
+        o.AddPoint(self.lo, 0.0)
+        o.AddPoint(self.lo + 0.6 * (self.hi - self.lo), 0.0)
+        o.AddPoint(self.hi, 0.6)
+        scene.render()
+        c2 = counters(m)
+        self.assertEqual(c2["activity"], c1["activity"] + 1)
+        self.assertEqual(c2["clustering"], c1["clustering"] + 1)
+        self.assertEqual(c2["bvh"], c1["bvh"] + 1)
+        self.assertEqual(c2["upload"], c1["upload"] + 1)
+        self.assertEqual(c2["grid"], 1)
+        self.assertLess(m.GetNumberOfActiveRegions(), active_before)
+        # A setting that changes clusters but not bits: clustering, no activity change needed.
+        m.SetClusteringMethod(bvhvolume.vtkBVHVolumeMapper.SAT_CUBES)
+        scene.render()
+        c3 = counters(m)
+        self.assertEqual(c3["clustering"], c2["clustering"] + 1)
+        # Data edit (time-varying input): region min/max again.
+        scalars = self.image.GetPointData().GetScalars()
+        scalars.SetComponent(0, 0, scalars.GetComponent(0, 0) + 1)
+        scalars.Modified()
+        scene.render()
+        self.assertEqual(counters(m)["grid"], 2)
+        print("counters after each edit:", c0, c1, c2, c3, counters(m))
+
+    def test_sat_and_greedy_same_image(self):
+        prop = make_property(self.lo, self.hi, 0.35, 0.6, 0.4)
+        images, clusters = [], []
+        for method in (bvhvolume.vtkBVHVolumeMapper.SAT_CUBES,
+                       bvhvolume.vtkBVHVolumeMapper.GREEDY_BOXES):
+            m = bvhvolume.vtkBVHVolumeMapper()
+            m.SetClusteringMethod(method)
+            images.append(render(m, self.image, prop))
+            clusters.append(m.GetNumberOfClusters())
+        print("SAT cubes %d clusters, greedy boxes %d" % tuple(clusters))
+        self.assertLessEqual(clusters[1], clusters[0])
+        self.assertLessEqual(max_diff(images[0], images[1]), 2)
+
+    def test_region_sizes(self):
+        prop = make_property(self.lo, self.hi)
+        ref = render(vtkOpenGLGPUVolumeRayCastMapper(), self.image, prop)
+        for size in (8, 16, 32, 64, 128):
+            m = bvhvolume.vtkBVHVolumeMapper()
+            m.SetRegionSize(size)
+            im = render(m, self.image, prop)
+            self.assertEqual(m.GetEffectiveRegionSize()[0], size)
+            self.assertTrue(m.GetSkippingActive() or "%" in m.GetSkippingStatus())
+            self.assertLessEqual(max_diff(im, ref), 2, "region size %d" % size)
+
+    def test_toggle_and_auto_off(self):
+        prop = make_property(self.lo, self.hi)
+        m = bvhvolume.vtkBVHVolumeMapper()
+        scene = Scene(m, self.image, prop)
+        a = scene.render()
+        self.assertTrue(m.GetSkippingActive())
+        m.SetEmptySpaceSkipping(False)
+        b = scene.render()
+        self.assertFalse(m.GetSkippingActive())
+        self.assertIn("off", m.GetSkippingStatus())
+        self.assertLessEqual(max_diff(a, b), 2)
+        m.SetEmptySpaceSkipping(True)
+        # All-opaque transfer function: every region active, skipping turns itself off.
+        dense = make_property(self.lo, self.hi, 0.0, 0.0, 0.5)
+        dense.GetScalarOpacity().RemoveAllPoints()
+        dense.GetScalarOpacity().AddPoint(self.lo, 0.5)
+        dense.GetScalarOpacity().AddPoint(self.hi, 0.5)
+        render(m, self.image, dense)
+        self.assertFalse(m.GetSkippingActive())
+        self.assertIn("regions are active", m.GetSkippingStatus())
+
+    def test_partitions_fall_back(self):
+        prop = make_property(self.lo, self.hi)
+        stock = vtkOpenGLGPUVolumeRayCastMapper()
+        stock.SetPartitions(2, 1, 1)
+        ref = render(stock, self.image, prop)
+        m = bvhvolume.vtkBVHVolumeMapper()
+        m.SetPartitions(2, 1, 1)
+        scene = Scene(m, self.image, prop)
+        first = scene.render()
+        second = scene.render()
+        self.assertLessEqual(max_diff(first, ref), 2)
+        self.assertLessEqual(max_diff(second, ref), 2)
+        self.assertFalse(m.GetSkippingActive())
+        self.assertIn("partitioned", m.GetSkippingStatus())
+
+    def test_unsupported_scalar_type_falls_back(self):
+        img = vtkImageData()
+        img.SetDimensions(16, 16, 16)
+        arr = vtkLongLongArray()
+        arr.SetNumberOfTuples(16 ** 3)
+        for i in range(16 ** 3):
+            arr.SetValue(i, i % 97)
+        img.GetPointData().SetScalars(arr)
+        prop = make_property(0, 96)
+        m = bvhvolume.vtkBVHVolumeMapper()
+        vtkObject.GlobalWarningDisplayOff()
+        try:
+            render(m, img, prop)
+        finally:
+            vtkObject.GlobalWarningDisplayOn()
+        self.assertFalse(m.GetSkippingActive())
+        self.assertIn("not covered", m.GetSkippingStatus())
+
+
+if __name__ == "__main__":
+    unittest.main(verbosity=2)
