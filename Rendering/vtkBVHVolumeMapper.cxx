@@ -87,6 +87,7 @@ public:
   float GridMax[3] = { 0.f, 0.f, 0.f };
   float PadSteps = 0.f;
   int SoftwareGL = -1; // unknown until the first render
+  bool TakeAllSamples = false; // diagnostics with skipping off
 
   std::set<std::string> Warned;
 };
@@ -192,12 +193,19 @@ void vtkBVHVolumeMapper::UpdateSkipping(vtkRenderer* ren, vtkVolume* vol)
   auto off = [&](const std::string& status) {
     this->SkippingActive = false;
     this->SkippingStatus = status;
-    in.Pass->Configure(false, false, 0, true);
+    in.Pass->Configure(false, false, 0, false, true);
   };
 
+  in.TakeAllSamples = false;
   if (!this->EmptySpaceSkipping)
   {
     off("off (EmptySpaceSkipping is false)");
+    if (this->DiagnosticMode != DIAGNOSTIC_OFF && this->UnsupportedReason(vol).empty())
+    {
+      // The diagnostic image of the stock ray: the counting code, every sample taken.
+      in.TakeAllSamples = true;
+      in.Pass->Configure(true, false, this->DiagnosticMode, this->DiagnosticCounts, true);
+    }
     return;
   }
   const std::string reason = this->UnsupportedReason(vol);
@@ -385,8 +393,8 @@ void vtkBVHVolumeMapper::UpdateSkipping(vtkRenderer* ren, vtkVolume* vol)
       : 0;
   }
   const bool requery = this->InLoopRequery < 0 ? in.SoftwareGL == 0 : this->InLoopRequery > 0;
-  in.Pass->Configure(
-    true, params.blend == bvhv::BlendMode::Isosurface, this->DiagnosticMode, requery);
+  in.Pass->Configure(true, params.blend == bvhv::BlendMode::Isosurface, this->DiagnosticMode,
+    this->DiagnosticCounts, requery);
   this->SkippingActive = true;
   this->SkippingStatus = "on";
 }
@@ -395,6 +403,12 @@ void vtkBVHVolumeMapper::UpdateSkipping(vtkRenderer* ren, vtkVolume* vol)
 void vtkBVHVolumeMapper::SetShaderParameters(vtkShaderProgram* program)
 {
   vtkInternals& in = *this->Internals;
+  if (in.TakeAllSamples)
+  {
+    program->SetUniformi("in_bvhActive", 0);
+    program->SetUniformf("in_bvhDiagnosticScale", static_cast<float>(this->DiagnosticScale));
+    return;
+  }
   bool usable = in.NodeTexture != nullptr;
   // A partitioned texture (set after our check, e.g. on the first frame)
   // has per-block texture coordinates: take every sample this frame.
@@ -453,6 +467,7 @@ void vtkBVHVolumeMapper::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "DiagnosticMode: " << this->DiagnosticMode << "\n";
   os << indent << "InLoopRequery: " << this->InLoopRequery << "\n";
   os << indent << "DiagnosticScale: " << this->DiagnosticScale << "\n";
+  os << indent << "DiagnosticCounts: " << this->DiagnosticCounts << "\n";
   os << indent << "SkippingActive: " << this->SkippingActive << "\n";
   os << indent << "SkippingStatus: " << this->SkippingStatus << "\n";
   os << indent << "EffectiveRegionSize: " << this->EffectiveRegionSize[0] << " "

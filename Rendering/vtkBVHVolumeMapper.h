@@ -53,7 +53,8 @@ public:
   {
     DIAGNOSTIC_OFF = 0,
     DIAGNOSTIC_BVH_NODES = 1, ///< per-pixel BVH nodes visited, as a heat ramp
-    DIAGNOSTIC_SAMPLES = 2    ///< per-pixel samples taken, as a heat ramp
+    DIAGNOSTIC_SAMPLES = 2,   ///< per-pixel samples taken, as a heat ramp
+    DIAGNOSTIC_USEFUL_SAMPLES = 3 ///< samples that read a positive opacity (composite)
   };
 
   ///@{
@@ -95,12 +96,19 @@ public:
   ///@}
 
   ///@{
-  /// Diagnostic image instead of the rendering: BVH nodes visited or samples
-  /// taken per pixel, black (0) to white (DiagnosticScale).
-  vtkSetClampMacro(DiagnosticMode, int, DIAGNOSTIC_OFF, DIAGNOSTIC_SAMPLES);
+  /// Diagnostic image instead of the rendering: BVH nodes visited, samples
+  /// taken, or samples that read a positive opacity (composite only), per
+  /// pixel, black (0) to white (DiagnosticScale). With EmptySpaceSkipping off
+  /// the image shows the stock ray caster's samples (every sample taken).
+  /// DiagnosticCounts writes the exact count as a 24-bit integer in RGB
+  /// (R = lowest byte) instead of the ramp, for benchmarks.
+  vtkSetClampMacro(DiagnosticMode, int, DIAGNOSTIC_OFF, DIAGNOSTIC_USEFUL_SAMPLES);
   vtkGetMacro(DiagnosticMode, int);
   vtkSetClampMacro(DiagnosticScale, double, 1.0, 1.0e9);
   vtkGetMacro(DiagnosticScale, double);
+  vtkSetMacro(DiagnosticCounts, bool);
+  vtkGetMacro(DiagnosticCounts, bool);
+  vtkBooleanMacro(DiagnosticCounts, bool);
   ///@}
 
   ///@{
@@ -157,6 +165,7 @@ protected:
   double MaxActiveFraction = 0.9;
   int DiagnosticMode = DIAGNOSTIC_OFF;
   double DiagnosticScale = 64.0;
+  bool DiagnosticCounts = false;
   int InLoopRequery = -1;
 
   bool SkippingActive = false;

@@ -30,8 +30,8 @@ bool insertAfter(std::string& source, const std::string& tag, const std::string&
 }
 } // namespace
 
-void vtkBVHVolumeShaderPass::Configure(
-  bool skipping, bool isosurface, int diagnosticMode, bool inLoopRequery)
+void vtkBVHVolumeShaderPass::Configure(bool skipping, bool isosurface, int diagnosticMode,
+  bool diagnosticCounts, bool inLoopRequery)
 {
   if (!skipping)
   {
@@ -39,9 +39,12 @@ void vtkBVHVolumeShaderPass::Configure(
     diagnosticMode = 0;
     inLoopRequery = true;
   }
+  diagnosticCounts = diagnosticCounts && diagnosticMode != 0;
   if (skipping != this->Skipping || isosurface != this->Isosurface ||
-    diagnosticMode != this->DiagnosticMode || inLoopRequery != this->InLoopRequery)
+    diagnosticMode != this->DiagnosticMode || inLoopRequery != this->InLoopRequery ||
+    diagnosticCounts != this->DiagnosticCounts)
   {
+    this->DiagnosticCounts = diagnosticCounts;
     this->Skipping = skipping;
     this->Isosurface = isosurface;
     this->DiagnosticMode = diagnosticMode;
@@ -72,6 +75,7 @@ bool vtkBVHVolumeShaderPass::PreReplaceShaderValues(std::string&, std::string&,
     return true; // leave the stock shader as it is; the mapper reports it
   }
   const std::string dec = "#define BVH_DIAGNOSTIC " + std::to_string(this->DiagnosticMode) +
+    "\n#define BVH_DIAGNOSTIC_COUNT " + (this->DiagnosticCounts ? "1" : "0") +
     "\n#define BVH_INLOOP_REQUERY " + (this->InLoopRequery ? "1" : "0") + "\n" +
     vtkBVHVolumeQueryFS + "\n" + vtkBVHVolumeDecFS;
   insertAfter(fs, "//VTK::Termination::Dec", dec);
@@ -84,7 +88,18 @@ bool vtkBVHVolumeShaderPass::PreReplaceShaderValues(std::string&, std::string&,
 bool vtkBVHVolumeShaderPass::PostReplaceShaderValues(std::string&, std::string&,
   std::string& fs, vtkAbstractMapper* mapper, vtkProp*)
 {
-  if (!this->Acts(mapper) || !this->LastInjectionOk || !this->Isosurface)
+  if (!this->Acts(mapper) || !this->LastInjectionOk)
+  {
+    return true;
+  }
+  if (this->DiagnosticMode == 3)
+  {
+    // Count the samples that read a positive opacity (composite blending).
+    vtkShaderProgram::Substitute(fs, "g_srcColor.a = computeOpacity(scalar);",
+      "g_srcColor.a = computeOpacity(scalar);\n      g_bvhUseful += g_srcColor.a > 0.0 ? 1 : 0;",
+      false);
+  }
+  if (!this->Isosurface)
   {
     return true;
   }

@@ -38,7 +38,8 @@ public:
   /// Shader variant; a change makes the mapper rebuild its shader.
   /// inLoopRequery: collect more intervals inside the sample loop when a
   /// ray's list runs out (hardware GL) or take the remaining samples (software GL).
-  void Configure(bool skipping, bool isosurface, int diagnosticMode, bool inLoopRequery);
+  void Configure(bool skipping, bool isosurface, int diagnosticMode, bool diagnosticCounts,
+    bool inLoopRequery);
   bool GetSkipping() const { return this->Skipping; }
 
   /// True if the last built shader held every insertion point; false means
@@ -68,6 +69,7 @@ private:
   bool Skipping = false;
   bool Isosurface = false;
   int DiagnosticMode = 0;
+  bool DiagnosticCounts = false;
   bool InLoopRequery = true;
   bool LastInjectionOk = true;
   vtkTimeStamp ShaderStage;

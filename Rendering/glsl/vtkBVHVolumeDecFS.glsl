@@ -20,6 +20,7 @@ bool g_bvhMore = false;
 // True for the first sample after a jump.
 bool g_bvhJumped = false;
 int g_bvhSamples = 0;
+int g_bvhUseful = 0;
 
 // Collects the intervals ahead of the sample at step `t0` (position `pos`).
 void bvhCollect(vec3 pos, float t0)

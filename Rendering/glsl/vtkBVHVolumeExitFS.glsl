@@ -1,10 +1,19 @@
-  // BVHVolume diagnostic output: BVH_DIAGNOSTIC 1 = BVH nodes visited,
-  // 2 = samples taken, as a heat ramp over in_bvhDiagnosticScale.
+  // BVHVolume diagnostic output instead of the rendering: BVH_DIAGNOSTIC
+  // 1 = BVH nodes visited, 2 = samples taken, 3 = samples taken that read a
+  // positive opacity (composite blending). BVH_DIAGNOSTIC_COUNT 0 draws a
+  // heat ramp over in_bvhDiagnosticScale; 1 writes the exact count as a
+  // 24-bit integer in RGB (R lowest byte), for benchmarks.
 #if BVH_DIAGNOSTIC
   {
-    float bvhCount = BVH_DIAGNOSTIC == 1 ? float(g_bvhNodesVisited) : float(g_bvhSamples);
-    float x = clamp(bvhCount / in_bvhDiagnosticScale, 0.0, 1.0);
+    int bvhCount = BVH_DIAGNOSTIC == 1 ? g_bvhNodesVisited
+                                        : (BVH_DIAGNOSTIC == 2 ? g_bvhSamples : g_bvhUseful);
+#if BVH_DIAGNOSTIC_COUNT
+    g_fragColor = vec4(float(bvhCount % 256), float((bvhCount / 256) % 256),
+      float((bvhCount / 65536) % 256), 255.0) / 255.0;
+#else
+    float x = clamp(float(bvhCount) / in_bvhDiagnosticScale, 0.0, 1.0);
     g_fragColor = vec4(clamp(3.0 * x, 0.0, 1.0), clamp(3.0 * x - 1.0, 0.0, 1.0),
       clamp(3.0 * x - 2.0, 0.0, 1.0), 1.0);
+#endif
   }
 #endif
