@@ -67,6 +67,18 @@ vtk_module_build(
   CMAKE_DESTINATION "${CMAKE_INSTALL_LIBDIR}/cmake/bvhvolume"
   VERSION "${PROJECT_VERSION}")
 
+# find_package(BVHVolume): config and version files beside the exported targets.
+include(CMakePackageConfigHelpers)
+configure_file(cmake/bvhvolume-config.cmake.in
+  "${CMAKE_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR}/cmake/bvhvolume/bvhvolume-config.cmake" @ONLY)
+write_basic_package_version_file(
+  "${CMAKE_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR}/cmake/bvhvolume/bvhvolume-config-version.cmake"
+  VERSION "${PROJECT_VERSION}" COMPATIBILITY SameMinorVersion)
+install(FILES
+  "${CMAKE_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR}/cmake/bvhvolume/bvhvolume-config.cmake"
+  "${CMAKE_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR}/cmake/bvhvolume/bvhvolume-config-version.cmake"
+  DESTINATION "${CMAKE_INSTALL_LIBDIR}/cmake/bvhvolume")
+
 if(BVHV_WRAP_PYTHON)
   if(NOT VTK_WRAP_PYTHON)
     message(FATAL_ERROR "BVHV_WRAP_PYTHON is ON but this VTK was built without Python wrapping")
