@@ -15,6 +15,10 @@ bool intersectBox(const Ray& ray, glm::vec3 lo, glm::vec3 hi, float tmin, float 
   {
     const float o = ray.origin[a];
     const float d = ray.direction[a];
+    if (lo[a] > hi[a])
+    {
+      return false; // an inverted box is empty (the shader's rule too)
+    }
     if (d == 0.0f)
     {
       if (o < lo[a] || o > hi[a])

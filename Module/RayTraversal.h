@@ -7,7 +7,8 @@
 /// iff its origin coordinate lies in the closed [lo, hi]. Intervals are
 /// clipped to [tmin, tmax] and count only when t_enter < t_exit (a ray that
 /// only touches an edge or corner takes no sample there; the sample would lie
-/// on an inactive neighbour's closed box and read zero opacity).
+/// on an inactive neighbour's closed box and read zero opacity). A box with
+/// lo > hi on some axis is empty.
 ///
 /// `nextInterval` is the shader's query: the box entered first after t. The
 /// shader calls it at ray start and whenever it leaves an interval.

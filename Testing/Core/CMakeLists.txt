@@ -7,6 +7,7 @@ set(tests
   TestActivity
   TestClustering
   TestBvh
+  TestFirstLeaves
   TestEmptySpaceSkipper
   TestRealVolumes)
 foreach(t IN LISTS tests)

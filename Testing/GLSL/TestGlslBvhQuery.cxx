@@ -13,7 +13,7 @@
 // (found, enter, exit, nodes visited) into an RGBA32F colour attachment.
 // The fragment shader is "#version 330 core" + the .glsl file + main().
 //
-// Three checks:
+// The checks:
 // - NextIntervalEqualsCpu: bvhNextInterval at t = tmin, at every exit of the
 //   CPU's interval chain, and at random t, equals nextInterval (same hit or
 //   miss, enter/exit within 1e-4 * max(1, |t|), same node count);
@@ -23,6 +23,19 @@
 // - WidenedBoundsEqualBruteForce: with in_bvhGridMax = dims - 1 and
 //   in_bvhMargin = 0.01, the first-entered widened leaf of a brute-force
 //   search over widened float bounds.
+// - FirstLeavesEqualsCpu: bvhFirstLeaves then bvhMergeLeaves(gap), with the
+//   file's BVH_K (16) and with "#define BVH_K 4" before it, gaps 0 and > 0,
+//   at t = tmin and at every re-collect point (the last merged exit of a
+//   full list), equal firstLeaves + mergeIntervals: same leaf count, full
+//   flag, leaves in the same order (ties in array order), merged intervals,
+//   node count. A separate program writes BVH_K + 1 texels per ray.
+// - FirstLeavesWidenedEqualBruteForce: the same with the renderer's
+//   widening (margins 0.01 and 1/64), against the first K widened leaves of
+//   a brute-force loop stable-sorted by enter.
+// - EmptyDummyBvhHasNoLeaves: the renderer's one-node array for "nothing
+//   active" (lo = 0x7FFFFFFF > hi = 0 on every axis, skip 1) yields no leaf
+//   and no interval for any ray, with and without widening, even where
+//   dims = 1 puts the hi face on the grid's boundary.
 //
 // BVHV_GLSL_QUERY_FS=/path/to/file.glsl in the environment runs another copy
 // of the shader (used to check that broken shaders fail this test).
@@ -195,6 +208,36 @@ void main()
 }
 )";
 
+// bvhFirstLeaves, then bvhMergeLeaves(in_mergeGap), BVH_K + 1 texels per
+// ray: ray (x, y) of the ray textures writes rows y * (BVH_K + 1) + s,
+//   s = 0: (leaves found, merged count, nodes visited, BVH_K),
+//   s = 1 + j: (leaf j's enter, exit, merged interval j's enter, exit),
+// zero past the counts. Its own program: in the same shader as the modes
+// above it makes llvmpipe run those several times slower.
+const char* kLeavesMain = R"(
+uniform sampler2D in_rayOriginT; // origin.xyz, t
+uniform sampler2D in_rayDirTmax; // direction.xyz, tmax
+uniform float in_mergeGap;
+out vec4 fragOut;
+void main()
+{
+  ivec2 p = ivec2(gl_FragCoord.xy);
+  int slots = BVH_K + 1;
+  ivec2 q = ivec2(p.x, p.y / slots);
+  int slot = p.y - q.y * slots;
+  vec4 a = texelFetch(in_rayOriginT, q, 0);
+  vec4 b = texelFetch(in_rayDirTmax, q, 0);
+  bvhFirstLeaves(a.xyz, b.xyz, a.w, b.w);
+  int found = g_bvhLeafCount;
+  int nodes = g_bvhNodesVisited;
+  vec2 leaf = slot > 0 && slot - 1 < found ? g_bvhLeaves[slot - 1] : vec2(0.0);
+  int merged = bvhMergeLeaves(in_mergeGap);
+  vec2 iv = slot > 0 && slot - 1 < merged ? g_bvhLeaves[slot - 1] : vec2(0.0);
+  fragOut = slot == 0 ? vec4(float(found), float(merged), float(nodes), float(BVH_K))
+                      : vec4(leaf, iv);
+}
+)";
+
 GLuint compile(GLenum type, const std::string& src, std::string& log)
 {
   const GLuint s = gl.CreateShader(type);
@@ -264,31 +307,41 @@ public:
       this->error = e.what();
       return;
     }
-    std::string log;
-    const GLuint vs = compile(GL_VERTEX_SHADER, kVertexShader, log);
-    const GLuint fs =
-      compile(GL_FRAGMENT_SHADER, std::string("#version 330 core\n") + src + kFragmentMain, log);
-    if (!vs || !fs)
+    // Program 0: modes 0 and 1; program 1: the leaves, the file as the
+    // renderer includes it (BVH_K = 16 by default); program 2: the same
+    // with "#define BVH_K 4" before it.
+    const char* prefixes[kPrograms] = { "", "", "#define BVH_K 4\n" };
+    const char* mains[kPrograms] = { kFragmentMain, kLeavesMain, kLeavesMain };
+    for (int k = 0; k < kPrograms; ++k)
     {
-      this->error = "shader compile failed (" + queryShaderPath() + "):\n" + log;
-      return;
-    }
-    this->Program = gl.CreateProgram();
-    gl.AttachShader(this->Program, vs);
-    gl.AttachShader(this->Program, fs);
-    gl.LinkProgram(this->Program);
-    gl.DeleteShader(vs);
-    gl.DeleteShader(fs);
-    GLint ok = 0, len = 0;
-    gl.GetProgramiv(this->Program, GL_LINK_STATUS, &ok);
-    gl.GetProgramiv(this->Program, GL_INFO_LOG_LENGTH, &len);
-    if (!ok)
-    {
-      std::string l(static_cast<std::size_t>(std::max(len, 1)), '\0');
-      GLsizei written = 0;
-      gl.GetProgramInfoLog(this->Program, len, &written, &l[0]);
-      this->error = "program link failed:\n" + l.substr(0, static_cast<std::size_t>(written));
-      return;
+      std::string log;
+      const GLuint vs = compile(GL_VERTEX_SHADER, kVertexShader, log);
+      const GLuint fs = compile(GL_FRAGMENT_SHADER,
+        std::string("#version 330 core\n") + prefixes[k] + src + mains[k], log);
+      if (!vs || !fs)
+      {
+        this->error = "shader compile failed (" + queryShaderPath() + ", prefix '" +
+          prefixes[k] + "'):\n" + log;
+        return;
+      }
+      GLuint& program = this->Programs[k];
+      program = gl.CreateProgram();
+      gl.AttachShader(program, vs);
+      gl.AttachShader(program, fs);
+      gl.LinkProgram(program);
+      gl.DeleteShader(vs);
+      gl.DeleteShader(fs);
+      GLint ok = 0, len = 0;
+      gl.GetProgramiv(program, GL_LINK_STATUS, &ok);
+      gl.GetProgramiv(program, GL_INFO_LOG_LENGTH, &len);
+      if (!ok)
+      {
+        std::string l(static_cast<std::size_t>(std::max(len, 1)), '\0');
+        GLsizei written = 0;
+        gl.GetProgramInfoLog(program, len, &written, &l[0]);
+        this->error = "program link failed:\n" + l.substr(0, static_cast<std::size_t>(written));
+        return;
+      }
     }
     gl.GenVertexArrays(1, &this->Vao);
     gl.GenTextures(4, this->Tex);
@@ -309,7 +362,8 @@ public:
       gl.DeleteFramebuffers(1, &this->Fbo);
       gl.DeleteTextures(4, this->Tex);
       gl.DeleteVertexArrays(1, &this->Vao);
-      gl.DeleteProgram(this->Program);
+      for (GLuint program : this->Programs)
+        gl.DeleteProgram(program);
     }
     if (this->Ctx)
     {
@@ -355,9 +409,60 @@ public:
   std::vector<Answer> run(
     const std::vector<Query>& queries, int mode, glm::vec3 gridMax, float margin)
   {
+    const std::vector<glm::vec4> px = this->draw(queries, 0, 1, mode, gridMax, margin, 0.0f);
     std::vector<Answer> out(queries.size());
+    for (std::size_t i = 0; i < queries.size(); ++i)
+      out[i] = { px[i].x, px[i].y, px[i].z, px[i].w };
+    return out;
+  }
+
+  struct LeavesAnswer
+  {
+    int found = 0;  // g_bvhLeafCount after bvhFirstLeaves
+    int merged = 0; // bvhMergeLeaves' result
+    float nodes = 0.0f;
+    int k = 0; // the program's BVH_K
+    std::vector<Interval> leaves, intervals;
+  };
+
+  /// bvhFirstLeaves + bvhMergeLeaves(gap) per query, with BVH_K = `k`
+  /// (16: the file's default, or 4).
+  std::vector<LeavesAnswer> runLeaves(const std::vector<Query>& queries, int k,
+    glm::vec3 gridMax, float margin, float gap)
+  {
+    if (k != 16 && k != 4)
+      throw std::runtime_error("runLeaves: k must be 16 or 4");
+    const int slots = k + 1;
+    const std::vector<glm::vec4> px =
+      this->draw(queries, k == 16 ? 1 : 2, slots, 2, gridMax, margin, gap);
+    std::vector<LeavesAnswer> out(queries.size());
+    for (std::size_t i = 0; i < queries.size(); ++i)
+    {
+      const glm::vec4* col = &px[i * static_cast<std::size_t>(slots)];
+      LeavesAnswer& a = out[i];
+      a.found = static_cast<int>(col[0].x);
+      a.merged = static_cast<int>(col[0].y);
+      a.nodes = col[0].z;
+      a.k = static_cast<int>(col[0].w);
+      for (int j = 0; j < std::min(a.found, k); ++j)
+        a.leaves.push_back({ col[1 + j].x, col[1 + j].y });
+      for (int j = 0; j < std::min(a.merged, k); ++j)
+        a.intervals.push_back({ col[1 + j].z, col[1 + j].w });
+    }
+    return out;
+  }
+
+private:
+  /// One draw per batch of queries: query i of a batch is texel (i % w, i / w)
+  /// of the ray textures and writes `slots` texels (rows) of the RGBA32F
+  /// target; returns them per query, slot by slot.
+  std::vector<glm::vec4> draw(const std::vector<Query>& queries, int program, int slots,
+    int mode, glm::vec3 gridMax, float margin, float gap)
+  {
+    std::vector<glm::vec4> out(queries.size() * static_cast<std::size_t>(slots));
     const int w = 512;
-    const int maxRows = 256;
+    const int maxRows = std::max(1, std::min(256, this->maxTexture / slots));
+    const GLuint prog = this->Programs[program];
     for (std::size_t begin = 0; begin < queries.size(); begin += std::size_t(w) * maxRows)
     {
       const std::size_t n = std::min(queries.size() - begin, std::size_t(w) * maxRows);
@@ -371,9 +476,10 @@ public:
         a[i] = glm::vec4(q.origin, q.t);
         b[i] = glm::vec4(q.direction, q.tmax);
       }
+      const int outH = h * slots;
       upload(this->Tex[1], w, h, a.data(), GL_RGBA32F);
       upload(this->Tex[2], w, h, b.data(), GL_RGBA32F);
-      upload(this->Tex[3], w, h, nullptr, GL_RGBA32F);
+      upload(this->Tex[3], w, outH, nullptr, GL_RGBA32F);
       gl.BindFramebuffer(GL_FRAMEBUFFER, this->Fbo);
       gl.FramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, this->Tex[3], 0);
       const GLenum buf = GL_COLOR_ATTACHMENT0;
@@ -382,37 +488,45 @@ public:
       {
         throw std::runtime_error("RGBA32F framebuffer incomplete");
       }
-      gl.Viewport(0, 0, w, h);
-      gl.UseProgram(this->Program);
-      bindSampler("in_bvhNodes", 0, this->Tex[0]);
-      bindSampler("in_rayOriginT", 1, this->Tex[1]);
-      bindSampler("in_rayDirTmax", 2, this->Tex[2]);
-      gl.Uniform1i(gl.GetUniformLocation(this->Program, "in_bvhTexWidth"), this->TexWidth);
-      gl.Uniform3f(gl.GetUniformLocation(this->Program, "in_bvhGridMax"), gridMax.x, gridMax.y,
-        gridMax.z);
-      gl.Uniform1f(gl.GetUniformLocation(this->Program, "in_bvhMargin"), margin);
-      gl.Uniform1i(gl.GetUniformLocation(this->Program, "in_mode"), mode);
+      gl.Viewport(0, 0, w, outH);
+      gl.UseProgram(prog);
+      bindSampler(prog, "in_bvhNodes", 0, this->Tex[0]);
+      bindSampler(prog, "in_rayOriginT", 1, this->Tex[1]);
+      bindSampler(prog, "in_rayDirTmax", 2, this->Tex[2]);
+      gl.Uniform1i(gl.GetUniformLocation(prog, "in_bvhTexWidth"), this->TexWidth);
+      gl.Uniform3f(gl.GetUniformLocation(prog, "in_bvhGridMax"), gridMax.x, gridMax.y, gridMax.z);
+      gl.Uniform1f(gl.GetUniformLocation(prog, "in_bvhMargin"), margin);
+      if (program == 0)
+        gl.Uniform1i(gl.GetUniformLocation(prog, "in_mode"), mode);
+      else
+        gl.Uniform1f(gl.GetUniformLocation(prog, "in_mergeGap"), gap);
       gl.BindVertexArray(this->Vao);
       gl.DrawArrays(GL_TRIANGLES, 0, 3);
       gl.Finish();
-      std::vector<Answer> px(std::size_t(w) * h);
+      std::vector<glm::vec4> px(std::size_t(w) * outH);
       gl.ReadBuffer(GL_COLOR_ATTACHMENT0);
       gl.PixelStorei(GL_PACK_ALIGNMENT, 4);
-      gl.ReadPixels(0, 0, w, h, GL_RGBA, GL_FLOAT, px.data());
+      gl.ReadPixels(0, 0, w, outH, GL_RGBA, GL_FLOAT, px.data());
       gl.BindFramebuffer(GL_FRAMEBUFFER, 0);
       if (const GLenum e = gl.GetError())
       {
         throw std::runtime_error("GL error " + std::to_string(e));
       }
-      std::copy_n(px.begin(), n, out.begin() + static_cast<std::ptrdiff_t>(begin));
+      for (std::size_t i = 0; i < n; ++i)
+      {
+        const std::size_t x = i % std::size_t(w), y = i / std::size_t(w);
+        for (int sl = 0; sl < slots; ++sl)
+          out[(begin + i) * static_cast<std::size_t>(slots) + static_cast<std::size_t>(sl)] =
+            px[(y * static_cast<std::size_t>(slots) + static_cast<std::size_t>(sl)) * w + x];
+      }
     }
     return out;
   }
 
-private:
+  static constexpr int kPrograms = 3;
   OSMesaContext Ctx = nullptr;
   std::vector<unsigned char> Buffer;
-  GLuint Program = 0;
+  GLuint Programs[kPrograms] = { 0, 0, 0 };
   GLuint Vao = 0;
   GLuint Tex[4] = { 0, 0, 0, 0 }; // nodes, ray a, ray b, result
   GLuint Fbo = 0;
@@ -431,11 +545,11 @@ private:
     gl.TexImage2D(GL_TEXTURE_2D, 0, static_cast<GLint>(fmt), w, h, 0, GL_RGBA, GL_FLOAT, data);
     nearest();
   }
-  void bindSampler(const char* name, int unit, GLuint tex)
+  static void bindSampler(GLuint prog, const char* name, int unit, GLuint tex)
   {
     gl.ActiveTexture(GL_TEXTURE0 + static_cast<GLenum>(unit));
     gl.BindTexture(GL_TEXTURE_2D, tex);
-    gl.Uniform1i(gl.GetUniformLocation(this->Program, name), unit);
+    gl.Uniform1i(gl.GetUniformLocation(prog, name), unit);
   }
 };
 
@@ -696,6 +810,9 @@ struct Stats
   }
 };
 
+/// The shader's BVH_OUTSIDE: where boundary faces of widened nodes move.
+constexpr float kBvhOutside = 1.0e6f;
+
 /// Leaves (widened or not) for the brute-force cross-checks.
 struct Leaf
 {
@@ -712,9 +829,11 @@ std::vector<Leaf> leaves(const LinearBvh& bvh, glm::vec3 gridMax, float margin)
     Leaf l;
     for (int a = 0; a < 3; ++a)
     {
-      // the shader's widening, in float (no grid below 1e30: no edge faces)
-      l.lo[a] = n.lo[a] == 0u && gridMax[a] < 1e30f ? -1.0f - margin : float(n.lo[a]) - margin;
-      l.hi[a] = float(n.hi[a]) >= gridMax[a] ? gridMax[a] + (1.0f + margin) : float(n.hi[a]) + margin;
+      // the shader's widening, in float: faces on the grid's boundary move
+      // out to +-BVH_OUTSIDE, the others by the margin (no grid below 1e30:
+      // no boundary faces)
+      l.lo[a] = n.lo[a] == 0u && gridMax[a] < 1e30f ? -kBvhOutside : float(n.lo[a]) - margin;
+      l.hi[a] = float(n.hi[a]) >= gridMax[a] ? kBvhOutside : float(n.hi[a]) + margin;
     }
     out.push_back(l);
   }
@@ -1040,4 +1159,386 @@ TEST_F(GlslBvhQuery, WidenedBoundsEqualBruteForce)
   all.print("widened");
   EXPECT_EQ(all.mismatches, 0);
   EXPECT_GT(all.hits, all.queries / 2);
+}
+
+namespace
+{
+
+struct LeafStats
+{
+  long rays = 0;
+  long queries = 0;
+  long full = 0;
+  long leaves = 0;
+  long intervals = 0;
+  long mismatches = 0;
+  long nodeCountDiffs = 0;
+  long ties = 0; // a leaf's exit differs but equals another leaf's entered at the same t
+  double maxDiff = 0.0;
+  unsigned long long gpuNodes = 0;
+  double gpuSeconds = 0.0;
+
+  void add(const LeafStats& o)
+  {
+    rays += o.rays;
+    queries += o.queries;
+    full += o.full;
+    leaves += o.leaves;
+    intervals += o.intervals;
+    mismatches += o.mismatches;
+    nodeCountDiffs += o.nodeCountDiffs;
+    ties += o.ties;
+    maxDiff = std::max(maxDiff, o.maxDiff);
+    gpuNodes += o.gpuNodes;
+    gpuSeconds += o.gpuSeconds;
+  }
+  void print(const std::string& what) const
+  {
+    std::printf("[%s] rays %ld, queries %ld (%ld full), leaves %ld, merged intervals %ld, "
+                "mismatches %ld, max |diff| %.3g, node-count diffs %ld, tie-broken exits %ld, "
+                "%.1f nodes/query, GPU %.2f s\n",
+      what.c_str(), rays, queries, full, leaves, intervals, mismatches, maxDiff, nodeCountDiffs,
+      ties, double(gpuNodes) / double(std::max(1L, queries)), gpuSeconds);
+  }
+};
+
+std::string showIntervals(const std::vector<Interval>& v)
+{
+  std::ostringstream s;
+  s.precision(9);
+  for (const Interval& iv : v)
+    s << " [" << iv.enter << ", " << iv.exit << "]";
+  return s.str();
+}
+
+/// Compares one GLSL answer with the expected leaves (sorted, ties in array
+/// order), their merge, the full flag and (when `nodes` >= 0) the node count;
+/// returns an empty string or what differs. `ls` explains tie-broken exits.
+std::string compareLeaves(const GlslRunner::LeavesAnswer& g, int k,
+  const std::vector<Interval>& leaves, bool full, const std::vector<Interval>& merged,
+  long long nodes, const std::vector<Leaf>& ls, const RayCase& rc, float t, LeafStats& s)
+{
+  std::ostringstream why;
+  if (g.k != k)
+    why << " BVH_K " << g.k << " != " << k << ";";
+  if (g.found != static_cast<int>(leaves.size()))
+    why << " leaf count " << g.found << " != " << leaves.size() << ";";
+  if ((g.found == k) != full)
+    why << " full flag " << (g.found == k) << " != " << full << ";";
+  if (g.merged != static_cast<int>(merged.size()))
+    why << " merged count " << g.merged << " != " << merged.size() << ";";
+  if (nodes >= 0 && double(g.nodes) != double(nodes))
+    ++s.nodeCountDiffs;
+  if (!why.str().empty())
+    return why.str();
+  for (std::size_t j = 0; j < leaves.size(); ++j)
+  {
+    const double de = std::fabs(double(g.leaves[j].enter) - leaves[j].enter);
+    const double dx = std::fabs(double(g.leaves[j].exit) - leaves[j].exit);
+    if (de > tolerance(leaves[j].enter))
+    {
+      why << " leaf " << j << " enter;";
+      continue;
+    }
+    s.maxDiff = std::max(s.maxDiff, de);
+    if (dx > tolerance(leaves[j].exit))
+    {
+      if (leafExplains(ls, rc, t, g.leaves[j].enter, g.leaves[j].exit))
+        ++s.ties;
+      else
+        why << " leaf " << j << " exit;";
+    }
+    else
+      s.maxDiff = std::max(s.maxDiff, dx);
+  }
+  for (std::size_t j = 0; j < merged.size(); ++j)
+  {
+    const double de = std::fabs(double(g.intervals[j].enter) - merged[j].enter);
+    const double dx = std::fabs(double(g.intervals[j].exit) - merged[j].exit);
+    if (de > tolerance(merged[j].enter) || dx > tolerance(merged[j].exit))
+      why << " merged interval " << j << ";";
+    else
+      s.maxDiff = std::max(s.maxDiff, std::max(de, dx));
+  }
+  return why.str();
+}
+
+} // namespace
+
+TEST_F(GlslBvhQuery, FirstLeavesEqualsCpu)
+{
+  struct Variant
+  {
+    int k;
+    float gap;
+  };
+  LeafStats total;
+  long multiCollect = 0;
+  for (const Variant v : { Variant{ 16, 0.0f }, Variant{ 16, 1.5f }, Variant{ 4, 0.0f },
+         Variant{ 4, 0.75f } })
+  {
+    LeafStats all;
+    for (const BvhCase& c : Cases)
+    {
+      Runner->setBvh(c.bvh, c.texWidth);
+      const std::vector<Leaf> ls = leaves(c.bvh, kNoGridMax, 0.0f);
+      std::mt19937 rng(55 + v.k);
+      std::vector<RayCase> rays;
+      std::vector<GlslRunner::Query> queries;
+      std::vector<std::size_t> rayOf;
+      for (int r = 0; r < kRaysPerCase; ++r)
+      {
+        const RayCase rc = makeRay(r, rng, c);
+        rays.push_back(rc);
+        // t = tmin, then the renderer's re-collect points: the last merged
+        // exit of every full list
+        std::vector<float> ts{ rc.tmin };
+        float t = rc.tmin;
+        std::vector<Interval> got;
+        while (ts.size() < 50 && firstLeaves(c.bvh, rc.ray, t, rc.tmax, v.k, got))
+        {
+          mergeIntervals(got, v.gap);
+          t = got.back().exit;
+          if (!(t < rc.tmax))
+            break;
+          ts.push_back(t);
+        }
+        multiCollect += ts.size() > 1;
+        for (float tq : ts)
+        {
+          queries.push_back({ rc.ray.origin, tq, rc.ray.direction, rc.tmax });
+          rayOf.push_back(rays.size() - 1);
+        }
+      }
+      const auto t0 = std::chrono::steady_clock::now();
+      const auto gpu = Runner->runLeaves(queries, v.k, kNoGridMax, 0.0f, v.gap);
+      LeafStats s;
+      s.gpuSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      for (std::size_t q = 0; q < queries.size(); ++q)
+      {
+        const RayCase& rc = rays[rayOf[q]];
+        const float t = queries[q].t;
+        std::vector<Interval> cpuLeaves;
+        TraversalCounters counters;
+        const bool full = firstLeaves(c.bvh, rc.ray, t, rc.tmax, v.k, cpuLeaves, &counters);
+        std::vector<Interval> merged = cpuLeaves;
+        mergeIntervals(merged, v.gap);
+        ++s.queries;
+        s.full += full;
+        s.leaves += static_cast<long>(cpuLeaves.size());
+        s.intervals += static_cast<long>(merged.size());
+        s.gpuNodes += static_cast<unsigned long long>(gpu[q].nodes);
+        const std::string why = compareLeaves(gpu[q], v.k, cpuLeaves, full, merged,
+          static_cast<long long>(counters.nodesVisited), ls, rc, t, s);
+        if (!why.empty() && ++s.mismatches <= 10)
+          ADD_FAILURE() << c.name << " K=" << v.k << " gap=" << v.gap << ": " << describe(rc, t)
+                        << "\n  " << why << "\n  CPU  " << cpuLeaves.size() << " leaves"
+                        << (full ? " (full)" : "") << ":" << showIntervals(cpuLeaves)
+                        << "\n       merged:" << showIntervals(merged) << "\n       nodes "
+                        << counters.nodesVisited << "\n  GLSL " << gpu[q].found
+                        << " leaves:" << showIntervals(gpu[q].leaves)
+                        << "\n       merged:" << showIntervals(gpu[q].intervals)
+                        << "\n       nodes " << gpu[q].nodes;
+      }
+      s.rays = static_cast<long>(rays.size());
+      all.add(s);
+    }
+    char what[64];
+    std::snprintf(what, sizeof(what), "first leaves K=%d gap=%g", v.k, double(v.gap));
+    all.print(what);
+    EXPECT_EQ(all.mismatches, 0) << what;
+    // the walk is the CPU's step for step, as in NextIntervalEqualsCpu
+    EXPECT_EQ(all.nodeCountDiffs, 0) << what;
+    EXPECT_EQ(all.ties, 0) << what;
+    // full lists (re-collects) do occur
+    EXPECT_GT(all.full, all.queries / (v.k == 16 ? 100 : 20)) << what;
+    EXPECT_GT(all.leaves, all.queries) << what;
+    if (v.gap > 0.0f)
+    {
+      EXPECT_LT(all.intervals, all.leaves) << what;
+    }
+    total.add(all);
+  }
+  std::printf("  %ld rays re-collected at least once\n", multiCollect);
+  EXPECT_GT(multiCollect, 0);
+  EXPECT_GE(total.rays, 4 * 5000);
+}
+
+TEST_F(GlslBvhQuery, FirstLeavesWidenedEqualBruteForce)
+{
+  // The renderer's widening (in_bvhGridMax = dims - 1, in_bvhMargin > 0):
+  // the first K widened leaves of a brute-force loop over the leaves in
+  // array order, stable-sorted by enter.
+  LeafStats total;
+  for (const int k : { 16, 4 })
+  {
+    for (const float margin : { 0.01f, 1.0f / 64.0f })
+    {
+      LeafStats all;
+      for (const BvhCase& c : Cases)
+      {
+        const glm::vec3 gridMax = glm::vec3(c.dims - 1);
+        Runner->setBvh(c.bvh, c.texWidth);
+        const std::vector<Leaf> ls = leaves(c.bvh, gridMax, margin);
+        auto brute = [&](const RayCase& rc, float t) {
+          std::vector<Interval> out;
+          for (const Leaf& l : ls)
+          {
+            Interval iv{ 0.0f, 0.0f };
+            if (intersectBox(rc.ray, l.lo, l.hi, t, rc.tmax, iv))
+              out.push_back(iv);
+          }
+          std::stable_sort(out.begin(), out.end(),
+            [](const Interval& a, const Interval& b) { return a.enter < b.enter; });
+          return out;
+        };
+        std::mt19937 rng(77 + k);
+        std::vector<RayCase> rays;
+        std::vector<GlslRunner::Query> queries;
+        std::vector<std::size_t> rayOf;
+        for (int r = 0; r < kRaysPerCase / 2; ++r)
+        {
+          RayCase rc = makeRay(r, rng, c);
+          if (r % 5 == 0)
+          {
+            const int a = r % 3; // just outside a grid face
+            rc.ray.origin[a] =
+              (r / 5) % 2 ? -1.0f - 0.5f * margin : gridMax[a] + 1.0f + 0.5f * margin;
+          }
+          rays.push_back(rc);
+          std::vector<float> ts{ rc.tmin };
+          float t = rc.tmin;
+          for (;;)
+          {
+            std::vector<Interval> b = brute(rc, t);
+            if (static_cast<int>(b.size()) < k || ts.size() >= 30)
+              break;
+            b.resize(static_cast<std::size_t>(k));
+            mergeIntervals(b, 0.0f);
+            t = b.back().exit;
+            if (!(t < rc.tmax))
+              break;
+            ts.push_back(t);
+          }
+          for (float tq : ts)
+          {
+            queries.push_back({ rc.ray.origin, tq, rc.ray.direction, rc.tmax });
+            rayOf.push_back(rays.size() - 1);
+          }
+        }
+        const auto t0 = std::chrono::steady_clock::now();
+        const auto gpu = Runner->runLeaves(queries, k, gridMax, margin, 0.0f);
+        LeafStats s;
+        s.gpuSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        for (std::size_t q = 0; q < queries.size(); ++q)
+        {
+          const RayCase& rc = rays[rayOf[q]];
+          const float t = queries[q].t;
+          std::vector<Interval> ref = brute(rc, t);
+          const bool full = static_cast<int>(ref.size()) >= k;
+          if (full)
+            ref.resize(static_cast<std::size_t>(k));
+          std::vector<Interval> merged = ref;
+          mergeIntervals(merged, 0.0f);
+          ++s.queries;
+          s.full += full;
+          s.leaves += static_cast<long>(ref.size());
+          s.intervals += static_cast<long>(merged.size());
+          s.gpuNodes += static_cast<unsigned long long>(gpu[q].nodes);
+          const std::string why = compareLeaves(gpu[q], k, ref, full, merged, -1, ls, rc, t, s);
+          if (!why.empty() && ++s.mismatches <= 10)
+            ADD_FAILURE() << c.name << " (widened, margin " << margin << ") K=" << k << ": "
+                          << describe(rc, t) << "\n  " << why << "\n  brute force "
+                          << ref.size() << ":" << showIntervals(ref) << "\n  GLSL "
+                          << gpu[q].found << ":" << showIntervals(gpu[q].leaves);
+        }
+        s.rays = static_cast<long>(rays.size());
+        all.add(s);
+      }
+      char what[80];
+      std::snprintf(what, sizeof(what), "first leaves widened K=%d margin=%g", k, double(margin));
+      all.print(what);
+      EXPECT_EQ(all.mismatches, 0) << what;
+      EXPECT_GT(all.full, all.queries / (k == 16 ? 100 : 20)) << what;
+      // ties in array order, as the brute force's stable sort
+      EXPECT_EQ(all.ties, 0) << what;
+      total.add(all);
+    }
+  }
+  EXPECT_GT(total.leaves, total.queries);
+}
+
+TEST_F(GlslBvhQuery, EmptyDummyBvhHasNoLeaves)
+{
+  // What the renderer uploads when nothing is active: one leaf with lo > hi
+  // on every axis, skip = node count = 1, in a texture of whole rows.
+  LinearBvh dummy;
+  GpuBvhNode none{};
+  none.lo[0] = none.lo[1] = none.lo[2] = 0x7FFFFFFFu;
+  none.link = kLeafLink;
+  none.hi[0] = none.hi[1] = none.hi[2] = 0u;
+  none.payload = 1u;
+  dummy.nodes.push_back(none);
+  dummy.leafBox.push_back(-1);
+  long rays = 0, bad = 0;
+  for (const glm::ivec3 dims : { glm::ivec3(1, 40, 30), glm::ivec3(50, 1, 1), glm::ivec3(1),
+         glm::ivec3(33, 20, 1), glm::ivec3(64, 64, 64) })
+  {
+    BvhCase c; // for the ray generator: boxes span the grid
+    c.name = "dummy";
+    c.dims = dims;
+    c.boxes = { VoxelBox{ glm::ivec3(0), dims - 1 } };
+    c.bvh = dummy;
+    Runner->setBvh(dummy, 2);
+    std::mt19937 rng(3);
+    std::vector<GlslRunner::Query> queries;
+    for (int r = 0; r < kRaysPerCase; ++r)
+    {
+      const RayCase rc = makeRay(r, rng, c);
+      queries.push_back({ rc.ray.origin, rc.tmin, rc.ray.direction, rc.tmax });
+      // the renderer's call: from t = 0, origin in (or at the edge of) the grid
+      queries.push_back({ rc.ray.origin, 0.0f, rc.ray.direction, 1e4f });
+    }
+    struct Widening
+    {
+      glm::vec3 gridMax;
+      float margin;
+    };
+    for (const Widening w : { Widening{ kNoGridMax, 0.0f }, Widening{ glm::vec3(dims - 1), 0.0f },
+           Widening{ glm::vec3(dims - 1), 1.0f / 64.0f }, Widening{ glm::vec3(dims - 1), 0.01f } })
+    {
+      for (const int k : { 16, 4 })
+      {
+        const auto gpu = Runner->runLeaves(queries, k, w.gridMax, w.margin, 0.0f);
+        for (std::size_t q = 0; q < queries.size(); ++q)
+        {
+          ++rays;
+          if (gpu[q].found != 0 || gpu[q].merged != 0 || gpu[q].nodes != 1.0f || gpu[q].k != k)
+          {
+            if (++bad <= 10)
+            {
+              RayCase rc{ Ray{ queries[q].origin, queries[q].direction }, queries[q].t,
+                queries[q].tmax };
+              ADD_FAILURE() << "dummy BVH, dims " << dims.x << "x" << dims.y << "x" << dims.z
+                            << ", gridMax " << w.gridMax.x << ", margin " << w.margin
+                            << ", K=" << k << ": " << describe(rc, rc.tmin) << "\n  GLSL "
+                            << gpu[q].found << " leaves:" << showIntervals(gpu[q].leaves)
+                            << ", nodes " << gpu[q].nodes;
+            }
+          }
+        }
+      }
+      // and the single-interval query on the same array
+      const auto next = Runner->run(queries, 0, w.gridMax, w.margin);
+      for (std::size_t q = 0; q < queries.size(); ++q)
+      {
+        ++rays;
+        if (next[q].found != 0.0f && ++bad <= 10)
+          ADD_FAILURE() << "dummy BVH, bvhNextInterval found [" << next[q].enter << ", "
+                        << next[q].exit << "]";
+      }
+    }
+  }
+  std::printf("[empty dummy] %ld queries, %ld with a leaf\n", rays, bad);
+  EXPECT_EQ(bad, 0);
 }
