@@ -394,7 +394,7 @@ void vtkBVHVolumeMapper::UpdateSkipping(vtkRenderer* ren, vtkVolume* vol)
   }
   const bool requery = this->InLoopRequery < 0 ? in.SoftwareGL == 0 : this->InLoopRequery > 0;
   in.Pass->Configure(true, params.blend == bvhv::BlendMode::Isosurface, this->DiagnosticMode,
-    this->DiagnosticCounts, requery);
+    this->DiagnosticCounts, requery, this->IntervalsPerQuery);
   this->SkippingActive = true;
   this->SkippingStatus = "on";
 }
@@ -466,6 +466,7 @@ void vtkBVHVolumeMapper::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "MaxActiveFraction: " << this->MaxActiveFraction << "\n";
   os << indent << "DiagnosticMode: " << this->DiagnosticMode << "\n";
   os << indent << "InLoopRequery: " << this->InLoopRequery << "\n";
+  os << indent << "IntervalsPerQuery: " << this->IntervalsPerQuery << "\n";
   os << indent << "DiagnosticScale: " << this->DiagnosticScale << "\n";
   os << indent << "DiagnosticCounts: " << this->DiagnosticCounts << "\n";
   os << indent << "SkippingActive: " << this->SkippingActive << "\n";

@@ -119,6 +119,9 @@ public:
   /// All three give the same image.
   vtkSetClampMacro(InLoopRequery, int, -1, 1);
   vtkGetMacro(InLoopRequery, int);
+  /// Box intervals a ray collects per BVH walk (1..32, default 16).
+  vtkSetClampMacro(IntervalsPerQuery, int, 1, 32);
+  vtkGetMacro(IntervalsPerQuery, int);
   ///@}
 
   ///@{
@@ -167,6 +170,7 @@ protected:
   double DiagnosticScale = 64.0;
   bool DiagnosticCounts = false;
   int InLoopRequery = -1;
+  int IntervalsPerQuery = 16;
 
   bool SkippingActive = false;
   std::string SkippingStatus = "not rendered yet";

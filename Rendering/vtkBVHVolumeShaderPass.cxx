@@ -31,7 +31,7 @@ bool insertAfter(std::string& source, const std::string& tag, const std::string&
 } // namespace
 
 void vtkBVHVolumeShaderPass::Configure(bool skipping, bool isosurface, int diagnosticMode,
-  bool diagnosticCounts, bool inLoopRequery)
+  bool diagnosticCounts, bool inLoopRequery, int intervalsPerQuery)
 {
   if (!skipping)
   {
@@ -42,8 +42,9 @@ void vtkBVHVolumeShaderPass::Configure(bool skipping, bool isosurface, int diagn
   diagnosticCounts = diagnosticCounts && diagnosticMode != 0;
   if (skipping != this->Skipping || isosurface != this->Isosurface ||
     diagnosticMode != this->DiagnosticMode || inLoopRequery != this->InLoopRequery ||
-    diagnosticCounts != this->DiagnosticCounts)
+    diagnosticCounts != this->DiagnosticCounts || intervalsPerQuery != this->IntervalsPerQuery)
   {
+    this->IntervalsPerQuery = intervalsPerQuery;
     this->DiagnosticCounts = diagnosticCounts;
     this->Skipping = skipping;
     this->Isosurface = isosurface;
@@ -76,7 +77,8 @@ bool vtkBVHVolumeShaderPass::PreReplaceShaderValues(std::string&, std::string&,
   }
   const std::string dec = "#define BVH_DIAGNOSTIC " + std::to_string(this->DiagnosticMode) +
     "\n#define BVH_DIAGNOSTIC_COUNT " + (this->DiagnosticCounts ? "1" : "0") +
-    "\n#define BVH_INLOOP_REQUERY " + (this->InLoopRequery ? "1" : "0") + "\n" +
+    "\n#define BVH_INLOOP_REQUERY " + (this->InLoopRequery ? "1" : "0") +
+    "\n#define BVH_K " + std::to_string(this->IntervalsPerQuery) + "\n" +
     vtkBVHVolumeQueryFS + "\n" + vtkBVHVolumeDecFS;
   insertAfter(fs, "//VTK::Termination::Dec", dec);
   insertAfter(fs, "//VTK::Shading::Init", vtkBVHVolumeInitFS);

@@ -39,7 +39,7 @@ public:
   /// inLoopRequery: collect more intervals inside the sample loop when a
   /// ray's list runs out (hardware GL) or take the remaining samples (software GL).
   void Configure(bool skipping, bool isosurface, int diagnosticMode, bool diagnosticCounts,
-    bool inLoopRequery);
+    bool inLoopRequery, int intervalsPerQuery = 16);
   bool GetSkipping() const { return this->Skipping; }
 
   /// True if the last built shader held every insertion point; false means
@@ -71,6 +71,7 @@ private:
   int DiagnosticMode = 0;
   bool DiagnosticCounts = false;
   bool InLoopRequery = true;
+  int IntervalsPerQuery = 16;
   bool LastInjectionOk = true;
   vtkTimeStamp ShaderStage;
 };
