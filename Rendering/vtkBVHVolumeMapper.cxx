@@ -52,7 +52,8 @@ bvhv::ParallelFor smpParallelFor()
   };
 }
 
-constexpr int kNodeTextureWidth = 4096; // texels per row of the node texture
+constexpr int kNodeTextureWidthLog2 = 12; // the shader's BVH_TEX_WIDTH_LOG2
+constexpr int kNodeTextureWidth = 1 << kNodeTextureWidthLog2; // texels per row
 } // namespace
 
 class vtkBVHVolumeMapper::vtkInternals
@@ -337,7 +338,7 @@ void vtkBVHVolumeMapper::UpdateSkipping(vtkRenderer* ren, vtkVolume* vol)
       upload.push_back(none);
     }
     const int texels = static_cast<int>(upload.size() * 2);
-    const int width = std::min(texels, kNodeTextureWidth);
+    const int width = kNodeTextureWidth; // fixed: the shader indexes with shifts
     const int height = (texels + width - 1) / width;
     upload.resize(static_cast<std::size_t>(width) * height / 2); // whole rows
     if (!in.NodeTexture || in.UploadContext != context)

@@ -78,7 +78,8 @@ bool vtkBVHVolumeShaderPass::PreReplaceShaderValues(std::string&, std::string&,
   const std::string dec = "#define BVH_DIAGNOSTIC " + std::to_string(this->DiagnosticMode) +
     "\n#define BVH_DIAGNOSTIC_COUNT " + (this->DiagnosticCounts ? "1" : "0") +
     "\n#define BVH_INLOOP_REQUERY " + (this->InLoopRequery ? "1" : "0") +
-    "\n#define BVH_K " + std::to_string(this->IntervalsPerQuery) + "\n" +
+    "\n#define BVH_K " + std::to_string(this->IntervalsPerQuery) +
+    "\n#define BVH_TEX_WIDTH_LOG2 12\n" +
     vtkBVHVolumeQueryFS + "\n" + vtkBVHVolumeDecFS;
   insertAfter(fs, "//VTK::Termination::Dec", dec);
   insertAfter(fs, "//VTK::Shading::Init", vtkBVHVolumeInitFS);

@@ -2,7 +2,8 @@
 // BVHVolume: the BVH query the ray caster runs (GLSL 1.50, no VTK tags).
 //
 // The node array is Module/LinearBvh.h's layout, read from an RGBA32UI 2D
-// texture of width in_bvhTexWidth, two texels per node:
+// texture of width in_bvhTexWidth (or 2^BVH_TEX_WIDTH_LOG2 when defined),
+// two texels per node:
 //   texel 2i = (lo.xyz, link), texel 2i+1 = (hi.xyz, skip);
 // link == 0xFFFFFFFF marks a leaf, otherwise it is the right child (the left
 // child is i+1); skip is the first node after the node's subtree. Bounds
@@ -39,7 +40,14 @@ int g_bvhNodesVisited = 0;
 
 uvec4 bvhTexel(int t)
 {
+#ifdef BVH_TEX_WIDTH_LOG2
+  // A power-of-two width known at compile time: shifts, not integer division
+  // (which software GL runs lane by lane).
+  return texelFetch(in_bvhNodes,
+    ivec2(t & ((1 << BVH_TEX_WIDTH_LOG2) - 1), t >> BVH_TEX_WIDTH_LOG2), 0);
+#else
   return texelFetch(in_bvhNodes, ivec2(t % in_bvhTexWidth, t / in_bvhTexWidth), 0);
+#endif
 }
 
 void bvhNode(uint index, out vec3 lo, out vec3 hi, out uint link)
