@@ -18,3 +18,7 @@ set_tests_properties(Package.Configure PROPERTIES FIXTURES_REQUIRED bvhv_install
 set_tests_properties(Package.Build PROPERTIES FIXTURES_REQUIRED bvhv_consumer_configured
   FIXTURES_SETUP bvhv_consumer_built LABELS package)
 set_tests_properties(Package.Run PROPERTIES FIXTURES_REQUIRED bvhv_consumer_built LABELS package)
+if(BVHV_VTK_LIBRARY_PATH)
+  # A VTK in a private prefix: its libraries load each other through the path.
+  set_tests_properties(Package.Run PROPERTIES ENVIRONMENT "LD_LIBRARY_PATH=${BVHV_VTK_LIBRARY_PATH}")
+endif()
