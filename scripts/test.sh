@@ -8,7 +8,10 @@ bash "$repo/scripts/setup.sh"
 status=0
 for flavour in vtk92 vtk91; do
   echo "=== build and test against $flavour"
-  bash "$repo/scripts/build.sh" "$flavour"
+  extra=()
+  # The ParaView plugin builds against ParaView 5.11's VTK only.
+  [ "$flavour" = vtk92 ] && extra=(-DBVHV_BUILD_PARAVIEW_PLUGIN=ON)
+  bash "$repo/scripts/build.sh" "$flavour" "${extra[@]}"
   # The mapper tests render: Debian's VTK needs an X display (Xvfb here).
   (cd "$repo/build/$flavour" && xvfb-run -a ctest --output-on-failure -j2) || status=1
 done

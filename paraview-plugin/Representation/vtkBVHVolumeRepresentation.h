@@ -1,0 +1,142 @@
+// SPDX-License-Identifier: BSD-3-Clause
+/**
+ * @class vtkBVHVolumeRepresentation
+ * @brief ParaView's image volume representation, rendered by vtkBVHVolumeMapper.
+ *
+ * The "BVH Volume" representation type of ParaView's UniformGridRepresentation.
+ * Everything but the mapper is vtkImageVolumeRepresentation's: the data
+ * delivery (each rank keeps its own piece; ordered compositing by bounds),
+ * the vtkVolumeProperty (colour and opacity transfer functions, shading,
+ * isosurfaces...), blend mode and cropping. The mapper is a
+ * vtkBVHVolumeMapper, set up the way ParaView's default volume mapper
+ * (vtkMultiBlockVolumeMapper -> vtkSmartVolumeMapper -> GPU ray caster)
+ * sets up its GPU ray caster, so that both types render the same pixels:
+ * jittering on, sample distance locked to the input spacing, automatic
+ * sample-distance adjustment only during interactive renders.
+ *
+ * The mapper settings are forwarded; the statistics of the mapper's last
+ * render are exposed read-only (information properties in the proxy XML).
+ * No skipping code lives here: it is all in BVHVolume::Rendering.
+ */
+#ifndef vtkBVHVolumeRepresentation_h
+#define vtkBVHVolumeRepresentation_h
+
+#include "vtkBVHVolumePVRepresentationModule.h" // for export macro
+#include "vtkImageVolumeRepresentation.h"
+
+#include <string> // for std::string
+
+class vtkBVHVolumeMapper;
+
+class VTKBVHVOLUMEPVREPRESENTATION_EXPORT vtkBVHVolumeRepresentation
+  : public vtkImageVolumeRepresentation
+{
+public:
+  static vtkBVHVolumeRepresentation* New();
+  vtkTypeMacro(vtkBVHVolumeRepresentation, vtkImageVolumeRepresentation);
+  void PrintSelf(ostream& os, vtkIndent indent) override;
+
+  ///@{
+  /// Mapper settings, forwarded to vtkBVHVolumeMapper (see its documentation).
+  void SetEmptySpaceSkipping(bool value);
+  bool GetEmptySpaceSkipping();
+  void SetRegionSize(int value);
+  int GetRegionSize();
+  void SetClusteringMethod(int value);
+  int GetClusteringMethod();
+  void SetMaxEmptyFraction(double value);
+  double GetMaxEmptyFraction();
+  void SetMaxActiveFraction(double value);
+  double GetMaxActiveFraction();
+  void SetDiagnosticMode(int value);
+  int GetDiagnosticMode();
+  void SetDiagnosticScale(double value);
+  double GetDiagnosticScale();
+  void SetInLoopRequery(int value);
+  int GetInLoopRequery();
+  void SetIntervalsPerQuery(int value);
+  int GetIntervalsPerQuery();
+  ///@}
+
+  ///@{
+  /// vtkImageVolumeRepresentation forwards these only to vtkSmartVolumeMapper
+  /// and vtkMultiBlockVolumeMapper; here they go to the GPU ray caster itself.
+  /// (Same names, so the client-server wrapping of this class calls these.)
+  /// The requested render mode has no meaning for a single GPU mapper and is
+  /// ignored.
+  void SetRequestedRenderMode(int mode);
+  void SetGlobalIlluminationReach(float reach);
+  void SetVolumetricScatteringBlending(float blending);
+  ///@}
+
+  ///@{
+  /// When on, every rank prints one line of statistics after each render of
+  /// this representation (rank, piece extent, regions, clusters, times).
+  vtkSetMacro(PrintStatistics, bool);
+  vtkGetMacro(PrintStatistics, bool);
+  ///@}
+
+  ///@{
+  /// Statistics of the mapper's last render on this process (the data-server
+  /// root when pulled by a client).
+  int GetSkippingActive();
+  const char* GetSkippingStatus();
+  int* GetEffectiveRegionSize() VTK_SIZEHINT(3);
+  vtkIdType GetNumberOfRegions();
+  vtkIdType GetNumberOfActiveRegions();
+  vtkIdType GetNumberOfClusters();
+  vtkIdType GetNumberOfBVHNodes();
+  double GetLastRegionGridTime();
+  double GetLastActivityTime();
+  double GetLastClusteringTime();
+  double GetLastBVHBuildTime();
+  double GetLastUploadTime();
+  /// LastActivityTime + LastClusteringTime + LastBVHBuildTime (ms): the cost
+  /// of the last transfer-function edit.
+  double GetLastRebuildTime();
+  vtkIdType GetRegionGridBuilds();
+  vtkIdType GetActivityPasses();
+  vtkIdType GetClusteringPasses();
+  vtkIdType GetBVHBuilds();
+  /// Number of renders of the mapper seen by this representation.
+  vtkIdType GetNumberOfRenders() { return this->NumberOfRenders; }
+  ///@}
+
+  ///@{
+  /// Collective over the processes that hold the data (all ranks of pvbatch
+  /// or pvserver; ParaView executes the command on every one of them):
+  /// gathers every rank's statistics to rank 0, where
+  /// GetAllRanksStatistics() returns one line per rank (rank, piece extent,
+  /// regions, active regions, clusters, BVH nodes, rebuild ms).
+  void GatherStatistics();
+  const char* GetAllRanksStatistics() { return this->AllRanksStatistics.c_str(); }
+  ///@}
+
+  /// The mapper (C++ access; not a proxy).
+  vtkBVHVolumeMapper* GetBVHMapper();
+
+protected:
+  vtkBVHVolumeRepresentation();
+  ~vtkBVHVolumeRepresentation() override;
+
+  void UpdateMapperParameters() override;
+
+  /// Before each mapper render: automatic sample distances only while the
+  /// window renders interactively (what vtkSmartVolumeMapper does).
+  void OnMapperRenderStart();
+  /// After each mapper render: count it, print statistics if asked.
+  void OnMapperRenderEnd();
+  /// This process's statistics as one line.
+  std::string StatisticsLine();
+
+  bool PrintStatistics = false;
+  int EffectiveRegionSize[3] = { 0, 0, 0 };
+  std::string AllRanksStatistics;
+  vtkIdType NumberOfRenders = 0;
+
+private:
+  vtkBVHVolumeRepresentation(const vtkBVHVolumeRepresentation&) = delete;
+  void operator=(const vtkBVHVolumeRepresentation&) = delete;
+};
+
+#endif

@@ -1,0 +1,77 @@
+# Headless ParaView tests of the plugin (CTest label "paraview"). Every test
+# runs under its own Xvfb (xvfb_run.sh): Debian's ParaView 5.11 is X-only.
+#   ctest -L paraview --output-on-failure
+find_program(BVHV_PVPYTHON pvpython)
+find_program(BVHV_PVBATCH pvbatch)
+find_program(BVHV_PVSERVER pvserver)
+find_program(BVHV_PARAVIEW paraview)
+find_program(BVHV_MPIRUN NAMES mpirun mpiexec)
+find_program(BVHV_XVFB Xvfb)
+if(NOT BVHV_PVPYTHON OR NOT BVHV_PVBATCH OR NOT BVHV_XVFB)
+  message(WARNING "BVHVolume ParaView tests need pvpython, pvbatch and Xvfb; not adding them")
+  return()
+endif()
+
+set(_xvfb "${CMAKE_CURRENT_SOURCE_DIR}/xvfb_run.sh")
+set(_py "${CMAKE_CURRENT_SOURCE_DIR}/Python")
+set(_plugin "${BVHV_PARAVIEW_PLUGIN_DIR}/BVHVolumePlugin.so")
+set(_out "${CMAKE_CURRENT_BINARY_DIR}/out")
+set(_common --data "${BVHV_DATA_DIR}")
+set(_env "PYTHONPATH=${_py}" "PYTHONDONTWRITEBYTECODE=1")
+
+function(bvhv_pv_test name timeout)
+  add_test(NAME ${name} COMMAND ${_xvfb} ${ARGN})
+  set_tests_properties(${name} PROPERTIES
+    LABELS "paraview"
+    TIMEOUT ${timeout}
+    ENVIRONMENT "${_env}"
+    # Renders are slow on llvmpipe; the MPI cases use both cores.
+    RUN_SERIAL ON)
+endfunction()
+
+# Loading: LoadPlugin in pvpython and pvbatch, and PV_PLUGIN_PATH.
+foreach(exe pvpython pvbatch)
+  string(TOUPPER ${exe} _exe)
+  bvhv_pv_test(bvhv_pv_load_${exe} 180
+    ${BVHV_${_exe}} ${_py}/TestLoadPlugin.py --plugin ${_plugin} --out ${_out}/load_${exe})
+  bvhv_pv_test(bvhv_pv_load_${exe}_plugin_path 180
+    ${BVHV_${_exe}} ${_py}/TestLoadPlugin.py --expect-autoload --out ${_out}/load_${exe}_env)
+  set_property(TEST bvhv_pv_load_${exe}_plugin_path APPEND PROPERTY
+    ENVIRONMENT "PV_PLUGIN_PATH=${BVHV_PARAVIEW_PLUGIN_DIR}")
+endforeach()
+
+# 'BVH Volume' = 'Volume' on a real CT volume (composite, shaded, isosurface).
+bvhv_pv_test(bvhv_pv_compare_volume 300
+  ${BVHV_PVPYTHON} ${_py}/TestCompareVolume.py --plugin ${_plugin} ${_common}
+  --out ${_out}/compare)
+
+# Transfer-function and setting edits from Python.
+bvhv_pv_test(bvhv_pv_tf_edit 300
+  ${BVHV_PVPYTHON} ${_py}/TestTransferFunctionEdit.py --plugin ${_plugin} ${_common}
+  --out ${_out}/tf_edit)
+
+# Statistics properties = a standalone vtkBVHVolumeMapper's figures.
+if(BVHV_WRAP_PYTHON)
+  bvhv_pv_test(bvhv_pv_statistics 300
+    ${BVHV_PVPYTHON} ${_py}/TestStatistics.py --plugin ${_plugin} ${_common}
+    --out ${_out}/statistics --bvhvolume-python "${CMAKE_BINARY_DIR}/${BVHV_PYTHON_DESTINATION}")
+endif()
+
+# Distributed: mpirun -np 1|2 pvbatch (IceT), a 2-rank pvserver + pvpython.
+if(BVHV_MPIRUN AND BVHV_PVSERVER)
+  bvhv_pv_test(bvhv_pv_distributed 600
+    ${Python3_EXECUTABLE} ${_py}/TestDistributed.py --plugin ${_plugin} ${_common}
+    --out ${_out}/distributed --ranks 2 --mpirun ${BVHV_MPIRUN} --pvbatch ${BVHV_PVBATCH}
+    --pvpython ${BVHV_PVPYTHON} --pvserver ${BVHV_PVSERVER})
+  set_property(TEST bvhv_pv_distributed APPEND PROPERTY LABELS "mpi")
+endif()
+
+# The GUI under Xvfb: "BVH Volume" chosen in the Properties panel, screenshot
+# of the whole screen (out/gui/gui_screenshot.png).
+if(BVHV_PARAVIEW)
+  bvhv_pv_test(bvhv_pv_gui 300
+    ${Python3_EXECUTABLE} ${_py}/TestGui.py --paraview ${BVHV_PARAVIEW} --plugin ${_plugin}
+    ${_common} --out ${_out}/gui)
+  set_property(TEST bvhv_pv_gui APPEND PROPERTY ENVIRONMENT "BVHV_XVFB_SCREEN=1600x1200x24")
+  set_property(TEST bvhv_pv_gui APPEND PROPERTY LABELS "gui")
+endif()

@@ -1,0 +1,79 @@
+"""'BVH Volume' renders the same pixels as ParaView's 'Volume' (max |diff| <= 2/255).
+
+Real CT volume (cthead.mha, MetaImage reader), a transfer function that hides
+the air, composite blending with and without shading, isosurface blending,
+cropping, slice blending (no skipping there), and skipping off.
+"""
+import os
+import time
+
+import bvhv_pvtest as T
+from paraview import simple
+
+args = T.parse_args()
+if args.plugin:
+    T.load_plugin(args.plugin)
+c = T.Checker()
+
+reader = T.open_volume(os.path.join(args.data, "cthead.mha"))
+name = T.scalar_name(reader)
+rng = reader.PointData[name].GetRange()
+view = T.make_view(args.size)
+display = simple.Show(reader, view)
+c.check(T.has_bvh_volume(display), "'BVH Volume' is offered for image data")
+display.Representation = "Volume"
+simple.ColorBy(display, ("POINTS", name))
+T.set_tf(display, name, 0.15, 0.25, scalar_range=rng)
+view.ResetCamera()
+view.CameraPosition = [-300.0, -600.0, 250.0]
+view.CameraFocalPoint = [122.0, 122.0, 80.0]
+view.CameraViewUp = [0.0, 0.0, 1.0]
+view.ResetCamera()
+
+
+def render(representation, **props):
+    display.Representation = representation
+    for k, v in props.items():
+        setattr(display, k, v)
+    t = time.time()
+    simple.Render(view)
+    dt = time.time() - t
+    return T.capture(view), dt
+
+
+cases = [
+    ("composite", dict(BlendMode="Composite", Shade=0)),
+    ("composite+shade", dict(BlendMode="Composite", Shade=1)),
+    # ParaView 5.11 offers Composite, Isosurface and Slice blending.
+    ("isosurface", dict(BlendMode="Isosurface", Shade=1,
+                        IsosurfaceValues=[rng[0] + 0.35 * (rng[1] - rng[0])])),
+    ("cropping", dict(BlendMode="Composite", Shade=0, UseCropping=1,
+                      CroppingOrigin=[40.0, 30.0, 20.0], CroppingScale=[0.6, 0.7, 0.8])),
+    ("slice", dict(BlendMode="Slice", Shade=0, UseCropping=0)),
+]
+for label, props in cases:
+    ref, t_ref = render("Volume", **props)
+    bvh, t_bvh = render("BVH Volume", EmptySpaceSkipping=1, **props)
+    s = T.stats(display)
+    T.save_png(ref, os.path.join(args.out, "cthead_%s_volume.png" % label))
+    T.save_png(bvh, os.path.join(args.out, "cthead_%s_bvh.png" % label))
+    print("%s: Volume %.2f s, BVH Volume %.2f s; %s" % (label, t_ref, t_bvh, T.format_stats(s)))
+    c.check(T.nonblack(ref) > 0.05, "%s: the reference image shows the volume (%.1f%% non-black)"
+            % (label, 100 * T.nonblack(ref)))
+    c.image_equal("%s: BVH Volume vs Volume" % label, bvh, ref)
+    if label in ("composite", "cropping"):
+        c.check(s["SkippingActive"] == 1, "%s: skipping active (%s)" % (label, s["SkippingStatus"]))
+    if label == "slice":
+        c.check(s["SkippingActive"] == 0, "slice: no skipping (%s)" % s["SkippingStatus"])
+    off, _ = render("BVH Volume", EmptySpaceSkipping=0, **props)
+    c.image_equal("%s: BVH Volume, skipping off, vs Volume" % label, off, ref)
+    display.EmptySpaceSkipping = 1
+
+# The slice plane is shared: moving it from Python moves both.
+display.SliceFunction.Origin = [100.0, 140.0, 60.0]
+display.SliceFunction.Normal = [0.0, 1.0, 0.3]
+ref, _ = render("Volume", BlendMode="Slice")
+bvh, _ = render("BVH Volume", BlendMode="Slice")
+c.image_equal("slice plane moved: BVH Volume vs Volume", bvh, ref)
+
+c.finish()

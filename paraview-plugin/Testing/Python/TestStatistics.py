@@ -1,0 +1,100 @@
+"""The statistics properties of 'BVH Volume' report the mapper's figures.
+
+Renders cthead.mha with 'BVH Volume', then renders the same data with the
+same vtkVolumeProperty inputs (ParaView's own colour and opacity transfer
+function objects) through a standalone vtkBVHVolumeMapper (the bvhvolume
+Python package, no ParaView) and requires the same regions, active regions,
+clusters and BVH nodes. Also checks LastRebuildTime = activity + clustering
++ BVH build and that the counters move with renders.
+"""
+import os
+import sys
+
+import bvhv_pvtest as T
+from paraview import simple
+
+
+def extra(p):
+    p.add_argument("--bvhvolume-python", default="", help="folder holding the bvhvolume package")
+
+
+args = T.parse_args(extra)
+if args.plugin:
+    T.load_plugin(args.plugin)
+c = T.Checker()
+
+reader = T.open_volume(os.path.join(args.data, "cthead.mha"))
+name = T.scalar_name(reader)
+rng = reader.PointData[name].GetRange()
+view = T.make_view(args.size)
+display = simple.Show(reader, view)
+display.Representation = "BVH Volume"
+simple.ColorBy(display, ("POINTS", name))
+lut, pwf = T.set_tf(display, name, 0.15, 0.25, scalar_range=rng)
+view.ResetCamera()
+simple.Render(view)
+s = T.stats(display)
+print("BVH Volume statistics:", T.format_stats(s))
+for key in ("NumberOfRegions", "NumberOfActiveRegions", "NumberOfClusters", "NumberOfBVHNodes"):
+    c.check(isinstance(s[key], int) and s[key] > 0, "%s = %s" % (key, s[key]))
+c.check(0 < s["NumberOfActiveRegions"] < s["NumberOfRegions"], "some regions are empty")
+c.check(abs(s["LastRebuildTime"] - (s["LastActivityTime"] + s["LastClusteringTime"] +
+                                    s["LastBVHBuildTime"])) < 1e-9,
+        "LastRebuildTime %.4f ms = activity + clustering + BVH" % s["LastRebuildTime"])
+c.check(s["SkippingStatus"] != "not rendered yet" and s["NumberOfRenders"] >= 1,
+        "status after a render: '%s', renders %s" % (s["SkippingStatus"], s["NumberOfRenders"]))
+
+# The same figures from a standalone mapper fed with ParaView's own TF objects.
+if args.bvhvolume_python:
+    sys.path.insert(0, args.bvhvolume_python)
+import bvhvolume  # noqa: E402
+from vtkmodules.vtkIOImage import vtkMetaImageReader  # noqa: E402
+from vtkmodules.vtkRenderingCore import vtkVolume, vtkVolumeProperty, vtkRenderer, vtkRenderWindow  # noqa: E402
+import vtkmodules.vtkRenderingOpenGL2  # noqa: E402,F401
+
+ctf_object = lut.GetClientSideObject()
+pwf_object = pwf.GetClientSideObject()
+image_reader = vtkMetaImageReader()
+image_reader.SetFileName(os.path.join(args.data, "cthead.mha"))
+mapper = bvhvolume.vtkBVHVolumeMapper()
+mapper.SetInputConnection(image_reader.GetOutputPort())
+mapper.SetUseJittering(1)
+mapper.SetLockSampleDistanceToInputSpacing(1)
+mapper.SetAutoAdjustSampleDistances(0)
+prop = vtkVolumeProperty()
+prop.SetColor(ctf_object)
+prop.SetScalarOpacity(pwf_object)
+prop.SetInterpolationTypeToLinear()
+volume = vtkVolume()
+volume.SetMapper(mapper)
+volume.SetProperty(prop)
+renderer = vtkRenderer()
+renderer.AddVolume(volume)
+window = vtkRenderWindow()
+window.SetOffScreenRendering(1)
+window.SetSize(*args.size)
+window.AddRenderer(renderer)
+renderer.ResetCamera()
+window.Render()
+standalone = dict(
+    NumberOfRegions=mapper.GetNumberOfRegions(),
+    NumberOfActiveRegions=mapper.GetNumberOfActiveRegions(),
+    NumberOfClusters=mapper.GetNumberOfClusters(),
+    NumberOfBVHNodes=mapper.GetNumberOfBVHNodes(),
+    EffectiveRegionSize=list(mapper.GetEffectiveRegionSize()),
+    SkippingActive=int(mapper.GetSkippingActive()))
+print("standalone vtkBVHVolumeMapper:", standalone)
+for key, value in standalone.items():
+    got = list(s[key]) if key == "EffectiveRegionSize" else s[key]
+    c.check(got == value, "%s: property %s, standalone mapper %s" % (key, got, value))
+window.Finalize()
+
+# Counters follow renders: an unchanged scene re-renders without any pass.
+simple.Render(view)
+s2 = T.stats(display)
+c.check(s2["NumberOfRenders"] > s["NumberOfRenders"], "NumberOfRenders %s -> %s"
+        % (s["NumberOfRenders"], s2["NumberOfRenders"]))
+c.check(s2["ActivityPasses"] == s["ActivityPasses"] and s2["ClusteringPasses"] == s["ClusteringPasses"],
+        "re-render of an unchanged scene runs no pass (%s/%s)" % (s2["ActivityPasses"], s2["ClusteringPasses"]))
+
+c.finish()

@@ -1,0 +1,122 @@
+"""Transfer-function and mapper-setting edits made from Python take effect.
+
+'BVH Volume' on cthead.mha: an opacity edit changes the image and the
+statistics (fewer active regions, a new clustering); the edited image still
+equals 'Volume' with the same edit; an edit that keeps the zero set of the
+opacity (peak 0.8 -> 0.5) and a colour-only edit change the image but
+re-cluster nothing; RegionSize and ClusteringMethod edits show up in the
+statistics and keep the image; IntervalsPerQuery keeps the image;
+DiagnosticMode replaces it and back; EmptySpaceSkipping off keeps it.
+"""
+import os
+
+import bvhv_pvtest as T
+from paraview import simple
+
+args = T.parse_args()
+if args.plugin:
+    T.load_plugin(args.plugin)
+c = T.Checker()
+
+reader = T.open_volume(os.path.join(args.data, "cthead.mha"))
+name = T.scalar_name(reader)
+rng = reader.PointData[name].GetRange()
+view = T.make_view(args.size)
+display = simple.Show(reader, view)
+display.Representation = "BVH Volume"
+simple.ColorBy(display, ("POINTS", name))
+lut, pwf = T.set_tf(display, name, 0.15, 0.25, scalar_range=rng)
+view.ResetCamera()
+
+
+def render(representation="BVH Volume"):
+    display.Representation = representation
+    simple.Render(view)
+    image = T.capture(view)
+    return image, (T.stats(display) if representation == "BVH Volume" else None)
+
+
+img1, s1 = render()
+print("TF1 (skin, 15%..25%):", T.format_stats(s1))
+c.check(s1["SkippingActive"] == 1, "TF1: skipping active")
+
+# 1. Opacity edit: only bone (35%..45%).
+T.set_tf(display, name, 0.35, 0.45, scalar_range=rng)
+img2, s2 = render()
+print("TF2 (bone, 35%..45%):", T.format_stats(s2))
+mx, mean, frac = T.diff(img1, img2)
+c.check(mx > 50 and frac > 0.05, "opacity edit changes the image (max |diff| %d, %.1f%% of pixels)"
+        % (mx, 100 * frac))
+c.check(s2["NumberOfActiveRegions"] < s1["NumberOfActiveRegions"],
+        "opacity edit changes the statistics: active regions %d -> %d"
+        % (s1["NumberOfActiveRegions"], s2["NumberOfActiveRegions"]))
+c.check(s2["NumberOfClusters"] != s1["NumberOfClusters"],
+        "clusters %d -> %d" % (s1["NumberOfClusters"], s2["NumberOfClusters"]))
+c.check(s2["ActivityPasses"] > s1["ActivityPasses"] and s2["ClusteringPasses"] > s1["ClusteringPasses"],
+        "a new activity pass and a new clustering (%s/%s -> %s/%s)"
+        % (s1["ActivityPasses"], s1["ClusteringPasses"], s2["ActivityPasses"], s2["ClusteringPasses"]))
+ref2, _ = render("Volume")
+c.image_equal("TF2: BVH Volume vs Volume", img2, ref2)
+
+# 2. Same zero set, lower peak: new image, same bits, no re-clustering.
+display.Representation = "BVH Volume"
+T.set_tf(display, name, 0.35, 0.45, peak=0.4, scalar_range=rng)
+img3, s3 = render()
+print("TF3 (bone, peak 0.4):", T.format_stats(s3))
+mx, _, frac = T.diff(img2, img3)
+c.check(mx > 10, "peak edit changes the image (max |diff| %d)" % mx)
+c.check(s3["NumberOfActiveRegions"] == s2["NumberOfActiveRegions"]
+        and s3["ClusteringPasses"] == s2["ClusteringPasses"] and s3["BVHBuilds"] == s2["BVHBuilds"],
+        "peak edit keeps the active regions (%d) and re-clusters nothing (clustering passes %s -> %s, "
+        "BVH builds %s -> %s)" % (s3["NumberOfActiveRegions"], s2["ClusteringPasses"],
+                                  s3["ClusteringPasses"], s2["BVHBuilds"], s3["BVHBuilds"]))
+ref3, _ = render("Volume")
+c.image_equal("TF3: BVH Volume vs Volume", img3, ref3)
+
+# 3. Colour-only edit.
+display.Representation = "BVH Volume"
+lut.ApplyPreset("Grayscale", True)
+lut.RescaleTransferFunction(rng[0], rng[1])
+img4, s4 = render()
+print("TF4 (colour only):", T.format_stats(s4))
+mx, _, frac = T.diff(img3, img4)
+c.check(mx > 10, "colour edit changes the image (max |diff| %d)" % mx)
+c.check(s4["ClusteringPasses"] == s3["ClusteringPasses"] and s4["BVHBuilds"] == s3["BVHBuilds"],
+        "colour edit re-clusters nothing (clustering passes %s -> %s, activity passes %s -> %s)"
+        % (s3["ClusteringPasses"], s4["ClusteringPasses"], s3["ActivityPasses"], s4["ActivityPasses"]))
+ref4, _ = render("Volume")
+c.image_equal("TF4: BVH Volume vs Volume", img4, ref4)
+
+# 4. Mapper settings from Python.
+display.Representation = "BVH Volume"
+display.RegionSize = 16
+img5, s5 = render()
+print("RegionSize 16:", T.format_stats(s5))
+c.check(list(s5["EffectiveRegionSize"]) == [16, 16, 16] and s5["NumberOfRegions"] < s4["NumberOfRegions"],
+        "RegionSize=16 takes effect: region %s, regions %d -> %d"
+        % (s5["EffectiveRegionSize"], s4["NumberOfRegions"], s5["NumberOfRegions"]))
+c.image_equal("RegionSize 16 vs Volume", img5, ref4)
+display.ClusteringMethod = "SAT Cubes"
+img6, s6 = render()
+print("SAT cubes:", T.format_stats(s6))
+c.check(s6["NumberOfClusters"] != s5["NumberOfClusters"],
+        "ClusteringMethod=SAT Cubes takes effect: clusters %d (greedy) vs %d (SAT)"
+        % (s5["NumberOfClusters"], s6["NumberOfClusters"]))
+c.image_equal("SAT cubes vs Volume", img6, ref4)
+display.IntervalsPerQuery = 4
+img8, _ = render()
+c.image_equal("IntervalsPerQuery 4 vs Volume", img8, ref4)
+display.DiagnosticMode = "BVH Nodes Visited"
+img9, _ = render()
+mx, _, frac = T.diff(img9, ref4)
+c.check(mx > 10, "DiagnosticMode takes effect: the heat map differs from the rendering (max |diff| %d)"
+        % mx)
+display.DiagnosticMode = "Off"
+img10, _ = render()
+c.image_equal("DiagnosticMode back to Off vs Volume", img10, ref4)
+display.EmptySpaceSkipping = 0
+img7, s7 = render()
+c.check(s7["SkippingActive"] == 0, "EmptySpaceSkipping=0 takes effect (%s)" % s7["SkippingStatus"])
+c.image_equal("skipping off vs Volume", img7, ref4)
+
+c.finish()
