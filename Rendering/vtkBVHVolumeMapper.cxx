@@ -246,7 +246,9 @@ void vtkBVHVolumeMapper::UpdateSkipping(vtkRenderer* ren, vtkVolume* vol)
       size *= 2;
     }
   }
-  const vtkMTimeType dataTime = std::max(input->GetMTime(), scalars->GetMTime());
+  // Keyed on the scalar array itself (not the image): ParaView re-delivers
+  // pieces as new image objects around the same array.
+  const vtkMTimeType dataTime = scalars->GetMTime();
   if (!in.GridValid || in.GridScalars != scalars || in.GridDataTime != dataTime ||
     in.GridDims[0] != view.dims.x || in.GridDims[1] != view.dims.y || in.GridDims[2] != view.dims.z ||
     in.GridRegionSize[0] != size || in.GridApron != apron)
