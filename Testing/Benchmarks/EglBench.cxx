@@ -1,0 +1,799 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// bvhv_egl_bench: the mapper benchmark without X, for a GPU machine that has
+// EGL and no display (the device's H100: see scripts/gpu/).
+//
+// It makes its own EGL context (EGL_EXT_platform_device on the first device,
+// a pbuffer surface, a desktop GL 4.5 core context) and hands it to
+// vtkGenericOpenGLRenderWindow. Per volume and window size it renders the
+// same orbit with the stock vtkOpenGLGPUVolumeRayCastMapper, with
+// vtkBVHVolumeMapper with skipping off, and with skipping on (in-loop
+// requery automatic, and forced to 0), timing each frame up to glFinish().
+// It prints a Markdown table: first frame, median and min over the orbit,
+// speedup over stock (medians), max |RGBA byte difference| from the stock
+// image over every view (and how many pixels differ at all / by more than 2,
+// of those the stock image covers), and the mapper's statistics; plus, with skipping
+// on, the samples taken / the stock ray caster's samples / samples that read
+// a positive opacity (exact, from the mapper's diagnostic counts, first
+// view). The transfer functions are bench_mapper.py's. A last case per size
+// renders the first volume all opaque (skipping turns itself off).
+//
+//   bvhv_egl_bench [--size 1024,2048] [--views 12] [--volumes cthead,stent,...]
+//                  [--data DIR] [--platform device|default|surfaceless]
+//                  [--egl-device N] [--intervals K] [--no-dense] [--no-counts]
+//                  [--dump DIR]
+#include "TestVolumes.h"
+#include "vtkBVHVolumeMapper.h"
+
+#include <vtkCallbackCommand.h>
+#include <vtkCamera.h>
+#include <vtkColorTransferFunction.h>
+#include <vtkCommand.h>
+#include <vtkGenericOpenGLRenderWindow.h>
+#include <vtkImageData.h>
+#include <vtkNew.h>
+#include <vtkOpenGLGPUVolumeRayCastMapper.h>
+#include <vtkPNGWriter.h>
+#include <vtkPointData.h>
+#include <vtkPiecewiseFunction.h>
+#include <vtkRenderer.h>
+#include <vtkSmartPointer.h>
+#include <vtkUnsignedCharArray.h>
+#include <vtkVolume.h>
+#include <vtkVolumeProperty.h>
+#include <vtk_glew.h>
+
+#include <EGL/egl.h>
+#include <EGL/eglext.h>
+#include <dlfcn.h>
+
+#include <algorithm>
+#include <cctype>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <map>
+#include <sstream>
+#include <string>
+#include <vector>
+
+// ------------------------------------------------------- GLEW shim ----
+// Debian's GLEW is a GLX build: glewInit() loads every GL entry point
+// (glewContextInit) and then fails in glxewInit() with
+// GLEW_ERROR_NO_GLX_DISPLAY, since an EGL context has no GLX display. VTK
+// then leaves the window uninitialised and calls glewInit() again on every
+// frame (logging "GLEW could not be initialized" and marking the context as
+// new each time). This definition, exported from the executable
+// (--export-dynamic-symbol=glewInit), comes before libGLEW's in symbol
+// lookup: it calls the real one and reports success when the GL part
+// succeeded and only the GLX part failed. BVHV_EGL_NO_GLEW_SHIM=1 turns it off.
+extern "C" GLenum GLEWAPIENTRY glewInit(void)
+{
+  using Fn = GLenum (*)();
+  static Fn real = reinterpret_cast<Fn>(dlsym(RTLD_NEXT, "glewInit"));
+  if (!real)
+  {
+    std::fprintf(stderr, "glewInit shim: no libGLEW glewInit (%s)\n", dlerror());
+    return GLEW_ERROR_NO_GL_VERSION;
+  }
+  const GLenum r = real();
+  static const bool off = std::getenv("BVHV_EGL_NO_GLEW_SHIM") != nullptr;
+  return (r == GLEW_ERROR_NO_GLX_DISPLAY && !off) ? GLenum(GLEW_OK) : r;
+}
+
+namespace
+{
+
+// ---------------------------------------------------------------- EGL ----
+
+struct Egl
+{
+  EGLDisplay display = EGL_NO_DISPLAY;
+  EGLSurface surface = EGL_NO_SURFACE;
+  EGLContext context = EGL_NO_CONTEXT;
+  std::string how;
+};
+
+const char* eglErrorName(EGLint e)
+{
+  switch (e)
+  {
+    case EGL_SUCCESS: return "EGL_SUCCESS";
+    case EGL_NOT_INITIALIZED: return "EGL_NOT_INITIALIZED";
+    case EGL_BAD_ACCESS: return "EGL_BAD_ACCESS";
+    case EGL_BAD_ALLOC: return "EGL_BAD_ALLOC";
+    case EGL_BAD_ATTRIBUTE: return "EGL_BAD_ATTRIBUTE";
+    case EGL_BAD_CONFIG: return "EGL_BAD_CONFIG";
+    case EGL_BAD_CONTEXT: return "EGL_BAD_CONTEXT";
+    case EGL_BAD_DISPLAY: return "EGL_BAD_DISPLAY";
+    case EGL_BAD_MATCH: return "EGL_BAD_MATCH";
+    case EGL_BAD_PARAMETER: return "EGL_BAD_PARAMETER";
+    case EGL_BAD_SURFACE: return "EGL_BAD_SURFACE";
+    default: return "EGL error";
+  }
+}
+
+bool fail(const char* what)
+{
+  const EGLint e = eglGetError();
+  std::fprintf(stderr, "EGL: %s failed (%s, 0x%x)\n", what, eglErrorName(e), unsigned(e));
+  return false;
+}
+
+/// platform: "device" (EGL_EXT_platform_device, device number `device`),
+/// "surfaceless" (EGL_MESA_platform_surfaceless), "default" (EGL_DEFAULT_DISPLAY).
+bool makeEglContext(Egl& egl, const std::string& platform, int device, int width, int height)
+{
+  const char* clientExt = eglQueryString(EGL_NO_DISPLAY, EGL_EXTENSIONS);
+  std::printf("EGL client extensions: %s\n", clientExt ? clientExt : "(none)");
+  auto getPlatformDisplay = reinterpret_cast<PFNEGLGETPLATFORMDISPLAYEXTPROC>(
+    eglGetProcAddress("eglGetPlatformDisplayEXT"));
+  if (platform == "device")
+  {
+    auto queryDevices =
+      reinterpret_cast<PFNEGLQUERYDEVICESEXTPROC>(eglGetProcAddress("eglQueryDevicesEXT"));
+    auto queryDeviceString = reinterpret_cast<PFNEGLQUERYDEVICESTRINGEXTPROC>(
+      eglGetProcAddress("eglQueryDeviceStringEXT"));
+    if (!queryDevices || !getPlatformDisplay)
+    {
+      std::fprintf(stderr, "EGL: no eglQueryDevicesEXT / eglGetPlatformDisplayEXT\n");
+      return false;
+    }
+    EGLDeviceEXT devices[16];
+    EGLint count = 0;
+    if (!queryDevices(16, devices, &count) || count < 1)
+    {
+      return fail("eglQueryDevicesEXT");
+    }
+    for (EGLint i = 0; i < count; ++i)
+    {
+      const char* ext = queryDeviceString ? queryDeviceString(devices[i], EGL_EXTENSIONS) : nullptr;
+      std::printf("EGL device %d: %s\n", int(i), ext ? ext : "(no extensions)");
+    }
+    if (device >= count)
+    {
+      std::fprintf(stderr, "EGL: device %d asked for, %d found\n", device, int(count));
+      return false;
+    }
+    egl.display = getPlatformDisplay(EGL_PLATFORM_DEVICE_EXT, devices[device], nullptr);
+    egl.how = "EGL_EXT_platform_device, device " + std::to_string(device) + " of " +
+      std::to_string(count);
+  }
+  else if (platform == "surfaceless")
+  {
+    if (!getPlatformDisplay)
+    {
+      std::fprintf(stderr, "EGL: no eglGetPlatformDisplayEXT\n");
+      return false;
+    }
+    egl.display = getPlatformDisplay(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY, nullptr);
+    egl.how = "EGL_MESA_platform_surfaceless";
+  }
+  else
+  {
+    egl.display = eglGetDisplay(EGL_DEFAULT_DISPLAY);
+    egl.how = "EGL_DEFAULT_DISPLAY";
+  }
+  if (egl.display == EGL_NO_DISPLAY)
+  {
+    return fail("getting a display");
+  }
+  EGLint major = 0, minor = 0;
+  if (!eglInitialize(egl.display, &major, &minor))
+  {
+    return fail("eglInitialize");
+  }
+  std::printf("EGL %d.%d, vendor %s, display: %s\n", int(major), int(minor),
+    eglQueryString(egl.display, EGL_VENDOR), egl.how.c_str());
+  const EGLint configAttribs[] = { EGL_SURFACE_TYPE, EGL_PBUFFER_BIT, EGL_RED_SIZE, 8,
+    EGL_GREEN_SIZE, 8, EGL_BLUE_SIZE, 8, EGL_ALPHA_SIZE, 8, EGL_DEPTH_SIZE, 24,
+    EGL_RENDERABLE_TYPE, EGL_OPENGL_BIT, EGL_NONE };
+  EGLConfig config;
+  EGLint configs = 0;
+  if (!eglChooseConfig(egl.display, configAttribs, &config, 1, &configs) || configs < 1)
+  {
+    return fail("eglChooseConfig (pbuffer, RGBA8, depth 24, desktop GL)");
+  }
+  const EGLint pbufferAttribs[] = { EGL_WIDTH, width, EGL_HEIGHT, height, EGL_NONE };
+  egl.surface = eglCreatePbufferSurface(egl.display, config, pbufferAttribs);
+  if (egl.surface == EGL_NO_SURFACE)
+  {
+    return fail("eglCreatePbufferSurface");
+  }
+  if (!eglBindAPI(EGL_OPENGL_API))
+  {
+    return fail("eglBindAPI(EGL_OPENGL_API)");
+  }
+  const EGLint contextAttribs[] = { EGL_CONTEXT_MAJOR_VERSION, 4, EGL_CONTEXT_MINOR_VERSION, 5,
+    EGL_CONTEXT_OPENGL_PROFILE_MASK, EGL_CONTEXT_OPENGL_CORE_PROFILE_BIT, EGL_NONE };
+  egl.context = eglCreateContext(egl.display, config, EGL_NO_CONTEXT, contextAttribs);
+  if (egl.context == EGL_NO_CONTEXT)
+  {
+    return fail("eglCreateContext (GL 4.5 core)");
+  }
+  if (!eglMakeCurrent(egl.display, egl.surface, egl.surface, egl.context))
+  {
+    return fail("eglMakeCurrent");
+  }
+  return true;
+}
+
+// ------------------------------------------------------------ volumes ----
+
+struct VolumeSpec
+{
+  const char* file;
+  double start, full, alpha; // bench_mapper.py's transfer function
+};
+
+const std::map<std::string, VolumeSpec>& volumeSpecs()
+{
+  static const std::map<std::string, VolumeSpec> specs = {
+    { "ch2better", { "ch2better.nii.gz", 0.35, 0.60, 0.10 } },
+    { "mni152", { "mni152_2009a.nii.gz", 0.30, 0.60, 0.10 } },
+    { "inia19", { "inia19-t1-brain.nii.gz", 0.30, 0.60, 0.10 } },
+    { "cthead", { "cthead.mha", 0.45, 0.60, 0.15 } },
+    { "frog", { "frog.mha", 0.10, 0.30, 0.10 } },
+    { "lung1", { "lung1_image.nrrd", 0.42, 0.55, 0.10 } },
+    { "stent", { "stent.mha", 0.40, 0.60, 0.15 } },
+  };
+  return specs;
+}
+
+/// Zero up to `start` (fraction of the scalar range), a ramp to `alpha` at
+/// `full`, flat to the top; bench_mapper.py's colours.
+vtkSmartPointer<vtkVolumeProperty> transfer(
+  double lo, double hi, double start, double full, double alpha)
+{
+  auto p = vtkSmartPointer<vtkVolumeProperty>::New();
+  vtkNew<vtkPiecewiseFunction> o;
+  o->AddPoint(lo, 0.0);
+  if (start > 0)
+  {
+    o->AddPoint(lo + start * (hi - lo), 0.0);
+  }
+  o->AddPoint(lo + full * (hi - lo), alpha);
+  o->AddPoint(hi, alpha);
+  vtkNew<vtkColorTransferFunction> c;
+  c->AddRGBPoint(lo, 0.2, 0.1, 0.1);
+  c->AddRGBPoint(lo + 0.5 * (hi - lo), 0.9, 0.6, 0.4);
+  c->AddRGBPoint(hi, 1.0, 1.0, 0.9);
+  p->SetScalarOpacity(o);
+  p->SetColor(c);
+  p->SetInterpolationTypeToLinear();
+  return p;
+}
+
+// -------------------------------------------------------------- bench ----
+
+using Clock = std::chrono::steady_clock;
+using Image = std::vector<unsigned char>;
+
+struct Run
+{
+  double first = 0.0;  // ms
+  double median = 0.0; // ms
+  double min = 0.0;    // ms
+  std::vector<Image> frames; // first view, then every orbit view
+};
+
+struct Bench
+{
+  vtkGenericOpenGLRenderWindow* window;
+  vtkRenderer* renderer;
+  int size;
+
+  Image pixels()
+  {
+    vtkNew<vtkUnsignedCharArray> a;
+    window->GetRGBACharPixelData(0, 0, size - 1, size - 1, 0, a);
+    const unsigned char* p = a->GetPointer(0);
+    return Image(p, p + std::size_t(size) * size * 4);
+  }
+
+  double renderTimed()
+  {
+    const auto t = Clock::now();
+    window->Render();
+    glFinish();
+    return std::chrono::duration<double, std::milli>(Clock::now() - t).count();
+  }
+
+  /// First frame (the mapper's set-up included), then `views` frames over an
+  /// orbit; keepFrames keeps every frame's pixels (else the first only).
+  Run run(vtkVolumeMapper* mapper, vtkImageData* image, vtkVolumeProperty* prop, int views,
+    bool keepFrames)
+  {
+    Run r;
+    renderer->RemoveAllViewProps();
+    mapper->SetInputData(image);
+    if (auto* gpu = vtkGPUVolumeRayCastMapper::SafeDownCast(mapper))
+    {
+      gpu->SetAutoAdjustSampleDistances(0);
+      const double* spacing = image->GetSpacing();
+      gpu->SetSampleDistance(0.5 * std::min({ spacing[0], spacing[1], spacing[2] }));
+    }
+    vtkNew<vtkVolume> vol;
+    vol->SetMapper(mapper);
+    vol->SetProperty(prop);
+    renderer->AddVolume(vol);
+    vtkNew<vtkCamera> cam;
+    renderer->SetActiveCamera(cam);
+    renderer->ResetCamera();
+    cam->Elevation(20);
+    cam->OrthogonalizeViewUp();
+    renderer->ResetCameraClippingRange();
+    r.first = renderTimed();
+    r.frames.push_back(pixels());
+    std::vector<double> times;
+    for (int v = 0; v < views; ++v)
+    {
+      cam->Azimuth(360.0 / views);
+      renderer->ResetCameraClippingRange();
+      times.push_back(renderTimed());
+      if (keepFrames)
+      {
+        r.frames.push_back(pixels());
+      }
+    }
+    renderer->RemoveAllViewProps();
+    if (times.empty())
+    {
+      times.push_back(r.first);
+    }
+    std::vector<double> sorted = times;
+    std::sort(sorted.begin(), sorted.end());
+    const std::size_t n = sorted.size();
+    r.median = n % 2 ? sorted[n / 2] : 0.5 * (sorted[n / 2 - 1] + sorted[n / 2]);
+    r.min = sorted.front();
+    return r;
+  }
+
+  /// Sum over pixels of a diagnostic count (exact 24-bit integer in RGB), first view.
+  long long count(vtkBVHVolumeMapper* m, vtkImageData* image, vtkVolumeProperty* prop, int mode)
+  {
+    m->SetDiagnosticMode(mode);
+    m->SetDiagnosticCounts(true);
+    Run r = run(m, image, prop, 0, false);
+    m->SetDiagnosticMode(vtkBVHVolumeMapper::DIAGNOSTIC_OFF);
+    m->SetDiagnosticCounts(false);
+    long long total = 0;
+    const Image& px = r.frames.front();
+    for (std::size_t i = 0; i < px.size(); i += 4)
+    {
+      if (px[i + 3])
+      {
+        total += px[i] + 256LL * px[i + 1] + 65536LL * px[i + 2];
+      }
+    }
+    return total;
+  }
+};
+
+/// |RGBA byte difference| over every frame: the largest, and how many pixels
+/// differ at all, by more than 2, and are covered (alpha > 0) in `b`.
+struct Diff
+{
+  int max = 0;
+  long long over0 = 0;
+  long long over2 = 0;
+  long long covered = 0;
+};
+
+Diff diffImages(const std::vector<Image>& a, const std::vector<Image>& b)
+{
+  Diff d;
+  if (a.size() != b.size())
+  {
+    d.max = 256;
+    return d;
+  }
+  for (std::size_t f = 0; f < a.size(); ++f)
+  {
+    if (a[f].size() != b[f].size())
+    {
+      d.max = 256;
+      return d;
+    }
+    for (std::size_t i = 0; i < a[f].size(); i += 4)
+    {
+      int m = 0;
+      for (int c = 0; c < 4; ++c)
+      {
+        m = std::max(m, std::abs(int(a[f][i + c]) - int(b[f][i + c])));
+      }
+      d.max = std::max(d.max, m);
+      d.over0 += m > 0;
+      d.over2 += m > 2;
+      d.covered += b[f][i + 3] > 0;
+    }
+  }
+  return d;
+}
+
+/// Writes an RGBA image (bottom-up rows, as read back) as PNG.
+void writePng(const std::string& path, const Image& px, int size)
+{
+  vtkNew<vtkImageData> img;
+  img->SetDimensions(size, size, 1);
+  img->AllocateScalars(VTK_UNSIGNED_CHAR, 4);
+  std::memcpy(img->GetScalarPointer(), px.data(), px.size());
+  vtkNew<vtkPNGWriter> w;
+  w->SetFileName(path.c_str());
+  w->SetInputData(img);
+  w->Write();
+}
+
+std::string fileLabel(std::string s)
+{
+  for (char& c : s)
+  {
+    if (!std::isalnum(static_cast<unsigned char>(c)))
+    {
+      c = '_';
+    }
+  }
+  return s;
+}
+
+std::vector<std::string> split(const std::string& s)
+{
+  std::vector<std::string> out;
+  std::stringstream in(s);
+  std::string item;
+  while (std::getline(in, item, ','))
+  {
+    if (!item.empty())
+    {
+      out.push_back(item);
+    }
+  }
+  return out;
+}
+
+const char* glString(GLenum name)
+{
+  const GLubyte* s = glGetString(name);
+  return s ? reinterpret_cast<const char*>(s) : "(null)";
+}
+
+void usage()
+{
+  std::printf("bvhv_egl_bench [--size 1024,2048] [--views 12] [--volumes a,b,...] [--data DIR]\n"
+              "               [--platform device|default|surfaceless] [--egl-device N]\n"
+              "               [--intervals K] [--no-dense] [--no-counts] [--dump DIR]\n"
+              "--dump DIR writes the first view of the stock and the ESS-on image as PNG.\n");
+}
+
+} // namespace
+
+int main(int argc, char* argv[])
+{
+  std::vector<int> sizes = { 1024, 2048 };
+  int views = 12;
+  std::vector<std::string> names = { "cthead", "stent", "frog", "ch2better", "lung1" };
+  std::string dataDir = std::getenv("BVHV_DATA_DIR") ? std::getenv("BVHV_DATA_DIR") : BVHV_DATA_DIR;
+  std::string platform = "device";
+  int eglDevice = 0;
+  int intervals = 16;
+  bool dense = true;
+  bool counts = true;
+  std::string dumpDir;
+  for (int i = 1; i < argc; ++i)
+  {
+    const std::string a = argv[i];
+    auto next = [&]() -> std::string {
+      if (i + 1 >= argc)
+      {
+        usage();
+        std::exit(2);
+      }
+      return argv[++i];
+    };
+    if (a == "--size")
+    {
+      sizes.clear();
+      for (const auto& s : split(next()))
+      {
+        sizes.push_back(std::atoi(s.c_str()));
+      }
+    }
+    else if (a == "--views")
+    {
+      views = std::atoi(next().c_str());
+    }
+    else if (a == "--volumes")
+    {
+      names = split(next());
+    }
+    else if (a == "--data")
+    {
+      dataDir = next();
+    }
+    else if (a == "--platform")
+    {
+      platform = next();
+    }
+    else if (a == "--egl-device")
+    {
+      eglDevice = std::atoi(next().c_str());
+    }
+    else if (a == "--intervals")
+    {
+      intervals = std::atoi(next().c_str());
+    }
+    else if (a == "--no-dense")
+    {
+      dense = false;
+    }
+    else if (a == "--dump")
+    {
+      dumpDir = next();
+    }
+    else if (a == "--no-counts")
+    {
+      counts = false;
+    }
+    else
+    {
+      usage();
+      return a == "--help" || a == "-h" ? 0 : 2;
+    }
+  }
+  for (const auto& n : names)
+  {
+    if (!volumeSpecs().count(n))
+    {
+      std::fprintf(stderr, "unknown volume %s\n", n.c_str());
+      return 2;
+    }
+  }
+  if (sizes.empty() || names.empty())
+  {
+    usage();
+    return 2;
+  }
+  const int maxSize = *std::max_element(sizes.begin(), sizes.end());
+
+  Egl egl;
+  if (!makeEglContext(egl, platform, eglDevice, maxSize, maxSize))
+  {
+    return 1;
+  }
+
+  vtkNew<vtkGenericOpenGLRenderWindow> window;
+  // VTK asks the window to make its context current and whether it is: the
+  // context is ours, current on this thread for the whole run.
+  vtkNew<vtkCallbackCommand> makeCurrent;
+  makeCurrent->SetClientData(&egl);
+  makeCurrent->SetCallback([](vtkObject*, unsigned long, void* clientData, void*) {
+    auto* e = static_cast<Egl*>(clientData);
+    if (eglGetCurrentContext() != e->context)
+    {
+      eglMakeCurrent(e->display, e->surface, e->surface, e->context);
+    }
+  });
+  window->AddObserver(vtkCommand::WindowMakeCurrentEvent, makeCurrent);
+  window->SetMultiSamples(0);
+  window->SetReadyForRendering(true);
+  window->SetIsCurrent(true);
+  window->SetSize(sizes.front(), sizes.front());
+  window->InitializeFromCurrentContext();
+  vtkNew<vtkRenderer> renderer;
+  window->AddRenderer(renderer);
+
+  std::printf("GL_VENDOR: %s\nGL_RENDERER: %s\nGL_VERSION: %s\nGL_SHADING_LANGUAGE_VERSION: %s\n",
+    glString(GL_VENDOR), glString(GL_RENDERER), glString(GL_VERSION),
+    glString(GL_SHADING_LANGUAGE_VERSION));
+  std::fflush(stdout);
+
+  // Load every volume once.
+  struct Loaded
+  {
+    std::string name;
+    vtkSmartPointer<vtkImageData> image;
+    vtkSmartPointer<vtkVolumeProperty> prop;
+    vtkSmartPointer<vtkVolumeProperty> opaque;
+  };
+  std::vector<Loaded> volumes;
+  for (const auto& n : names)
+  {
+    const VolumeSpec& spec = volumeSpecs().at(n);
+    Loaded l;
+    l.name = n;
+    try
+    {
+      l.image = bvhv::test::readImage(dataDir + "/" + spec.file);
+    }
+    catch (const std::exception& e)
+    {
+      std::fprintf(stderr, "skipping %s: %s\n", n.c_str(), e.what());
+      continue;
+    }
+    double range[2];
+    l.image->GetScalarRange(range);
+    l.prop = transfer(range[0], range[1], spec.start, spec.full, spec.alpha);
+    l.opaque = transfer(range[0], range[1], 0.0, 0.0, 0.5);
+    int dims[3];
+    l.image->GetDimensions(dims);
+    std::printf("volume %s: %dx%dx%d, %s, range %g..%g\n", n.c_str(), dims[0], dims[1], dims[2],
+      l.image->GetScalarTypeAsString(), range[0], range[1]);
+    volumes.push_back(l);
+  }
+  if (volumes.empty())
+  {
+    std::fprintf(stderr, "no volume could be read from %s\n", dataDir.c_str());
+    return 1;
+  }
+
+  bool checkedReadback = false;
+  std::vector<double> speedAuto, speedZero;
+  for (int size : sizes)
+  {
+    window->SetSize(size, size);
+    Bench bench{ window, renderer, size };
+    std::printf("\n### window %d^2, %d views, sample distance 0.5 x min spacing, times in ms "
+                "(first frame; median and min over the orbit, each frame up to glFinish)\n\n",
+      size, views);
+    const char* header[] = { "volume", "size", "renderer", "first", "median", "min", "speedup",
+      "maxdiff", "px diff >0 / >2 / covered", "skipping", "region", "active", "clusters", "nodes", "samples", "stock samples",
+      "useful", "T_act+clu+bvh+up ms", "ESS host+GPU KiB" };
+    std::printf("|");
+    for (const char* h : header)
+    {
+      std::printf(" %s |", h);
+    }
+    std::printf("\n|");
+    for (std::size_t i = 0; i < sizeof(header) / sizeof(header[0]); ++i)
+    {
+      std::printf("---|");
+    }
+    std::printf("\n");
+    std::fflush(stdout);
+
+    std::vector<std::pair<const Loaded*, bool>> cases;
+    for (const auto& l : volumes)
+    {
+      cases.emplace_back(&l, false);
+    }
+    if (dense)
+    {
+      cases.emplace_back(&volumes.front(), true);
+    }
+    for (const auto& c : cases)
+    {
+      const Loaded& l = *c.first;
+      const bool opaque = c.second;
+      vtkVolumeProperty* prop = opaque ? l.opaque.Get() : l.prop.Get();
+      const std::string label = l.name + (opaque ? " (all opaque)" : "");
+
+      vtkNew<vtkOpenGLGPUVolumeRayCastMapper> stock;
+      Run ref = bench.run(stock, l.image, prop, views, true);
+      stock->ReleaseGraphicsResources(window);
+      std::printf("| %s | %d | stock GPU | %.1f | %.2f | %.2f | 1.00 | 0 | | | | | | | | | | | |\n",
+        label.c_str(), size, ref.first, ref.median, ref.min);
+      std::fflush(stdout);
+      if (!dumpDir.empty())
+      {
+        writePng(dumpDir + "/" + fileLabel(label) + "_" + std::to_string(size) + "_stock.png",
+          ref.frames.front(), size);
+      }
+      if (!checkedReadback)
+      {
+        // GetRGBACharPixelData reads VTK's own framebuffer; check it holds
+        // the image (something drawn) once.
+        long covered = 0;
+        for (std::size_t i = 3; i < ref.frames.front().size(); i += 4)
+        {
+          covered += ref.frames.front()[i] ? 1 : 0;
+        }
+        std::printf("(readback check: %ld of %d pixels with alpha > 0 in the stock first view)\n",
+          covered, size * size);
+        checkedReadback = true;
+      }
+
+      struct Variant
+      {
+        const char* name;
+        bool ess;
+        int requery;
+      };
+      const Variant variants[] = { { "BVH, ESS off", false, -1 },
+        { "BVH, ESS on, requery auto", true, -1 }, { "BVH, ESS on, requery 0", true, 0 } };
+      for (const Variant& v : variants)
+      {
+        if (opaque && v.requery == 0)
+        {
+          continue; // skipping turns itself off: same shader as requery auto
+        }
+        vtkNew<vtkBVHVolumeMapper> m;
+        m->SetEmptySpaceSkipping(v.ess);
+        m->SetInLoopRequery(v.requery);
+        m->SetIntervalsPerQuery(intervals);
+        Run r = bench.run(m, l.image, prop, views, true);
+        const Diff diff = diffImages(r.frames, ref.frames);
+        if (!dumpDir.empty() && v.ess && v.requery < 0)
+        {
+          writePng(dumpDir + "/" + fileLabel(label) + "_" + std::to_string(size) + "_bvh.png",
+            r.frames.front(), size);
+        }
+        const double speed = ref.median / r.median;
+        std::string state;
+        if (!v.ess)
+        {
+          state = "off";
+        }
+        else if (m->GetSkippingActive())
+        {
+          state = "on";
+        }
+        else
+        {
+          state = std::string("not active: ") + m->GetSkippingStatus();
+        }
+        std::string samples, stockSamples, useful;
+        if (counts && v.ess && m->GetSkippingActive() && v.requery < 0)
+        {
+          samples = std::to_string(bench.count(m, l.image, prop, vtkBVHVolumeMapper::DIAGNOSTIC_SAMPLES));
+          useful = std::to_string(
+            bench.count(m, l.image, prop, vtkBVHVolumeMapper::DIAGNOSTIC_USEFUL_SAMPLES));
+          m->SetEmptySpaceSkipping(false);
+          stockSamples =
+            std::to_string(bench.count(m, l.image, prop, vtkBVHVolumeMapper::DIAGNOSTIC_SAMPLES));
+          m->SetEmptySpaceSkipping(true);
+        }
+        const int* rs = m->GetEffectiveRegionSize();
+        char region[64] = "";
+        char active[64] = "";
+        char clusters[32] = "";
+        char nodes[32] = "";
+        char passes[96] = "";
+        if (v.ess && m->GetNumberOfRegions() > 0)
+        {
+          std::snprintf(region, sizeof(region), "%d", rs[0]);
+          std::snprintf(active, sizeof(active), "%lld/%lld (%.1f%%)",
+            (long long)m->GetNumberOfActiveRegions(), (long long)m->GetNumberOfRegions(),
+            100.0 * m->GetNumberOfActiveRegions() / double(m->GetNumberOfRegions()));
+          std::snprintf(clusters, sizeof(clusters), "%lld", (long long)m->GetNumberOfClusters());
+          std::snprintf(nodes, sizeof(nodes), "%lld", (long long)m->GetNumberOfBVHNodes());
+          std::snprintf(passes, sizeof(passes), "%.2f+%.2f+%.2f+%.2f (grid %.1f)",
+            m->GetLastActivityTime(), m->GetLastClusteringTime(), m->GetLastBVHBuildTime(),
+            m->GetLastUploadTime(), m->GetLastRegionGridTime());
+        }
+        std::printf("| %s | %d | %s | %.1f | %.2f | %.2f | %.2f | %d | %lld / %lld / %lld | %s | %s | "
+                    "%s | %s | %s | %s | %s | %s | %s | %.0f |\n",
+          label.c_str(), size, v.name, r.first, r.median, r.min, speed, diff.max, diff.over0,
+          diff.over2, diff.covered, state.c_str(), region,
+          active, clusters, nodes, samples.c_str(), stockSamples.c_str(), useful.c_str(), passes,
+          (m->GetHostMemoryBytes() + m->GetGPUMemoryBytes()) / 1024.0);
+        std::fflush(stdout);
+        if (!opaque && v.ess)
+        {
+          (v.requery < 0 ? speedAuto : speedZero).push_back(speed);
+        }
+        m->ReleaseGraphicsResources(window);
+      }
+    }
+  }
+  auto geo = [](const std::vector<double>& s) {
+    double sum = 0.0;
+    for (double x : s)
+    {
+      sum += std::log(x);
+    }
+    return s.empty() ? 0.0 : std::exp(sum / s.size());
+  };
+  std::printf("\ngeometric mean speedup over stock (median frame times, every size and volume): "
+              "ESS on, requery auto %.2fx; requery 0 %.2fx (%zu cases)\n",
+    geo(speedAuto), geo(speedZero), speedAuto.size());
+  std::printf("GL_RENDERER: %s | GL_VERSION: %s\n", glString(GL_RENDERER), glString(GL_VERSION));
+
+  renderer->RemoveAllViewProps();
+  window->Finalize();
+  eglMakeCurrent(egl.display, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
+  eglDestroyContext(egl.display, egl.context);
+  eglDestroySurface(egl.display, egl.surface);
+  eglTerminate(egl.display);
+  return 0;
+}
