@@ -396,6 +396,7 @@ void vtkBVHVolumeMapper::UpdateSkipping(vtkRenderer* ren, vtkVolume* vol)
       : 0;
   }
   const bool requery = this->InLoopRequery < 0 ? in.SoftwareGL == 0 : this->InLoopRequery > 0;
+  in.Pass->SetExactPositions(this->ExactSamplePositions);
   in.Pass->Configure(true, params.blend == bvhv::BlendMode::Isosurface, this->DiagnosticMode,
     this->DiagnosticCounts, requery, this->IntervalsPerQuery);
   this->SkippingActive = true;
@@ -435,6 +436,7 @@ void vtkBVHVolumeMapper::SetShaderParameters(vtkShaderProgram* program)
   program->SetUniformf("in_bvhMargin", 1.0f / 64.0f);
   program->SetUniform3f("in_bvhTexToVoxel", in.TexToVoxel);
   program->SetUniformf("in_bvhPadSteps", in.PadSteps);
+  program->SetUniformf("in_bvhNever", -3.4e38f);
   program->SetUniformf("in_bvhMergeGap", 1.0f + 2.0f * in.PadSteps);
   program->SetUniformf("in_bvhDiagnosticScale", static_cast<float>(this->DiagnosticScale));
 }
@@ -470,6 +472,7 @@ void vtkBVHVolumeMapper::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "DiagnosticMode: " << this->DiagnosticMode << "\n";
   os << indent << "InLoopRequery: " << this->InLoopRequery << "\n";
   os << indent << "IntervalsPerQuery: " << this->IntervalsPerQuery << "\n";
+  os << indent << "ExactSamplePositions: " << this->ExactSamplePositions << "\n";
   os << indent << "DiagnosticScale: " << this->DiagnosticScale << "\n";
   os << indent << "DiagnosticCounts: " << this->DiagnosticCounts << "\n";
   os << indent << "SkippingActive: " << this->SkippingActive << "\n";

@@ -54,7 +54,8 @@ public:
     DIAGNOSTIC_OFF = 0,
     DIAGNOSTIC_BVH_NODES = 1, ///< per-pixel BVH nodes visited, as a heat ramp
     DIAGNOSTIC_SAMPLES = 2,   ///< per-pixel samples taken, as a heat ramp
-    DIAGNOSTIC_USEFUL_SAMPLES = 3 ///< samples that read a positive opacity (composite)
+    DIAGNOSTIC_USEFUL_SAMPLES = 3, ///< samples that read a positive opacity (composite)
+    DIAGNOSTIC_MISSED_SAMPLES = 4  ///< verification: positive-opacity samples skipping would drop
   };
 
   ///@{
@@ -98,11 +99,14 @@ public:
   ///@{
   /// Diagnostic image instead of the rendering: BVH nodes visited, samples
   /// taken, or samples that read a positive opacity (composite only), per
-  /// pixel, black (0) to white (DiagnosticScale). With EmptySpaceSkipping off
+  /// pixel, black (0) to white (DiagnosticScale). DIAGNOSTIC_MISSED_SAMPLES
+  /// verifies the frame on the GPU at hand: every sample is taken, and the
+  /// count is of positive-opacity samples that skipping would have dropped
+  /// (composite only; an all-black image means lossless). With EmptySpaceSkipping off
   /// the image shows the stock ray caster's samples (every sample taken).
   /// DiagnosticCounts writes the exact count as a 24-bit integer in RGB
   /// (R = lowest byte) instead of the ramp, for benchmarks.
-  vtkSetClampMacro(DiagnosticMode, int, DIAGNOSTIC_OFF, DIAGNOSTIC_USEFUL_SAMPLES);
+  vtkSetClampMacro(DiagnosticMode, int, DIAGNOSTIC_OFF, DIAGNOSTIC_MISSED_SAMPLES);
   vtkGetMacro(DiagnosticMode, int);
   vtkSetClampMacro(DiagnosticScale, double, 1.0, 1.0e9);
   vtkGetMacro(DiagnosticScale, double);
@@ -119,6 +123,14 @@ public:
   /// All three give the same image.
   vtkSetClampMacro(InLoopRequery, int, -1, 1);
   vtkGetMacro(InLoopRequery, int);
+  /// On (default): a jump is made of the same float additions the stock ray
+  /// makes, so every sample lands bit-for-bit where the stock sample lands
+  /// (measured: identical images on llvmpipe and on an NVIDIA H100). Off: one
+  /// multiply-add per jump, faster on very sparse volumes on GPUs, images equal
+  /// up to float rounding of the sample positions.
+  vtkSetMacro(ExactSamplePositions, bool);
+  vtkGetMacro(ExactSamplePositions, bool);
+  vtkBooleanMacro(ExactSamplePositions, bool);
   /// Box intervals a ray collects per BVH walk (1..32, default 16).
   vtkSetClampMacro(IntervalsPerQuery, int, 1, 32);
   vtkGetMacro(IntervalsPerQuery, int);
@@ -171,6 +183,7 @@ protected:
   bool DiagnosticCounts = false;
   int InLoopRequery = -1;
   int IntervalsPerQuery = 16;
+  bool ExactSamplePositions = true;
 
   bool SkippingActive = false;
   std::string SkippingStatus = "not rendered yet";

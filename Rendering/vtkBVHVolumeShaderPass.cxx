@@ -79,7 +79,8 @@ bool vtkBVHVolumeShaderPass::PreReplaceShaderValues(std::string&, std::string&,
     "\n#define BVH_DIAGNOSTIC_COUNT " + (this->DiagnosticCounts ? "1" : "0") +
     "\n#define BVH_INLOOP_REQUERY " + (this->InLoopRequery ? "1" : "0") +
     "\n#define BVH_K " + std::to_string(this->IntervalsPerQuery) +
-    "\n#define BVH_TEX_WIDTH_LOG2 12\n" +
+    "\n#define BVH_TEX_WIDTH_LOG2 12" +
+    "\n#define BVH_EXACT_POSITIONS " + (this->ExactPositions ? "1" : "0") + "\n" +
     vtkBVHVolumeQueryFS + "\n" + vtkBVHVolumeDecFS;
   insertAfter(fs, "//VTK::Termination::Dec", dec);
   insertAfter(fs, "//VTK::Shading::Init", vtkBVHVolumeInitFS);
@@ -95,11 +96,14 @@ bool vtkBVHVolumeShaderPass::PostReplaceShaderValues(std::string&, std::string&,
   {
     return true;
   }
-  if (this->DiagnosticMode == 3)
+  if (this->DiagnosticMode == 3 || this->DiagnosticMode == 4)
   {
-    // Count the samples that read a positive opacity (composite blending).
+    // Count the samples that read a positive opacity (composite blending),
+    // or those of them that skipping would have dropped.
     vtkShaderProgram::Substitute(fs, "g_srcColor.a = computeOpacity(scalar);",
-      "g_srcColor.a = computeOpacity(scalar);\n      g_bvhUseful += g_srcColor.a > 0.0 ? 1 : 0;",
+      "g_srcColor.a = computeOpacity(scalar);\n"
+      "      g_bvhUseful += g_srcColor.a > 0.0 ? 1 : 0;\n"
+      "      g_bvhMissed += (g_srcColor.a > 0.0 && g_currentT < g_bvhResumeT) ? 1 : 0;",
       false);
   }
   if (!this->Isosurface)

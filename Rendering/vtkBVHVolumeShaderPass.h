@@ -42,6 +42,16 @@ public:
     bool inLoopRequery, int intervalsPerQuery = 16);
   bool GetSkipping() const { return this->Skipping; }
 
+  /// Jumps by repeated additions (bit-identical positions) or one multiply-add.
+  void SetExactPositions(bool exact)
+  {
+    if (exact != this->ExactPositions)
+    {
+      this->ExactPositions = exact;
+      this->ShaderStage.Modified();
+    }
+  }
+
   /// True if the last built shader held every insertion point; false means
   /// the stock template changed and skipping had to stay out.
   bool GetLastInjectionOk() const { return this->LastInjectionOk; }
@@ -71,6 +81,7 @@ private:
   int DiagnosticMode = 0;
   bool DiagnosticCounts = false;
   bool InLoopRequery = true;
+  bool ExactPositions = true;
   int IntervalsPerQuery = 16;
   bool LastInjectionOk = true;
   vtkTimeStamp ShaderStage;

@@ -21,6 +21,13 @@ bool g_bvhMore = false;
 bool g_bvhJumped = false;
 int g_bvhSamples = 0;
 int g_bvhUseful = 0;
+// Verification (BVH_DIAGNOSTIC 4): the step where skipping would resume, and
+// the samples with positive opacity that skipping would have dropped.
+float g_bvhResumeT = 0.0;
+// See the jump loop: a value no position takes (-3.4e38), and a sink.
+uniform float in_bvhNever;
+int g_bvhFold = 0;
+int g_bvhMissed = 0;
 
 // Collects the intervals ahead of the sample at step `t0` (position `pos`).
 void bvhCollect(vec3 pos, float t0)

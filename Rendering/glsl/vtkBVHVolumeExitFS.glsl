@@ -1,12 +1,17 @@
   // BVHVolume diagnostic output instead of the rendering: BVH_DIAGNOSTIC
   // 1 = BVH nodes visited, 2 = samples taken, 3 = samples taken that read a
-  // positive opacity (composite blending). BVH_DIAGNOSTIC_COUNT 0 draws a
+  // positive opacity (composite blending), 4 = verification: every sample is
+  // taken and the count is of samples with positive opacity that skipping
+  // would have dropped (0 everywhere = lossless; composite blending).
+  // BVH_DIAGNOSTIC_COUNT 0 draws a
   // heat ramp over in_bvhDiagnosticScale; 1 writes the exact count as a
   // 24-bit integer in RGB (R lowest byte), for benchmarks.
+// The sink is read, so the jump loop's use of each position stays.
+  g_fragColor.a += float(g_bvhFold) * 1.0e-30;
 #if BVH_DIAGNOSTIC
   {
     int bvhCount = BVH_DIAGNOSTIC == 1 ? g_bvhNodesVisited
-                                        : (BVH_DIAGNOSTIC == 2 ? g_bvhSamples : g_bvhUseful);
+      : (BVH_DIAGNOSTIC == 2 ? g_bvhSamples : (BVH_DIAGNOSTIC == 3 ? g_bvhUseful : g_bvhMissed));
 #if BVH_DIAGNOSTIC_COUNT
     g_fragColor = vec4(float(bvhCount % 256), float((bvhCount / 256) % 256),
       float((bvhCount / 65536) % 256), 255.0) / 255.0;

@@ -18,17 +18,29 @@
         vec2 bvhIv = g_bvhLeaves[g_bvhNext];
         ++g_bvhNext;
         float bvhJump = max(ceil(bvhIv.x) - in_bvhPadSteps - g_currentT, 0.0);
+#if BVH_DIAGNOSTIC == 4
+        // Verification: take every sample, remember where skipping would resume.
+        g_bvhResumeT = g_currentT + bvhJump;
+        bvhJump = 0.0;
+#endif
         if (bvhJump > 0.0)
         {
+#if BVH_EXACT_POSITIONS
           // Step by step, as the stock loop advances: the same float
           // additions give bit-identical sample positions (bvhJump * g_dirStep
-          // would round differently, and a MIP maximum or an isosurface
-          // crossing near a step can move by that rounding).
+          // rounds differently, and a MIP maximum, an isosurface crossing or
+          // a steep opacity ramp near a sample can move by that rounding).
           int bvhSteps = int(bvhJump);
           for (int bvhStep = 0; bvhStep < bvhSteps; ++bvhStep)
           {
             g_dataPos += g_dirStep;
+            // Every intermediate position is used, so an optimising compiler
+            // cannot fold the additions into one multiply-add (NVIDIA does).
+            g_bvhFold += g_dataPos.x == in_bvhNever ? 1 : 0;
           }
+#else
+          g_dataPos += bvhJump * g_dirStep;
+#endif
           g_currentT += bvhJump;
           g_bvhJumped = true;
           // The stock loop stops after the sample at T when T >= g_terminatePointMax,
@@ -48,7 +60,12 @@
       }
       else
       {
+#if BVH_DIAGNOSTIC == 4
+        g_bvhResumeT = 3.0e38; // skipping would end the ray here
+        g_bvhLastT = 3.0e38;
+#else
         break;
+#endif
       }
     }
     ++g_bvhSamples;

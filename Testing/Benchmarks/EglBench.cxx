@@ -7,7 +7,7 @@
 // vtkGenericOpenGLRenderWindow. Per volume and window size it renders the
 // same orbit with the stock vtkOpenGLGPUVolumeRayCastMapper, with
 // vtkBVHVolumeMapper with skipping off, and with skipping on (in-loop
-// requery automatic, and forced to 0), timing each frame up to glFinish().
+// with exact sample positions, and with fast positions), timing each frame up to glFinish().
 // It prints a Markdown table: first frame, median and min over the orbit,
 // speedup over stock (medians), max |RGBA byte difference| from the stock
 // image over every view (and how many pixels differ at all / by more than 2,
@@ -697,10 +697,11 @@ int main(int argc, char* argv[])
       {
         const char* name;
         bool ess;
-        int requery;
+        int requery; // 0 here: the fast-positions variant (ExactSamplePositions off)
       };
       const Variant variants[] = { { "BVH, ESS off", false, -1 },
-        { "BVH, ESS on, requery auto", true, -1 }, { "BVH, ESS on, requery 0", true, 0 } };
+        { "BVH, ESS on (exact positions)", true, -1 },
+        { "BVH, ESS on, fast positions", true, 0 } };
       for (const Variant& v : variants)
       {
         if (opaque && v.requery == 0)
@@ -709,7 +710,7 @@ int main(int argc, char* argv[])
         }
         vtkNew<vtkBVHVolumeMapper> m;
         m->SetEmptySpaceSkipping(v.ess);
-        m->SetInLoopRequery(v.requery);
+        m->SetExactSamplePositions(v.requery != 0);
         m->SetIntervalsPerQuery(intervals);
         Run r = bench.run(m, l.image, prop, views, true);
         const Diff diff = diffImages(r.frames, ref.frames);
@@ -738,6 +739,10 @@ int main(int argc, char* argv[])
           samples = std::to_string(bench.count(m, l.image, prop, vtkBVHVolumeMapper::DIAGNOSTIC_SAMPLES));
           useful = std::to_string(
             bench.count(m, l.image, prop, vtkBVHVolumeMapper::DIAGNOSTIC_USEFUL_SAMPLES));
+          // Verification on this GPU: positive-opacity samples skipping would drop.
+          useful += " (missed " +
+            std::to_string(bench.count(m, l.image, prop, vtkBVHVolumeMapper::DIAGNOSTIC_MISSED_SAMPLES)) +
+            ")";
           m->SetEmptySpaceSkipping(false);
           stockSamples =
             std::to_string(bench.count(m, l.image, prop, vtkBVHVolumeMapper::DIAGNOSTIC_SAMPLES));
@@ -785,7 +790,7 @@ int main(int argc, char* argv[])
     return s.empty() ? 0.0 : std::exp(sum / s.size());
   };
   std::printf("\ngeometric mean speedup over stock (median frame times, every size and volume): "
-              "ESS on, requery auto %.2fx; requery 0 %.2fx (%zu cases)\n",
+              "ESS on (exact positions) %.2fx; fast positions %.2fx (%zu cases)\n",
     geo(speedAuto), geo(speedZero), speedAuto.size());
   std::printf("GL_RENDERER: %s | GL_VERSION: %s\n", glString(GL_RENDERER), glString(GL_VERSION));
 

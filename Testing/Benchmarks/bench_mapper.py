@@ -171,16 +171,22 @@ def main():
         fname, start, full, alpha = VOLUMES[name]
         image = read(os.path.join(DATA, fname))
         lo, hi = image.GetScalarRange()
-        prop = transfer(lo, hi, 0.0, 0.0, 0.5) if dense else transfer(lo, hi, start, full, alpha)
+        def make_prop():
+            # A fresh property per renderer: vtkFixedPointVolumeRayCastMapper
+            # creates a default gradient-opacity function on the property it
+            # renders, which would turn gradient opacity on for the others.
+            return transfer(lo, hi, 0.0, 0.0, 0.5) if dense else transfer(lo, hi, start, full, alpha)
+        prop = make_prop()
         label = name + (" (all opaque)" if dense else "")
         first, median, ref = bench.run(vtkOpenGLGPUVolumeRayCastMapper(), image, prop, args.views)
         print("| %s | stock GPU | %.0f | %.1f | 1.00 | 0 | | | | | | |" % (label, first * 1e3, median * 1e3), flush=True)
         fixed_median = None
         if not args.no_fixed and not dense:
-            f_first, fixed_median, f_px = bench.run(vtkFixedPointVolumeRayCastMapper(), image, prop, args.views)
+            f_first, fixed_median, f_px = bench.run(vtkFixedPointVolumeRayCastMapper(), image, make_prop(), args.views)
             print("| %s | fixed point (CPU) | %.0f | %.1f | %.2f | %d | | | | | | |"
                   % (label, f_first * 1e3, fixed_median * 1e3, median / fixed_median, max_diff(f_px, ref)), flush=True)
         m = bvhvolume.vtkBVHVolumeMapper()
+        prop = make_prop()
         b_first, b_median, b_px = bench.run(m, image, prop, args.views)
         speed = median / b_median
         state = ("on, size %d" % m.GetEffectiveRegionSize()[0]) if m.GetSkippingActive() else m.GetSkippingStatus()

@@ -11,6 +11,12 @@ target_link_libraries(TestLossless PRIVATE
 vtk_module_autoinit(TARGETS TestLossless MODULES
   VTK::RenderingOpenGL2 VTK::RenderingVolumeOpenGL2 VTK::InteractionStyle)
 gtest_discover_tests(TestLossless DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900 LABELS rendering)
+# The in-loop re-collect path that hardware GL uses, forced here with two
+# intervals per walk, on three volumes.
+add_test(NAME LosslessInLoopRequery
+  COMMAND TestLossless "--gtest_filter=*cthead*:*stent*:*frog*")
+set_tests_properties(LosslessInLoopRequery PROPERTIES LABELS rendering TIMEOUT 900
+  ENVIRONMENT "BVHV_TEST_REQUERY=1;BVHV_TEST_INTERVALS=2")
 
 # VTK regression-image tests (vtkRegressionTestImage) against committed
 # baselines rendered by the stock mapper: see TestRegressionImages.cxx.

@@ -243,9 +243,16 @@ TEST_P(Lossless, EssOnEqualsEssOffAndStock)
     off->SetEmptySpaceSkipping(false);
     vtkNew<vtkBVHVolumeMapper> on;
     on->SetMaxActiveFraction(1.0);
+    // The hardware path (collect more intervals inside the loop) on this
+    // machine too: BVHV_TEST_REQUERY=1, with few intervals per walk
+    // (BVHV_TEST_INTERVALS=2) so that rays re-collect often.
     if (const char* requery = std::getenv("BVHV_TEST_REQUERY"))
     {
       on->SetInLoopRequery(std::atoi(requery));
+    }
+    if (const char* k = std::getenv("BVHV_TEST_INTERVALS"))
+    {
+      on->SetIntervalsPerQuery(std::atoi(k));
     }
     for (vtkGPUVolumeRayCastMapper* m : { static_cast<vtkGPUVolumeRayCastMapper*>(stock.Get()),
            static_cast<vtkGPUVolumeRayCastMapper*>(off.Get()),
