@@ -50,12 +50,13 @@ uvec4 bvhTexel(int t)
 #endif
 }
 
-void bvhNode(uint index, out vec3 lo, out vec3 hi, out uint link)
+void bvhNodeSkip(uint index, out vec3 lo, out vec3 hi, out uint link, out uint skip)
 {
   int t = int(index) * 2;
   uvec4 a = bvhTexel(t);
   uvec4 b = bvhTexel(t + 1);
   link = a.w;
+  skip = b.w;
   lo = vec3(a.xyz) - in_bvhMargin;
   hi = vec3(b.xyz) + in_bvhMargin;
   // Faces at 0 widen only on axes that have a grid (in_bvhGridMax < 1e30),
@@ -64,6 +65,12 @@ void bvhNode(uint index, out vec3 lo, out vec3 hi, out uint link)
     bvec3(uvec3(equal(a.xyz, uvec3(0u))) & uvec3(lessThan(in_bvhGridMax, vec3(1.0e30))));
   lo = mix(lo, vec3(-BVH_OUTSIDE), atGridMin);
   hi = mix(hi, vec3(BVH_OUTSIDE), greaterThanEqual(vec3(b.xyz), in_bvhGridMax));
+}
+
+void bvhNode(uint index, out vec3 lo, out vec3 hi, out uint link)
+{
+  uint skip;
+  bvhNodeSkip(index, lo, hi, link, skip);
 }
 
 // Slab test clipped to [tmin, tmax]; iv = (enter, exit).
@@ -199,8 +206,8 @@ void bvhFirstLeaves(vec3 o, vec3 d, float t, float tmax)
   while (i != end)
   {
     ++g_bvhNodesVisited;
-    bvhNode(i, lo, hi, link);
-    uint skip = bvhTexel(int(i) * 2 + 1).w;
+    uint skip;
+    bvhNodeSkip(i, lo, hi, link, skip);
     bool entered = bvhIntersect(o, d, invD, flatAxis, lo, hi, t, tmax, hit) &&
       hit.x < bvhKthEnter();
     if (entered && link == BVH_LEAF)
