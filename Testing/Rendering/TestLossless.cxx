@@ -10,7 +10,8 @@
 // ESS is forced on (MaxActiveFraction 1) so every scene exercises the
 // skipping shader; the scene line says how many regions were active.
 //
-// Needs an X display (run under xvfb-run -a; scripts/test.sh does).
+// Uses the render window VTK offers: with Debian's X-only VTK that needs an X
+// display (xvfb-run -a; scripts/test.sh does), with an EGL/OSMesa VTK none.
 #include "RenderHelpers.h"
 #include "TestVolumes.h"
 
@@ -166,9 +167,15 @@ class Lossless : public ::testing::TestWithParam<std::string>
 
 TEST_P(Lossless, EssOnEqualsEssOffAndStock)
 {
-  if (!std::getenv("DISPLAY"))
+  // An X-only VTK (Debian's) aborts without a display; an EGL or OSMesa VTK
+  // (VTK_DEFAULT_OPENGL_WINDOW) needs none.
   {
-    FAIL() << "no X display: run under xvfb-run -a (VTK's Debian build renders through X)";
+    vtkNew<vtkRenderWindow> probe;
+    if (std::string(probe->GetClassName()).find("XOpenGL") != std::string::npos &&
+      !std::getenv("DISPLAY"))
+    {
+      FAIL() << probe->GetClassName() << " needs an X display: run under xvfb-run -a";
+    }
   }
   const std::string name = GetParam();
   vtkSmartPointer<vtkImageData> image = readImage(name);
