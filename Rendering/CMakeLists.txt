@@ -17,6 +17,7 @@ set(shader_files
   glsl/vtkBVHVolumeDecFS.glsl
   glsl/vtkBVHVolumeInitFS.glsl
   glsl/vtkBVHVolumeStepFS.glsl
+  glsl/vtkBVHVolumeNextFS.glsl
   glsl/vtkBVHVolumeExitFS.glsl)
 foreach(shader_file IN LISTS shader_files)
   vtk_encode_string(

@@ -8,6 +8,7 @@
 #include "vtkBVHVolumeDecFS.h"
 #include "vtkBVHVolumeExitFS.h"
 #include "vtkBVHVolumeInitFS.h"
+#include "vtkBVHVolumeNextFS.h"
 #include "vtkBVHVolumeQueryFS.h"
 #include "vtkBVHVolumeStepFS.h"
 
@@ -28,6 +29,60 @@ bool insertAfter(std::string& source, const std::string& tag, const std::string&
   source.insert(at + tag.size(), "\n" + code + "\n");
   return true;
 }
+
+// Finds VTK's "while (!g_exit)" sample loop (exactly one) and wraps it:
+//   for (;;) { <next interval> while (!g_exit) { ... } if (!g_bvhNeedNext) break;
+//              g_bvhNeedNext = false; }
+// Every way out of VTK's loop other than ours (its termination breaks,
+// g_exit) therefore also leaves the outer loop, and the code after the loop
+// (//VTK::Shading::Exit) runs once, as before.
+bool wrapSampleLoop(std::string& fs)
+{
+  const std::string loop = "while (!g_exit)";
+  const auto at = fs.find(loop);
+  if (at == std::string::npos || fs.find(loop, at + loop.size()) != std::string::npos)
+  {
+    return false;
+  }
+  auto open = fs.find('{', at + loop.size());
+  if (open == std::string::npos)
+  {
+    return false;
+  }
+  // Matching brace, skipping // comments.
+  int depth = 0;
+  std::size_t close = std::string::npos;
+  for (std::size_t i = open; i < fs.size(); ++i)
+  {
+    if (fs[i] == '/' && i + 1 < fs.size() && fs[i + 1] == '/')
+    {
+      i = fs.find('\n', i);
+      if (i == std::string::npos)
+      {
+        return false;
+      }
+      continue;
+    }
+    if (fs[i] == '{')
+    {
+      ++depth;
+    }
+    else if (fs[i] == '}' && --depth == 0)
+    {
+      close = i;
+      break;
+    }
+  }
+  if (close == std::string::npos)
+  {
+    return false;
+  }
+  fs.insert(close + 1,
+    "\n  if (!g_bvhNeedNext)\n  {\n    break;\n  }\n  g_bvhNeedNext = false;\n  }\n");
+  fs.insert(at, std::string("for (;;)\n  {\n") + vtkBVHVolumeNextFS + "\n  ");
+  return true;
+}
+
 } // namespace
 
 void vtkBVHVolumeShaderPass::Configure(bool skipping, bool isosurface, int diagnosticMode,
@@ -69,7 +124,8 @@ bool vtkBVHVolumeShaderPass::PreReplaceShaderValues(std::string&, std::string&,
   const bool tagsPresent = fs.find("//VTK::Termination::Dec") != std::string::npos &&
     fs.find("//VTK::Shading::Init") != std::string::npos &&
     fs.find("//VTK::Base::Impl") != std::string::npos &&
-    fs.find("//VTK::Picking::Exit") != std::string::npos;
+    fs.find("//VTK::Picking::Exit") != std::string::npos &&
+    fs.find("//VTK::Terminate::Impl") != std::string::npos;
   this->LastInjectionOk = tagsPresent;
   if (!tagsPresent)
   {
@@ -80,12 +136,15 @@ bool vtkBVHVolumeShaderPass::PreReplaceShaderValues(std::string&, std::string&,
     "\n#define BVH_INLOOP_REQUERY " + (this->InLoopRequery ? "1" : "0") +
     "\n#define BVH_K " + std::to_string(this->IntervalsPerQuery) +
     "\n#define BVH_TEX_WIDTH_LOG2 12" +
+    "\n#define BVH_ISOSURFACE " + (this->Isosurface ? "1" : "0") +
     "\n#define BVH_EXACT_POSITIONS " + (this->ExactPositions ? "1" : "0") + "\n" +
     vtkBVHVolumeQueryFS + "\n" + vtkBVHVolumeDecFS;
   insertAfter(fs, "//VTK::Termination::Dec", dec);
   insertAfter(fs, "//VTK::Shading::Init", vtkBVHVolumeInitFS);
   insertAfter(fs, "//VTK::Base::Impl", vtkBVHVolumeStepFS);
   insertAfter(fs, "//VTK::Picking::Exit", vtkBVHVolumeExitFS);
+  // Last statement of the sample loop: the first sample after a jump is done.
+  insertAfter(fs, "//VTK::Terminate::Impl", "#if BVH_ISOSURFACE\n    g_bvhJumped = false;\n#endif");
   return true;
 }
 
@@ -94,6 +153,15 @@ bool vtkBVHVolumeShaderPass::PostReplaceShaderValues(std::string&, std::string&,
 {
   if (!this->Acts(mapper) || !this->LastInjectionOk)
   {
+    return true;
+  }
+  // Wrap VTK's sample loop in a loop over intervals: the sample loop only
+  // tests whether the ray is past its interval and leaves; the jump to the
+  // next interval runs outside it (vtkBVHVolumeNextFS.glsl), so the code
+  // that every sample pays is one comparison.
+  if (!wrapSampleLoop(fs))
+  {
+    this->LastInjectionOk = false;
     return true;
   }
   if (this->DiagnosticMode == 3 || this->DiagnosticMode == 4)

@@ -19,6 +19,8 @@ int g_bvhIntervals = 0;
 bool g_bvhMore = false;
 // True for the first sample after a jump.
 bool g_bvhJumped = false;
+// Set when VTK's sample loop is left for the next interval.
+bool g_bvhNeedNext = false;
 int g_bvhSamples = 0;
 int g_bvhUseful = 0;
 // Verification (BVH_DIAGNOSTIC 4): the step where skipping would resume, and

@@ -1,0 +1,75 @@
+    // BVHVolume: the ray is past its current interval (or starts): take the
+    // next one and jump a whole number of steps to it, so every sample taken
+    // is one the stock ray caster takes; no interval left ends the ray
+    // ("break" leaves the loop around VTK's sample loop, see
+    // vtkBVHVolumeShaderPass.cxx). BVH_INLOOP_REQUERY 1 collects more
+    // intervals when the list runs out; 0 takes every remaining sample.
+    if (in_bvhActive == 0)
+    {
+      g_bvhLastT = 3.0e38;
+    }
+    else
+    {
+#if BVH_INLOOP_REQUERY
+      if (g_bvhNext >= g_bvhIntervals && g_bvhMore)
+      {
+        bvhCollect(g_dataPos, g_currentT);
+      }
+#endif
+      if (g_bvhNext < g_bvhIntervals)
+      {
+        vec2 bvhIv = g_bvhLeaves[g_bvhNext];
+        ++g_bvhNext;
+        float bvhJump = max(ceil(bvhIv.x) - in_bvhPadSteps - g_currentT, 0.0);
+#if BVH_DIAGNOSTIC == 4
+        // Verification: take every sample, remember where skipping would resume.
+        g_bvhResumeT = g_currentT + bvhJump;
+        bvhJump = 0.0;
+#endif
+        if (bvhJump > 0.0)
+        {
+#if BVH_EXACT_POSITIONS
+          // Step by step, as the stock loop advances: the same float
+          // additions give bit-identical sample positions (bvhJump * g_dirStep
+          // rounds differently, and a MIP maximum, an isosurface crossing or
+          // a steep opacity ramp near a sample can move by that rounding).
+          int bvhSteps = int(bvhJump);
+          for (int bvhStep = 0; bvhStep < bvhSteps; ++bvhStep)
+          {
+            g_dataPos += g_dirStep;
+            // Every intermediate position is used, so an optimising compiler
+            // cannot fold the additions into one multiply-add (NVIDIA does).
+            g_bvhFold += g_dataPos.x == in_bvhNever ? 1 : 0;
+          }
+#else
+          g_dataPos += bvhJump * g_dirStep;
+#endif
+          g_currentT += bvhJump;
+#if BVH_ISOSURFACE
+          g_bvhJumped = true;
+#endif
+          // The stock loop stops after the sample at T when T >= g_terminatePointMax,
+          // and when the position leaves the texture box in the ray's direction.
+          if (g_currentT - 1.0 >= g_terminatePointMax ||
+            any(greaterThan(max(g_dirStep, vec3(0.0)) * (g_dataPos - in_texMax[0]), vec3(0.0))) ||
+            any(greaterThan(min(g_dirStep, vec3(0.0)) * (g_dataPos - in_texMin[0]), vec3(0.0))))
+          {
+            break;
+          }
+        }
+        g_bvhLastT = floor(bvhIv.y) + in_bvhPadSteps;
+      }
+      else if (g_bvhMore)
+      {
+        g_bvhLastT = 3.0e38;
+      }
+      else
+      {
+#if BVH_DIAGNOSTIC == 4
+        g_bvhResumeT = 3.0e38; // skipping would end the ray here
+        g_bvhLastT = 3.0e38;
+#else
+        break;
+#endif
+      }
+    }
