@@ -170,9 +170,11 @@ std::string makeActivityParams(vtkGPUVolumeRayCastMapper* mapper, vtkVolumePrope
     {
       scalars->GetRange(range, component);
     }
+    // The table itself is built by fillOpacityTables, only when the key changed.
     ComponentTransfer transfer;
     transfer.component = component;
-    transfer.opacity = tableFor(f, range);
+    transfer.opacity.rangeMin = range[0];
+    transfer.opacity.rangeMax = range[1];
     params.transfers.push_back(std::move(transfer));
     k << "|t" << t << ":" << f << ":" << (f ? f->GetMTime() : 0) << ":" << range[0] << ","
       << range[1];
@@ -198,6 +200,16 @@ std::string makeActivityParams(vtkGPUVolumeRayCastMapper* mapper, vtkVolumePrope
   }
   key = k.str();
   return std::string();
+}
+
+void fillOpacityTables(vtkVolumeProperty* property, ActivityParams& params)
+{
+  for (std::size_t t = 0; t < params.transfers.size(); ++t)
+  {
+    OpacityTable& table = params.transfers[t].opacity;
+    const double range[2] = { table.rangeMin, table.rangeMax };
+    table = tableFor(property->GetScalarOpacity(static_cast<int>(t)), range);
+  }
 }
 
 } // namespace rendering

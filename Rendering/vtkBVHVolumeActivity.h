@@ -6,7 +6,7 @@
  * makeVolumeView: the input scalars as a bvhv::VolumeView (voxel index space
  * of the volume texture: point dims for point data, cell dims for cell data).
  *
- * makeActivityParams: the blend mode and the opacity lookups VTK's GPU
+ * makeActivityParams / fillOpacityTables: the blend mode and the opacity lookups VTK's GPU
  * mapper builds (vtkVolumeInputHelper): one table per component when
  * components are independent, else table 0 read at the last component; the
  * table spans the data range of that component (ScalarOpacityRangeType
@@ -42,8 +42,14 @@ std::string makeVolumeView(
 bool needsGradients(vtkVolumeProperty* property, int components);
 
 /// Empty string on success, else why the property cannot be skipped over.
+/// Cheap (no table is sampled): the transfers carry their component and the
+/// range their table spans; fillOpacityTables samples the tables.
 std::string makeActivityParams(vtkGPUVolumeRayCastMapper* mapper, vtkVolumeProperty* property,
   vtkDataArray* scalars, ActivityParams& params, std::string& key);
+
+/// Samples the conservative table of every transfer of `params` (as
+/// returned by makeActivityParams for the same property).
+void fillOpacityTables(vtkVolumeProperty* property, ActivityParams& params);
 
 } // namespace rendering
 } // namespace bvhv

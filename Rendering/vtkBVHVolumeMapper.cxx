@@ -293,6 +293,7 @@ void vtkBVHVolumeMapper::UpdateSkipping(vtkRenderer* ren, vtkVolume* vol)
   }
   if (key != in.ActivityKey)
   {
+    bvhv::rendering::fillOpacityTables(prop, params);
     const auto before = in.Skipper.counters();
     in.Skipper.update(params, clustering);
     const auto& after = in.Skipper.counters();
