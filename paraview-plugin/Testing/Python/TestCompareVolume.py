@@ -15,16 +15,10 @@ if args.plugin:
     T.load_plugin(args.plugin)
 c = T.Checker()
 
-reader = T.open_volume(os.path.join(args.data, "cthead.mha"))
-name = T.scalar_name(reader)
-rng = reader.PointData[name].GetRange()
-view = T.make_view(args.size)
-display = simple.Show(reader, view)
+scene = T.Scene(args, "Volume")
+reader, name, rng = scene.reader, scene.name, scene.range
+view, display = scene.view, scene.display
 c.check(T.has_bvh_volume(display), "'BVH Volume' is offered for image data")
-display.Representation = "Volume"
-simple.ColorBy(display, ("POINTS", name))
-T.set_tf(display, name, 0.15, 0.25, scalar_range=rng)
-view.ResetCamera()
 view.CameraPosition = [-300.0, -600.0, 250.0]
 view.CameraFocalPoint = [122.0, 122.0, 80.0]
 view.CameraViewUp = [0.0, 0.0, 1.0]

@@ -23,15 +23,9 @@ if args.plugin:
     T.load_plugin(args.plugin)
 c = T.Checker()
 
-reader = T.open_volume(os.path.join(args.data, "cthead.mha"))
-name = T.scalar_name(reader)
-rng = reader.PointData[name].GetRange()
-view = T.make_view(args.size)
-display = simple.Show(reader, view)
-display.Representation = "BVH Volume"
-simple.ColorBy(display, ("POINTS", name))
-lut, pwf = T.set_tf(display, name, 0.15, 0.25, scalar_range=rng)
-view.ResetCamera()
+scene = T.Scene(args, "BVH Volume")
+reader, name, rng = scene.reader, scene.name, scene.range
+view, display, lut, pwf = scene.view, scene.display, scene.lut, scene.pwf
 simple.Render(view)
 s = T.stats(display)
 print("BVH Volume statistics:", T.format_stats(s))

@@ -84,6 +84,23 @@ def set_tf(display, name, lo_frac, hi_frac, peak=0.8, scalar_range=None):
     return lut, pwf
 
 
+class Scene:
+    """The tests' common start: cthead.mha shown in a new view with the given
+    representation, coloured by its scalars, with set_tf(0.15, 0.25)."""
+
+    def __init__(self, args, representation):
+        from paraview import simple
+        self.reader = open_volume(os.path.join(args.data, "cthead.mha"))
+        self.name = scalar_name(self.reader)
+        self.range = self.reader.PointData[self.name].GetRange()
+        self.view = make_view(args.size)
+        self.display = simple.Show(self.reader, self.view)
+        self.display.Representation = representation
+        simple.ColorBy(self.display, ("POINTS", self.name))
+        self.lut, self.pwf = set_tf(self.display, self.name, 0.15, 0.25, scalar_range=self.range)
+        self.view.ResetCamera()
+
+
 _capture_count = [0]
 
 
