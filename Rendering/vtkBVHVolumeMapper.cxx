@@ -4,7 +4,9 @@
 #include "vtkBVHVolumeActivity.h"
 #include "vtkBVHVolumeShaderPass.h"
 
+#include "vtkAlgorithm.h"
 #include "vtkDataArray.h"
+#include "vtkDataObject.h"
 #include "vtkImageData.h"
 #include "vtkInformation.h"
 #include "vtkMultiVolume.h"
@@ -14,6 +16,7 @@
 #include "vtkRenderer.h"
 #include "vtkSMPTools.h"
 #include "vtkShaderProgram.h"
+#include "vtkStreamingDemandDrivenPipeline.h"
 #include "vtkTextureObject.h"
 #include "vtkVolume.h"
 #include "vtkVolumeInputHelper.h"
@@ -27,6 +30,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <map>
 #include <set>
 #include <sstream>
 #include <vector>
@@ -78,10 +82,15 @@ public:
   // What the activity bits were computed from.
   std::string ActivityKey;
 
-  // Node texture.
-  vtkSmartPointer<vtkTextureObject> NodeTexture;
-  unsigned long long UploadedBuild = ~0ull;
-  vtkOpenGLRenderWindow* UploadContext = nullptr;
+  // Node textures, one per GL context (a mapper shown in several windows),
+  // each with the BVH build it holds; NodeTexture is this frame's.
+  struct Upload
+  {
+    vtkSmartPointer<vtkTextureObject> Texture;
+    unsigned long long Build = ~0ull;
+  };
+  std::map<vtkWindow*, Upload> Uploads;
+  vtkTextureObject* NodeTexture = nullptr;
 
   // Uniforms.
   float TexToVoxel[3] = { 1.f, 1.f, 1.f };
@@ -110,14 +119,25 @@ vtkBVHVolumeMapper::~vtkBVHVolumeMapper()
 //------------------------------------------------------------------------------
 void vtkBVHVolumeMapper::ReleaseGraphicsResources(vtkWindow* window)
 {
-  if (this->Internals->NodeTexture)
+  // VTK calls this per window (also when one is finalized): release that
+  // window's node texture only.
+  auto& uploads = this->Internals->Uploads;
+  auto it = uploads.find(window);
+  if (it != uploads.end())
   {
-    this->Internals->NodeTexture->ReleaseGraphicsResources(window);
+    if (this->Internals->NodeTexture == it->second.Texture.GetPointer())
+    {
+      this->Internals->NodeTexture = nullptr;
+    }
+    it->second.Texture->ReleaseGraphicsResources(window);
+    uploads.erase(it);
   }
-  this->Internals->NodeTexture = nullptr;
-  this->Internals->UploadContext = nullptr;
-  this->Internals->UploadedBuild = ~0ull;
-  this->GPUMemoryBytes = 0;
+  vtkIdType bytes = 0;
+  for (const auto& u : uploads)
+  {
+    bytes += static_cast<vtkIdType>(u.second.Texture->GetWidth()) * u.second.Texture->GetHeight() * 16;
+  }
+  this->GPUMemoryBytes = bytes;
   this->Superclass::ReleaseGraphicsResources(window);
 }
 
@@ -151,6 +171,10 @@ std::string vtkBVHVolumeMapper::UnsupportedReason(vtkVolume* vol)
   if (this->GetBlendMode() == SLICE_BLEND)
   {
     return "slice blending samples one plane (nothing to skip)";
+  }
+  if (this->AutoPartitioned)
+  {
+    return "the volume exceeds the GPU's 3D texture limit and is rendered in blocks";
   }
   for (auto& input : this->AssembledInputs)
   {
@@ -326,7 +350,9 @@ void vtkBVHVolumeMapper::UpdateSkipping(vtkRenderer* ren, vtkVolume* vol)
   // Upload the node array when it changed (or the context did).
   vtkOpenGLRenderWindow* context = vtkOpenGLRenderWindow::SafeDownCast(ren->GetRenderWindow());
   const unsigned long long build = in.Skipper.counters().bvhBuilds;
-  if (!in.NodeTexture || in.UploadedBuild != build || in.UploadContext != context)
+  vtkInternals::Upload& slot = in.Uploads[context];
+  in.NodeTexture = slot.Texture;
+  if (!slot.Texture || slot.Build != build)
   {
     auto t0 = std::chrono::steady_clock::now();
     const auto& nodes = in.Skipper.bvh().nodes;
@@ -344,14 +370,11 @@ void vtkBVHVolumeMapper::UpdateSkipping(vtkRenderer* ren, vtkVolume* vol)
     const int width = kNodeTextureWidth; // fixed: the shader indexes with shifts
     const int height = (texels + width - 1) / width;
     upload.resize(static_cast<std::size_t>(width) * height / 2); // whole rows
-    if (!in.NodeTexture || in.UploadContext != context)
+    if (!slot.Texture)
     {
-      if (in.NodeTexture && in.UploadContext)
-      {
-        in.NodeTexture->ReleaseGraphicsResources(in.UploadContext);
-      }
-      in.NodeTexture = vtkSmartPointer<vtkTextureObject>::New();
-      in.NodeTexture->SetContext(context);
+      slot.Texture = vtkSmartPointer<vtkTextureObject>::New();
+      slot.Texture->SetContext(context);
+      in.NodeTexture = slot.Texture;
     }
     in.NodeTexture->SetInternalFormat(GL_RGBA32UI);
     in.NodeTexture->SetFormat(GL_RGBA_INTEGER);
@@ -363,15 +386,20 @@ void vtkBVHVolumeMapper::UpdateSkipping(vtkRenderer* ren, vtkVolume* vol)
     if (!in.NodeTexture->Create2DFromRaw(static_cast<unsigned int>(width),
           static_cast<unsigned int>(height), 4, VTK_UNSIGNED_INT, upload.data()))
     {
+      in.Uploads.erase(context);
       in.NodeTexture = nullptr;
       vtkErrorMacro(<< "Could not upload the BVH node texture (" << width << " x " << height
                     << " RGBA32UI).");
       off("off: the BVH node texture could not be created");
       return;
     }
-    in.UploadedBuild = build;
-    in.UploadContext = context;
-    this->GPUMemoryBytes = static_cast<vtkIdType>(width) * height * 16;
+    slot.Build = build;
+    vtkIdType bytes = 0;
+    for (const auto& u : in.Uploads)
+    {
+      bytes += static_cast<vtkIdType>(u.second.Texture->GetWidth()) * u.second.Texture->GetHeight() * 16;
+    }
+    this->GPUMemoryBytes = bytes;
     this->LastUploadTime = msSince(t0);
     ++this->BVHUploads;
   }
@@ -440,6 +468,90 @@ void vtkBVHVolumeMapper::SetShaderParameters(vtkShaderProgram* program)
   program->SetUniformf("in_bvhNever", -3.4e38f);
   program->SetUniformf("in_bvhMergeGap", 1.0f + 2.0f * in.PadSteps);
   program->SetUniformf("in_bvhDiagnosticScale", static_cast<float>(this->DiagnosticScale));
+}
+
+//------------------------------------------------------------------------------
+void vtkBVHVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
+{
+  // The ports accept any vtkDataSet (vtkVolumeMapper's rule, for the CPU
+  // mappers), but the GPU ray caster clones every input as vtkImageData and
+  // would dereference anything else.
+  for (int c = 0; c < this->GetNumberOfInputConnections(0); ++c)
+  {
+    vtkDataObject* input = this->GetInputDataObject(0, c);
+    if (input && !input->IsA("vtkImageData"))
+    {
+      this->SkippingActive = false;
+      this->SkippingStatus = std::string("off: the input is a ") + input->GetClassName();
+      vtkErrorMacro(<< "Input " << c << " is a " << input->GetClassName()
+                    << "; the GPU ray caster renders vtkImageData only (resample it, e.g. with "
+                       "vtkResampleToImage). Nothing rendered.");
+      return;
+    }
+  }
+  this->PartitionForTextureLimit(ren);
+  // GPURender overwrites this; it stays when the superclass refuses the input.
+  this->SkippingActive = false;
+  this->SkippingStatus = "off: nothing rendered (VTK refused the input: see its error)";
+  this->Superclass::Render(ren, vol);
+}
+
+//------------------------------------------------------------------------------
+void vtkBVHVolumeMapper::PartitionForTextureLimit(vtkRenderer* ren)
+{
+  vtkOpenGLRenderWindow* window = vtkOpenGLRenderWindow::SafeDownCast(ren->GetRenderWindow());
+  vtkAlgorithm* producer = this->GetNumberOfInputConnections(0) > 0 ? this->GetInputAlgorithm() : nullptr;
+  if (!window || !producer)
+  {
+    return;
+  }
+  producer->UpdateInformation();
+  vtkInformation* info = this->GetInputInformation(0, 0);
+  int extent[6] = { 0, -1, 0, -1, 0, -1 };
+  if (info && info->Has(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT()))
+  {
+    info->Get(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT(), extent);
+  }
+  GLint limit = 0;
+  glGetIntegerv(GL_MAX_3D_TEXTURE_SIZE, &limit);
+  if (limit <= 0)
+  {
+    return;
+  }
+  // Blocks overlap by one voxel; a little headroom keeps each within the limit.
+  const int usable = std::max(2, static_cast<int>(limit) - 2);
+  unsigned short parts[3] = { 1, 1, 1 };
+  bool needed = false;
+  for (int a = 0; a < 3; ++a)
+  {
+    const int n = extent[2 * a + 1] - extent[2 * a] + 1;
+    if (n > limit)
+    {
+      parts[a] = static_cast<unsigned short>((n + usable - 1) / usable);
+      needed = true;
+    }
+  }
+  if (needed)
+  {
+    if (!this->AutoPartitioned || parts[0] != this->AutoPartitions[0] ||
+      parts[1] != this->AutoPartitions[1] || parts[2] != this->AutoPartitions[2])
+    {
+      vtkWarningMacro(<< "The volume (" << extent[1] - extent[0] + 1 << " x "
+                      << extent[3] - extent[2] + 1 << " x " << extent[5] - extent[4] + 1
+                      << " voxels) exceeds this GPU's 3D texture limit (GL_MAX_3D_TEXTURE_SIZE = "
+                      << limit << "): rendering it in " << parts[0] << " x " << parts[1] << " x "
+                      << parts[2] << " blocks (SetPartitions), without empty-space skipping.");
+      this->SetPartitions(parts[0], parts[1], parts[2]);
+      this->AutoPartitioned = true;
+      std::copy(parts, parts + 3, this->AutoPartitions);
+    }
+  }
+  else if (this->AutoPartitioned)
+  {
+    // The input shrank back within the limit: undo our partitions.
+    this->SetPartitions(1, 1, 1);
+    this->AutoPartitioned = false;
+  }
 }
 
 //------------------------------------------------------------------------------

@@ -167,6 +167,13 @@ public:
 
   void ReleaseGraphicsResources(vtkWindow* window) override;
 
+  /// Refuses inputs of a type the ray caster cannot render with a VTK error
+  /// (vtkGPUVolumeRayCastMapper's own ValidateInput dereferences them: a
+  /// crash in VTK 9.1 and 9.2), then renders as the superclass does.
+  /// Volumes beyond the GPU's 3D texture limit are split into blocks
+  /// (SetPartitions, with a warning; skipping is off for them).
+  void Render(vtkRenderer* ren, vtkVolume* vol) override;
+
 protected:
   vtkBVHVolumeMapper();
   ~vtkBVHVolumeMapper() override;
@@ -216,6 +223,11 @@ private:
   std::string UnsupportedReason(vtkVolume* vol);
   void SetShaderParameters(vtkShaderProgram* program);
   void WarnOnce(const std::string& reason);
+  /// Sets partitions when the input exceeds GL_MAX_3D_TEXTURE_SIZE (and
+  /// clears the ones it set when it no longer does).
+  void PartitionForTextureLimit(vtkRenderer* ren);
+  bool AutoPartitioned = false;
+  unsigned short AutoPartitions[3] = { 1, 1, 1 };
 
   class vtkInternals;
   std::unique_ptr<vtkInternals> Internals;

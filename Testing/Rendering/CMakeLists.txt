@@ -18,6 +18,18 @@ add_test(NAME LosslessInLoopRequery
 set_tests_properties(LosslessInLoopRequery PROPERTIES LABELS rendering TIMEOUT 900
   ENVIRONMENT "BVHV_TEST_REQUERY=1;BVHV_TEST_INTERVALS=2")
 
+# Stiff and extreme cases, bad input and lifecycle (issue 6): ESS on = ESS off
+# = stock on each, clear errors on bad input.
+add_executable(TestStiffCases TestStiffCases.cxx RenderHelpers.h)
+target_link_libraries(TestStiffCases PRIVATE
+  BVHVolume::Rendering BVHVolumeTestData GTest::gtest GTest::gtest_main
+  VTK::CommonCore VTK::CommonDataModel VTK::CommonTransforms VTK::FiltersSources
+  VTK::RenderingCore VTK::RenderingOpenGL2 VTK::RenderingVolumeOpenGL2 VTK::InteractionStyle
+  VTK::glew VTK::opengl)
+vtk_module_autoinit(TARGETS TestStiffCases MODULES
+  VTK::RenderingOpenGL2 VTK::RenderingVolumeOpenGL2 VTK::InteractionStyle)
+gtest_discover_tests(TestStiffCases DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900 LABELS rendering)
+
 # VTK regression-image tests (vtkRegressionTestImage) against committed
 # baselines rendered by the stock mapper: see TestRegressionImages.cxx.
 add_executable(TestRegressionImages TestRegressionImages.cxx)
