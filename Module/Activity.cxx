@@ -98,6 +98,41 @@ void fillWords(ActivityMask& mask, const RegionGrid& grid, const ParallelFor& pa
   });
 }
 
+/// The compact path tabulates every value of the grid's span per TF: worth
+/// it when there are at least this many regions per value.
+constexpr std::size_t kCompactRegionsPerValue = 4;
+
+/// fillWords for compact ranges: region i is active when
+/// through[hi_i] > from[lo_i] (or it is forced active).
+template <typename V>
+void fillCompactWords(ActivityMask& mask, const RegionGrid& grid, const ParallelFor& parallel,
+  const V* values, const std::uint32_t* from, const std::uint32_t* through, bool forced)
+{
+  const std::size_t n = grid.regionCount();
+  std::vector<std::uint64_t>& words = mask.words();
+  parallel(words.size(), 1024, [&](std::size_t wb, std::size_t we) {
+    for (std::size_t w = wb; w < we; ++w)
+    {
+      std::uint64_t bits = 0;
+      const std::size_t base = w * 64;
+      const std::size_t end = std::min(n, base + 64);
+      const V* v = values + 2 * base;
+      for (std::size_t i = 0; i < end - base; ++i)
+      {
+        bits |= std::uint64_t(through[v[2 * i + 1]] > from[v[2 * i]]) << i;
+      }
+      if (forced)
+      {
+        for (std::size_t i = base; i < end; ++i)
+        {
+          bits |= std::uint64_t(grid.forcedActive(i)) << (i - base);
+        }
+      }
+      words[w] = bits;
+    }
+  });
+}
+
 void checkComponent(int c, const RegionGrid& grid)
 {
   if (c < 0 || c >= grid.components())
@@ -159,9 +194,37 @@ ActivityMask computeActivity(
     // The common case (one component, one table): the rule reduces to one
     // query interval per region, read straight from the interleaved ranges.
     const ComponentRule& rule = rules[0];
-    const float* ranges = grid.ranges().data();
     const bool useLo = rule.blend != BlendMode::MaximumIntensity;
     const bool useHi = rule.blend != BlendMode::MinimumIntensity;
+    const CompactRanges& compact = grid.compactRanges();
+    if (!compact.empty() &&
+      grid.regionCount() >= kCompactRegionsPerValue * static_cast<std::size_t>(compact.span))
+    {
+      // 8/16-bit ranges: two table lookups per region (the query split into
+      // its lo and hi halves, tabulated for every value the grid holds).
+      std::vector<std::uint32_t> from(static_cast<std::size_t>(compact.span));
+      std::vector<std::uint32_t> through(from.size());
+      for (std::size_t q = 0; q < from.size(); ++q)
+      {
+        const double v = compact.base + static_cast<double>(q);
+        from[q] = static_cast<std::uint32_t>(rule.query.countFrom(useLo ? v : -kInf));
+        through[q] = static_cast<std::uint32_t>(rule.query.countThrough(useHi ? v : kInf));
+      }
+      const bool forced = grid.forcedActiveCount() > 0;
+      auto run = [&](const auto* values) {
+        fillCompactWords(mask, grid, parallel, values, from.data(), through.data(), forced);
+      };
+      if (!compact.values8.empty())
+      {
+        run(compact.values8.data());
+      }
+      else
+      {
+        run(compact.values16.data());
+      }
+      return mask;
+    }
+    const float* ranges = grid.ranges().data();
     fillWords(mask, grid, parallel, [&](std::size_t i) {
       const float lo = ranges[2 * i], hi = ranges[2 * i + 1];
       return lo <= hi && rule.query.anyPositive(useLo ? lo : -kInf, useHi ? hi : kInf);

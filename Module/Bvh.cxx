@@ -51,24 +51,63 @@ struct Bounds
   }
 };
 
+/// A box as the builder moves it: bounds, twice its centroid (lo + hi,
+/// exact in integers) and its index. Partitioning this contiguous array in
+/// place keeps every pass a linear scan (no indirection through an order).
+struct Prim
+{
+  glm::ivec3 lo;
+  glm::ivec3 hi;
+  int id;
+  int pad;
+  double c2(int axis) const { return double(lo[axis]) + double(hi[axis]); }
+};
+static_assert(sizeof(Prim) == 32, "Prim: two per cache line pair");
+
+/// Nodes of at most this many boxes are split by the exact SAH sweep.
+constexpr int kExactSplitMax = 16;
+
+/// A node to build: prims [begin, end), its index in the node array and its
+/// depth. A subtree of k boxes takes exactly 2k - 1 nodes in depth-first
+/// order, so every child's index is known before it is built: subtrees can
+/// be built concurrently into one pre-sized array.
+struct Job
+{
+  int begin, end, index, depth;
+};
+
 struct Builder
 {
-  const std::vector<VoxelBox>& boxes;
-  std::vector<glm::dvec3> centroid;
-  std::vector<int> order;
+  std::vector<Prim>& prims;
+  std::vector<BvhNode>& nodes;
 
-  /// Splits order[begin, end) (at least two boxes); returns mid, begin < mid < end.
-  int split(int begin, int end, int depth)
+  /// Splits prims[begin, end) (at least two); returns mid, begin < mid < end,
+  /// and the node's bounds.
+  int split(int begin, int end, int depth, Bounds& bounds)
   {
     glm::dvec3 cmin(std::numeric_limits<double>::max());
     glm::dvec3 cmax(-std::numeric_limits<double>::max());
     for (int i = begin; i < end; ++i)
     {
-      cmin = glm::min(cmin, centroid[order[i]]);
-      cmax = glm::max(cmax, centroid[order[i]]);
+      const Prim& p = prims[i];
+      bounds.lo = glm::min(bounds.lo, p.lo);
+      bounds.hi = glm::max(bounds.hi, p.hi);
+      const glm::dvec3 c = glm::dvec3(p.lo) + glm::dvec3(p.hi);
+      cmin = glm::min(cmin, c);
+      cmax = glm::max(cmax, c);
     }
     const glm::dvec3 ext = cmax - cmin;
     int axis = ext.x >= ext.y && ext.x >= ext.z ? 0 : (ext.y >= ext.z ? 1 : 2);
+    if (end - begin == 2)
+    {
+      return begin + 1; // any split of two boxes is the same tree
+    }
+    if (end - begin <= kExactSplitMax && ext[axis] > 0.0 && depth < kMedianSplitDepth)
+    {
+      // Few boxes (most nodes of a tree): the exact SAH sweep over the
+      // sorted boxes costs less than filling and sweeping 3 x kBins bins.
+      return this->exactSplit(begin, end);
+    }
     if (ext[axis] > 0.0 && depth < kMedianSplitDepth)
     {
       int bestAxis = -1;
@@ -86,12 +125,13 @@ struct Builder
       }
       for (int i = begin; i < end; ++i)
       {
-        const glm::dvec3& c = centroid[order[i]];
+        const Prim& p = prims[i];
         for (int a = 0; a < 3; ++a)
         {
-          const int b = std::min(kBins - 1, int((c[a] - cmin[a]) * scale[a]));
+          const int b = std::min(kBins - 1, int((p.c2(a) - cmin[a]) * scale[a]));
           counts[a][b]++;
-          bins[a][b].grow(boxes[order[i]]);
+          bins[a][b].lo = glm::min(bins[a][b].lo, p.lo);
+          bins[a][b].hi = glm::max(bins[a][b].hi, p.hi);
         }
       }
       for (int a = 0; a < 3; ++a)
@@ -127,9 +167,9 @@ struct Builder
       }
       if (bestAxis >= 0)
       {
-        auto it = std::partition(order.begin() + begin, order.begin() + end,
-          [&](int i) { return centroid[i][bestAxis] < bestPos; });
-        const int mid = static_cast<int>(it - order.begin());
+        auto it = std::partition(prims.begin() + begin, prims.begin() + end,
+          [&](const Prim& p) { return p.c2(bestAxis) < bestPos; });
+        const int mid = static_cast<int>(it - prims.begin());
         if (mid > begin && mid < end)
         {
           return mid;
@@ -138,22 +178,102 @@ struct Builder
     }
     // Object median on the longest axis: always makes progress.
     const int mid = (begin + end) / 2;
-    std::nth_element(order.begin() + begin, order.begin() + mid, order.begin() + end,
-      [&](int l, int r) { return centroid[l][axis] < centroid[r][axis]; });
+    std::nth_element(prims.begin() + begin, prims.begin() + mid, prims.begin() + end,
+      [&](const Prim& l, const Prim& r) { return l.c2(axis) < r.c2(axis); });
     return mid;
+  }
+
+  /// SAH over every split position of the boxes sorted by centroid on each
+  /// axis (end - begin <= kExactSplitMax); reorders them along the best axis.
+  int exactSplit(int begin, int end)
+  {
+    const int n = end - begin;
+    std::array<Prim, kExactSplitMax> sorted[3];
+    double bestCost = std::numeric_limits<double>::max();
+    int bestAxis = 0, bestK = 1;
+    for (int a = 0; a < 3; ++a)
+    {
+      std::copy(prims.begin() + begin, prims.begin() + end, sorted[a].begin());
+      std::sort(sorted[a].begin(), sorted[a].begin() + n, [a](const Prim& l, const Prim& r) {
+        return l.c2(a) < r.c2(a) || (l.c2(a) == r.c2(a) && l.id < r.id);
+      });
+      std::array<double, kExactSplitMax> rightArea{};
+      Bounds acc;
+      for (int k = n - 1; k > 0; --k)
+      {
+        acc.lo = glm::min(acc.lo, sorted[a][k].lo);
+        acc.hi = glm::max(acc.hi, sorted[a][k].hi);
+        rightArea[k] = acc.area();
+      }
+      acc = Bounds();
+      for (int k = 1; k < n; ++k)
+      {
+        acc.lo = glm::min(acc.lo, sorted[a][k - 1].lo);
+        acc.hi = glm::max(acc.hi, sorted[a][k - 1].hi);
+        const double cost = k * acc.area() + (n - k) * rightArea[k];
+        if (cost < bestCost)
+        {
+          bestCost = cost;
+          bestAxis = a;
+          bestK = k;
+        }
+      }
+    }
+    std::copy(sorted[bestAxis].begin(), sorted[bestAxis].begin() + n, prims.begin() + begin);
+    return begin + bestK;
+  }
+
+  /// Builds node `j`; returns true with its children when it is interior.
+  bool node(const Job& j, Job& left, Job& right)
+  {
+    BvhNode& nd = nodes[static_cast<std::size_t>(j.index)];
+    if (j.end - j.begin == 1)
+    {
+      const Prim& p = prims[j.begin];
+      nd.bounds = VoxelBox{ p.lo, p.hi };
+      nd.box = p.id;
+      return false;
+    }
+    Bounds bounds;
+    const int mid = this->split(j.begin, j.end, j.depth, bounds);
+    nd.bounds = VoxelBox{ bounds.lo, bounds.hi };
+    nd.left = j.index + 1;
+    nd.right = j.index + 2 * (mid - j.begin);
+    left = { j.begin, mid, j.index + 1, j.depth + 1 };
+    right = { mid, j.end, nd.right, j.depth + 1 };
+    return true;
+  }
+
+  /// Builds the whole subtree of `j`; returns its deepest node's depth.
+  int subtree(const Job& j)
+  {
+    std::vector<Job> stack{ j };
+    int deepest = 0;
+    while (!stack.empty())
+    {
+      const Job t = stack.back();
+      stack.pop_back();
+      deepest = std::max(deepest, t.depth);
+      Job l{}, r{};
+      if (this->node(t, l, r))
+      {
+        stack.push_back(r);
+        stack.push_back(l);
+      }
+    }
+    return deepest;
   }
 };
 
-struct Task
-{
-  int begin, end;
-  int parent; // node whose right child this task becomes, -1 for the root and left children
-  int depth;
-};
+/// Subtrees smaller than this are not split further before going parallel.
+constexpr int kParallelMinBoxes = 2048;
+/// Levels built serially at the top before the subtrees go parallel (up to
+/// 2^4 = 16 subtrees: enough to balance a few threads).
+constexpr int kSerialLevels = 4;
 
 } // namespace
 
-Bvh buildBvh(const std::vector<VoxelBox>& boxes)
+Bvh buildBvh(const std::vector<VoxelBox>& boxes, const ParallelFor& parallel)
 {
   Bvh bvh;
   const int n = static_cast<int>(boxes.size());
@@ -161,44 +281,48 @@ Bvh buildBvh(const std::vector<VoxelBox>& boxes)
   {
     return bvh;
   }
-  Builder b{ boxes, {}, {} };
-  b.centroid.resize(boxes.size());
-  b.order.resize(boxes.size());
+  std::vector<Prim> prims(boxes.size());
   for (int i = 0; i < n; ++i)
   {
-    b.centroid[i] = (glm::dvec3(boxes[i].lo) + glm::dvec3(boxes[i].hi)) * 0.5;
-    b.order[i] = i;
+    prims[i] = Prim{ boxes[i].lo, boxes[i].hi, i, 0 };
   }
-  bvh.nodes.reserve(2 * boxes.size() - 1);
-  // Depth-first: the left task is popped right after its parent, so it lands
-  // at parent + 1; the right child's index is patched into the parent later.
-  std::vector<Task> stack{ { 0, n, -1, 1 } };
-  while (!stack.empty())
+  bvh.nodes.resize(2 * boxes.size() - 1);
+  Builder b{ prims, bvh.nodes };
+  // The top levels serially (their splits scan many boxes), then the
+  // subtrees below them concurrently; the result does not depend on the
+  // thread count.
+  std::vector<Job> jobs{ { 0, n, 0, 1 } };
+  std::vector<Job> ready;
+  for (int level = 0; level < kSerialLevels && !jobs.empty(); ++level)
   {
-    const Task t = stack.back();
-    stack.pop_back();
-    const int index = static_cast<int>(bvh.nodes.size());
-    bvh.nodes.emplace_back();
-    if (t.parent >= 0)
+    std::vector<Job> next;
+    for (const Job& j : jobs)
     {
-      bvh.nodes[t.parent].right = index;
+      Job l{}, r{};
+      bvh.depth = std::max(bvh.depth, j.depth);
+      if (j.end - j.begin < kParallelMinBoxes)
+      {
+        ready.push_back(j);
+      }
+      else if (b.node(j, l, r))
+      {
+        next.push_back(l);
+        next.push_back(r);
+      }
     }
-    bvh.depth = std::max(bvh.depth, t.depth);
-    Bounds bounds;
-    for (int i = t.begin; i < t.end; ++i)
+    jobs.swap(next);
+  }
+  ready.insert(ready.end(), jobs.begin(), jobs.end());
+  std::vector<int> depths(ready.size(), 0);
+  parallel(ready.size(), 1, [&](std::size_t begin, std::size_t end) {
+    for (std::size_t i = begin; i < end; ++i)
     {
-      bounds.grow(boxes[b.order[i]]);
+      depths[i] = b.subtree(ready[i]);
     }
-    bvh.nodes[index].bounds = VoxelBox{ bounds.lo, bounds.hi };
-    if (t.end - t.begin == 1)
-    {
-      bvh.nodes[index].box = b.order[t.begin];
-      continue;
-    }
-    const int mid = b.split(t.begin, t.end, t.depth);
-    bvh.nodes[index].left = index + 1;
-    stack.push_back({ mid, t.end, index, t.depth + 1 });
-    stack.push_back({ t.begin, mid, -1, t.depth + 1 });
+  });
+  for (int d : depths)
+  {
+    bvh.depth = std::max(bvh.depth, d);
   }
   return bvh;
 }

@@ -3,14 +3,15 @@
 /// @brief Per-TF work, step 3: a bounding volume hierarchy over cluster boxes.
 ///
 /// Boxes are closed integer boxes in voxel index space (see RegionGrid.h), so
-/// every bound is exact. The builder is top-down binned SAH (16 bins per
-/// axis over box centroids) with one box per leaf; below depth
+/// every bound is exact. The builder is top-down binned SAH (12 bins on
+/// each axis over box centroids) with one box per leaf; below depth
 /// `kMedianSplitDepth` it splits at the object median instead, which bounds
 /// the depth by kMedianSplitDepth + log2(boxes) < kMaxBvhDepth.
 /// This is the build form; LinearBvh.h holds the layout the GPU reads.
 #pragma once
 
 #include "Clustering.h"
+#include "Parallel.h"
 
 #include <glm/glm.hpp>
 
@@ -55,8 +56,10 @@ struct Bvh
   int depth = 0;
 };
 
-/// Builds the hierarchy over `boxes` (empty list -> empty Bvh).
-Bvh buildBvh(const std::vector<VoxelBox>& boxes);
+/// Builds the hierarchy over `boxes` (empty list -> empty Bvh). The top
+/// levels are built serially, the subtrees below them through `parallel`;
+/// the tree is the same whatever the thread count.
+Bvh buildBvh(const std::vector<VoxelBox>& boxes, const ParallelFor& parallel = serialFor());
 
 /// Checks the invariants a traversal relies on; returns an empty string when
 /// they hold, else what is wrong: children inside parents, every box in one

@@ -30,7 +30,7 @@ std::vector<RegionBox> clusterRegions(
       {
         throw std::invalid_argument("clusterRegions: maxEmptyFraction must be in [0, 0.9]");
       }
-      return clusterGreedyBoxes(mask, config.maxEmptyFraction);
+      return clusterGreedyBoxes(mask, config.maxEmptyFraction, parallel);
   }
   return {};
 }

@@ -10,6 +10,9 @@
 /// - `GreedyBoxes`, ours: boxes of any aspect, grown from the first free active
 ///   region in raster order along x, then y, then z, over bit rows (64 regions
 ///   per word operation). Fewer boxes than cubes and no summed-area table.
+///   The grid is cut into slabs of 32 region layers (z) clustered
+///   concurrently; a box never spans two slabs, so the boxes do not depend
+///   on the thread count.
 ///   With `maxEmptyFraction` f > 0 a box may also take in inactive regions as
 ///   long as at most a fraction f of its regions are inactive; the empty
 ///   volume added is then at most f / (1 - f) times the active volume.
@@ -69,6 +72,7 @@ std::vector<RegionBox> clusterSatCubes(
   const ActivityMask& mask, int largestCube, const ParallelFor& parallel);
 
 /// Ours (see above).
-std::vector<RegionBox> clusterGreedyBoxes(const ActivityMask& mask, double maxEmptyFraction);
+std::vector<RegionBox> clusterGreedyBoxes(
+  const ActivityMask& mask, double maxEmptyFraction, const ParallelFor& parallel = serialFor());
 
 } // namespace bvhv

@@ -59,7 +59,7 @@ bool EmptySpaceSkipper::update(const ActivityParams& params, const ClusteringCon
     this->VoxelBoxes[i] =
       voxelBounds(this->Boxes[i], this->Grid.regionSize(), this->Grid.volumeDims());
   }
-  this->Linear = linearize(buildBvh(this->VoxelBoxes));
+  this->Linear = linearize(buildBvh(this->VoxelBoxes, this->Parallel));
   this->Timings.bvhMs = msSince(t0);
   this->Counters.bvhBuilds++;
   this->Valid = true;

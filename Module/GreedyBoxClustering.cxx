@@ -95,17 +95,18 @@ private:
   std::vector<std::uint64_t> Bits;
 };
 
-} // namespace
+/// Region layers (z) per slab: boxes are at most this deep, slabs are
+/// clustered in parallel.
+constexpr int kSlabLayers = 32;
 
-std::vector<RegionBox> clusterGreedyBoxes(const ActivityMask& mask, double maxEmptyFraction)
+/// Greedy boxes of the slab of region layers [zBegin, zEnd): boxes never
+/// leave it, so slabs are independent.
+std::vector<RegionBox> clusterSlab(const ActivityMask& mask, double maxEmptyFraction, int zBegin,
+  int zEnd, BitRows& avail, BitRows& active, BitRows& open)
 {
   const glm::ivec3 n = mask.counts();
   const bool partial = maxEmptyFraction > 0.0;
-  // avail: active and not yet in a box. open: not yet in a box (partial only).
-  BitRows avail(n);
-  BitRows active(partial ? n : glm::ivec3(0));
-  BitRows open(partial ? n : glm::ivec3(0));
-  for (int z = 0; z < n.z; ++z)
+  for (int z = zBegin; z < zEnd; ++z)
   {
     for (int y = 0; y < n.y; ++y)
     {
@@ -160,7 +161,7 @@ std::vector<RegionBox> clusterGreedyBoxes(const ActivityMask& mask, double maxEm
   };
 
   std::vector<RegionBox> boxes;
-  for (int z = 0; z < n.z; ++z)
+  for (int z = zBegin; z < zEnd; ++z)
   {
     for (int y = 0; y < n.y; ++y)
     {
@@ -214,7 +215,7 @@ std::vector<RegionBox> clusterGreedyBoxes(const ActivityMask& mask, double maxEm
           }
           const std::uint64_t sliceVol = rowVol * static_cast<std::uint64_t>(y1 - y);
           int z1 = z + 1;
-          for (; z1 < n.z; ++z1)
+          for (; z1 < zEnd; ++z1)
           {
             std::uint64_t sliceAct = 0;
             bool ok = true;
@@ -247,6 +248,43 @@ std::vector<RegionBox> clusterGreedyBoxes(const ActivityMask& mask, double maxEm
         }
       }
     }
+  }
+  return boxes;
+}
+
+} // namespace
+
+std::vector<RegionBox> clusterGreedyBoxes(
+  const ActivityMask& mask, double maxEmptyFraction, const ParallelFor& parallel)
+{
+  const glm::ivec3 n = mask.counts();
+  const bool partial = maxEmptyFraction > 0.0;
+  // avail: active and not yet in a box. open: not yet in a box (partial only).
+  BitRows avail(n);
+  BitRows active(partial ? n : glm::ivec3(0));
+  BitRows open(partial ? n : glm::ivec3(0));
+  // Slabs of kSlabLayers region layers, clustered concurrently: the boxes
+  // (and their order) do not depend on the thread count.
+  const int slabs = (n.z + kSlabLayers - 1) / kSlabLayers;
+  std::vector<std::vector<RegionBox>> perSlab(static_cast<std::size_t>(slabs));
+  parallel(perSlab.size(), 1, [&](std::size_t b, std::size_t e) {
+    for (std::size_t i = b; i < e; ++i)
+    {
+      const int z0 = static_cast<int>(i) * kSlabLayers;
+      perSlab[i] = clusterSlab(
+        mask, maxEmptyFraction, z0, std::min(n.z, z0 + kSlabLayers), avail, active, open);
+    }
+  });
+  std::vector<RegionBox> boxes;
+  std::size_t total = 0;
+  for (const auto& s : perSlab)
+  {
+    total += s.size();
+  }
+  boxes.reserve(total);
+  for (const auto& s : perSlab)
+  {
+    boxes.insert(boxes.end(), s.begin(), s.end());
   }
   return boxes;
 }

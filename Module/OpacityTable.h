@@ -71,6 +71,21 @@ public:
       this->Count[static_cast<std::size_t>(span.first)];
   }
 
+  /// The two halves of anyPositive(lo, hi) (which is
+  /// lo <= hi && countThrough(hi) > countFrom(lo)): positive entries before
+  /// the first entry a scalar >= lo may read, and up to the last entry a
+  /// scalar <= hi may read. Each depends on one end only, so activity can
+  /// tabulate them per scalar value.
+  std::size_t countFrom(double lo) const
+  {
+    return this->Size == 0 ? 0 : this->Count[static_cast<std::size_t>(this->entrySpan(lo, lo).first)];
+  }
+  std::size_t countThrough(double hi) const
+  {
+    return this->Size == 0 ? 0
+                           : this->Count[static_cast<std::size_t>(this->entrySpan(hi, hi).second) + 1];
+  }
+
   /// True when some entry is positive at all.
   bool anyPositive() const { return this->Count.empty() ? false : this->Count.back() > 0; }
 

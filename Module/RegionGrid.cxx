@@ -59,6 +59,7 @@ RegionGrid RegionGrid::build(
   VolumeView whole = volume;
   whole.offset = glm::ivec3(0);
   grid.accumulate(whole, parallel);
+  grid.compact(parallel);
   return grid;
 }
 
@@ -215,11 +216,77 @@ void RegionGrid::accumulate(const VolumeView& part, const ParallelFor& parallel)
     BVHV_CASE(Float64, double)
 #undef BVHV_CASE
   }
+  this->Compact = CompactRanges(); // stale now: compact() again after the last part
+  this->ForcedCount =
+    static_cast<std::size_t>(std::count(this->Forced.begin(), this->Forced.end(), 1));
 }
 
-std::size_t RegionGrid::forcedActiveCount() const
+void RegionGrid::compact(const ParallelFor& parallel)
 {
-  return static_cast<std::size_t>(std::count(this->Forced.begin(), this->Forced.end(), 1));
+  this->Compact = CompactRanges();
+  const std::size_t n = this->regionCount();
+  if (this->Components != 1 || n == 0)
+  {
+    return;
+  }
+  // One pass: are all ranges non-empty integers, and what is their span?
+  struct Part
+  {
+    double lo = std::numeric_limits<double>::infinity();
+    double hi = -std::numeric_limits<double>::infinity();
+    bool exact = true;
+  };
+  const std::size_t chunk = 1 << 16;
+  std::vector<Part> parts((n + chunk - 1) / chunk);
+  const float* r = this->Ranges.data();
+  parallel(parts.size(), 1, [&](std::size_t b, std::size_t e) {
+    for (std::size_t c = b; c < e; ++c)
+    {
+      Part p;
+      for (std::size_t i = c * chunk; i < std::min(n, (c + 1) * chunk) && p.exact; ++i)
+      {
+        const float lo = r[2 * i], hi = r[2 * i + 1];
+        p.exact = lo <= hi && std::isfinite(lo) && std::isfinite(hi) && lo == std::nearbyint(lo) &&
+          hi == std::nearbyint(hi);
+        p.lo = std::min(p.lo, double(lo));
+        p.hi = std::max(p.hi, double(hi));
+      }
+      parts[c] = p;
+    }
+  });
+  Part all;
+  for (const Part& p : parts)
+  {
+    all.exact = all.exact && p.exact;
+    all.lo = std::min(all.lo, p.lo);
+    all.hi = std::max(all.hi, p.hi);
+  }
+  if (!all.exact || all.hi - all.lo > 65535.0)
+  {
+    return;
+  }
+  CompactRanges c;
+  c.base = all.lo;
+  c.span = static_cast<int>(all.hi - all.lo) + 1;
+  auto fill = [&](auto& values) {
+    values.resize(2 * n);
+    using V = typename std::decay_t<decltype(values)>::value_type;
+    parallel(2 * n, 1 << 16, [&](std::size_t b, std::size_t e) {
+      for (std::size_t i = b; i < e; ++i)
+      {
+        values[i] = static_cast<V>(double(r[i]) - c.base);
+      }
+    });
+  };
+  if (c.span <= 256)
+  {
+    fill(c.values8);
+  }
+  else
+  {
+    fill(c.values16);
+  }
+  this->Compact = std::move(c);
 }
 
 void RegionGrid::regionBounds(glm::ivec3 r, glm::ivec3& lo, glm::ivec3& hi) const
@@ -233,7 +300,8 @@ void RegionGrid::regionBounds(glm::ivec3 r, glm::ivec3& lo, glm::ivec3& hi) cons
 
 std::size_t RegionGrid::memoryBytes() const
 {
-  return this->Ranges.size() * sizeof(float) + this->Forced.size();
+  return this->Ranges.size() * sizeof(float) + this->Forced.size() +
+    this->Compact.values8.size() + this->Compact.values16.size() * sizeof(std::uint16_t);
 }
 
 } // namespace bvhv

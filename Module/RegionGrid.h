@@ -20,7 +20,11 @@
 /// `NonFinitePolicy::Ignore` leaves NaN voxels out of the range instead.
 ///
 /// Ranges are stored as float, rounded outward for types a float cannot hold
-/// exactly (32-bit ints, double), so they stay conservative.
+/// exactly (32-bit ints, double), so they stay conservative. When every range
+/// of a 1-component grid is integer-valued and spans at most 65536 values
+/// (8- and 16-bit data), build() also keeps them as 8- or 16-bit offsets
+/// from the smallest value (`CompactRanges`): per-TF activity then reads 2 or
+/// 4 bytes per region instead of 8 and looks its answer up in tables.
 #pragma once
 
 #include "Parallel.h"
@@ -59,6 +63,18 @@ struct ValueRange
   bool empty() const { return !(lo <= hi); }
 };
 
+/// The ranges of a 1-component grid as offsets from `base`: lo, hi of region
+/// i are base + values[2i], base + values[2i+1], exactly. One of the two
+/// vectors is filled (8-bit when the span fits in 256 values).
+struct CompactRanges
+{
+  double base = 0.0;
+  int span = 0; ///< largest offset + 1
+  std::vector<std::uint8_t> values8;
+  std::vector<std::uint16_t> values16;
+  bool empty() const { return this->values8.empty() && this->values16.empty(); }
+};
+
 class RegionGrid
 {
 public:
@@ -68,14 +84,16 @@ public:
   /// voxels with accumulate().
   RegionGrid(glm::ivec3 volumeDims, int components, const RegionGridConfig& config);
 
-  /// Builds the grid of a whole volume in one call.
+  /// Builds the grid of a whole volume in one call (and its compact ranges
+  /// where they exist).
   static RegionGrid build(const VolumeView& volume, const RegionGridConfig& config,
     const ParallelFor& parallel = threadParallelFor());
 
   /// Widens the ranges of every region whose apron box meets `part` by the
   /// voxels of `part` (a sub-box of the volume, placed by `part.offset`).
   /// Feeding disjoint parts that tile the volume gives the same grid as
-  /// build(); the parts may come in any order.
+  /// build(); the parts may come in any order. Drops the compact ranges:
+  /// call compact() after the last part.
   void accumulate(const VolumeView& part, const ParallelFor& parallel = threadParallelFor());
 
   glm::ivec3 volumeDims() const { return this->VolumeDims; }
@@ -103,9 +121,15 @@ public:
   /// Interleaved lo, hi per region and component: [region][component][2].
   const std::vector<float>& ranges() const { return this->Ranges; }
 
+  /// Derives the compact ranges from the float ranges when they are exact
+  /// (see CompactRanges); otherwise leaves them empty.
+  void compact(const ParallelFor& parallel = threadParallelFor());
+  /// The compact ranges, empty when the grid has none.
+  const CompactRanges& compactRanges() const { return this->Compact; }
+
   /// True when the region read a NaN voxel under NonFinitePolicy::MarkActive.
   bool forcedActive(std::size_t region) const { return this->Forced[region] != 0; }
-  std::size_t forcedActiveCount() const;
+  std::size_t forcedActiveCount() const { return this->ForcedCount; }
 
   /// Closed voxel-index box the region covers: [lo, hi] per axis.
   void regionBounds(glm::ivec3 r, glm::ivec3& lo, glm::ivec3& hi) const;
@@ -120,6 +144,8 @@ private:
   RegionGridConfig Config;
   std::vector<float> Ranges;
   std::vector<std::uint8_t> Forced;
+  std::size_t ForcedCount = 0;
+  CompactRanges Compact;
 };
 
 /// Regions along one axis of `dims` voxels with regions of `size` voxels.

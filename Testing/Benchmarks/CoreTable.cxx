@@ -97,6 +97,7 @@ RegionGrid resampledGrid(const test::OwnedVolume& src, int n, const RegionGridCo
     part.offset = glm::ivec3(0, 0, z0);
     grid.accumulate(part, parallel);
   }
+  grid.compact(parallel);
   return grid;
 }
 
@@ -220,7 +221,7 @@ int main(int argc, char* argv[])
     const double tBvh = medianMs(repeats, [&] {
       for (std::size_t i = 0; i < ours.size(); ++i)
         boxes[i] = voxelBounds(ours[i], grid.regionSize(), grid.volumeDims());
-      bvh = linearize(buildBvh(boxes));
+      bvh = linearize(buildBvh(boxes, parallel));
     });
     const std::size_t active = mask.activeCount();
     const double pa = active ? 100.0 / double(active) : 0.0;

@@ -399,3 +399,89 @@ TEST(Activity, IndependentComponentsAndBadParams)
   ActivityParams none;
   EXPECT_THROW(computeActivity(g, none), std::invalid_argument);
 }
+
+// 8- and 16-bit data: build() keeps compact ranges and activity answers from
+// two lookup tables. The bits must equal the float path's (a grid fed by
+// accumulate() without compact()) for every blend mode, random TFs with zero
+// gaps, table ranges narrower and wider than the data, and region sizes.
+template <typename T>
+void compactEqualsFloat(std::mt19937& rng, int maxValue)
+{
+  std::uniform_int_distribution<int> d(40, 72);
+  const glm::ivec3 dims(d(rng), d(rng), d(rng));
+  std::vector<T> voxels(static_cast<std::size_t>(dims.x) * dims.y * dims.z);
+  const std::vector<float> blobs = test::blobVolume(dims, rng);
+  for (std::size_t i = 0; i < voxels.size(); ++i)
+  {
+    voxels[i] = static_cast<T>(std::min<double>(maxValue, std::floor(blobs[i] / 260.0 * maxValue)));
+  }
+  VolumeView view;
+  view.data = voxels.data();
+  view.type = sizeof(T) == 1 ? ScalarType::UInt8 : ScalarType::UInt16;
+  view.dims = dims;
+  RegionGridConfig cfg;
+  cfg.regionSize = glm::ivec3(std::uniform_int_distribution<int>(2, 5)(rng));
+  const RegionGrid compact = RegionGrid::build(view, cfg);
+  RegionGrid plain(dims, 1, cfg);
+  plain.accumulate(view);
+  ASSERT_FALSE(compact.compactRanges().empty());
+  ASSERT_TRUE(plain.compactRanges().empty());
+  EXPECT_EQ(sizeof(T) == 1, !compact.compactRanges().values8.empty());
+  for (BlendMode blend : { BlendMode::Composite, BlendMode::Additive, BlendMode::MaximumIntensity,
+         BlendMode::MinimumIntensity })
+  {
+    for (int t = 0; t < 6; ++t)
+    {
+      const double lo = t % 3 == 0 ? 0.0 : -0.2 * maxValue;
+      const double hi = t % 2 == 0 ? maxValue : 1.3 * maxValue;
+      ActivityParams params;
+      params.blend = blend;
+      params.transfers.push_back({ 0,
+        samplePiecewiseLinear(test::randomTransfer(lo, hi, rng), lo, hi,
+          std::uniform_int_distribution<int>(16, 2048)(rng)) });
+      const ActivityMask a = computeActivity(compact, params);
+      const ActivityMask b = computeActivity(plain, params);
+      ASSERT_EQ(a.words(), b.words()) << blendModeName(blend) << " tf " << t;
+    }
+  }
+}
+
+TEST(Activity, CompactRangesGiveTheFloatPathsBits)
+{
+  std::mt19937 rng(41);
+  for (int trial = 0; trial < 4; ++trial)
+  {
+    compactEqualsFloat<std::uint8_t>(rng, 255);
+    compactEqualsFloat<std::uint16_t>(rng, trial % 2 ? 4095 : 1500);
+  }
+}
+
+TEST(RegionGrid, CompactRangesOnlyWhenExact)
+{
+  const glm::ivec3 dims(20, 20, 20);
+  std::vector<float> v(8000, 3.0f);
+  v[17] = 1003.0f;
+  const RegionGrid ints = RegionGrid::build(test::floatView(v, dims), RegionGridConfig{});
+  ASSERT_FALSE(ints.compactRanges().empty()); // integer-valued floats qualify
+  EXPECT_EQ(ints.compactRanges().base, 3.0);
+  EXPECT_EQ(ints.compactRanges().span, 1001);
+  v[7999] = 3.5f; // a range end that is not an integer
+  EXPECT_TRUE(RegionGrid::build(test::floatView(v, dims), RegionGridConfig{}).compactRanges().empty());
+  v[7999] = 3.0f;
+  v[19] = 70000.0f; // span beyond 16 bits
+  EXPECT_TRUE(RegionGrid::build(test::floatView(v, dims), RegionGridConfig{}).compactRanges().empty());
+  // A NaN voxel leaves the ranges integer (it is not in them) and forces its
+  // region active: the compact path must keep that.
+  v[19] = std::numeric_limits<float>::quiet_NaN();
+  std::vector<float> big(64 * 64 * 64, 3.0f);
+  big[5] = std::numeric_limits<float>::quiet_NaN();
+  RegionGridConfig small;
+  small.regionSize = glm::ivec3(2);
+  const RegionGrid withNaN = RegionGrid::build(test::floatView(big, glm::ivec3(64)), small);
+  ASSERT_FALSE(withNaN.compactRanges().empty());
+  EXPECT_GT(withNaN.forcedActiveCount(), 0u);
+  ActivityParams params;
+  params.transfers.push_back({ 0, samplePiecewiseLinear({ { 0.0, 0.0 }, { 10.0, 0.0 } }, 0.0, 10.0, 64) });
+  EXPECT_EQ(computeActivity(withNaN, params).activeCount(), withNaN.forcedActiveCount());
+  EXPECT_TRUE(computeActivity(withNaN, params).test(glm::ivec3(2, 0, 0)));
+}

@@ -63,6 +63,36 @@ TEST(Bvh, ValidOnRandomBoxSets)
   EXPECT_TRUE(buildBvh({}).nodes.empty());
 }
 
+TEST(Bvh, ParallelBuildEqualsSerialBuild)
+{
+  // Enough boxes (about 19 k of a 48x40x20 tiling) that the top levels are
+  // split serially and the subtrees go parallel.
+  std::mt19937 rng(29);
+  std::vector<VoxelBox> boxes;
+  for (int z = 0; z < 20; ++z)
+    for (int y = 0; y < 40; ++y)
+      for (int x = 0; x < 48; ++x)
+        if (rng() % 2)
+        {
+          const glm::ivec3 lo(x * 8, y * 8, z * 8);
+          boxes.push_back({ lo, lo + glm::ivec3(8, 8, static_cast<int>(1 + rng() % 8)) });
+        }
+  ASSERT_GT(boxes.size(), 8 * 2048u);
+  const Bvh serial = buildBvh(boxes, serialFor());
+  const Bvh parallel = buildBvh(boxes, threadParallelFor(4));
+  EXPECT_EQ(validateBvh(parallel, boxes), "");
+  ASSERT_EQ(serial.nodes.size(), parallel.nodes.size());
+  EXPECT_EQ(serial.depth, parallel.depth);
+  for (std::size_t i = 0; i < serial.nodes.size(); ++i)
+  {
+    const BvhNode& a = serial.nodes[i];
+    const BvhNode& b = parallel.nodes[i];
+    ASSERT_TRUE(a.bounds.lo == b.bounds.lo && a.bounds.hi == b.bounds.hi && a.left == b.left &&
+      a.right == b.right && a.box == b.box)
+      << "node " << i;
+  }
+}
+
 TEST(Bvh, TraversalEqualsBruteForce)
 {
   std::mt19937 rng(23);

@@ -134,7 +134,15 @@ TEST(Clustering, EdgeCases)
       const auto boxes = clusterRegions(full, { method, 64, 0.0 });
       EXPECT_EQ(checkCover(full, boxes, true), 0u);
       if (method == ClusteringMethod::GreedyBoxes)
-        EXPECT_EQ(boxes.size(), 1u); // a full grid is one box
+      {
+        // A full grid is one box per slab of 32 region layers.
+        EXPECT_EQ(boxes.size(), static_cast<std::size_t>((n.z + 31) / 32));
+        // The same boxes whatever the thread count.
+        const auto threaded = clusterRegions(full, { method, 64, 0.0 }, threadParallelFor(3));
+        ASSERT_EQ(threaded.size(), boxes.size());
+        for (std::size_t i = 0; i < boxes.size(); ++i)
+          EXPECT_TRUE(threaded[i].lo == boxes[i].lo && threaded[i].hi == boxes[i].hi);
+      }
     }
   }
   ActivityMask m(glm::ivec3(4));
