@@ -5,7 +5,7 @@
 /// --repeats runs on this machine's threads.
 ///
 ///   bvhv_core_table [--volume NAME|PATH] [--sizes 128,64,32,16,8]
-///                   [--resample N] [--repeats K] [--threshold F]
+///                   [--resample N] [--repeats K] [--threshold F] [--threads N]
 ///
 /// --resample N resamples the volume trilinearly to N^3 slab by slab (never
 /// holding the whole resampled volume) to reach the paper's largest grids:
@@ -117,7 +117,7 @@ int main(int argc, char* argv[])
 {
   std::string volume = "ch2better";
   std::vector<int> sizes = { 128, 64, 32, 16, 8 };
-  int resample = 0, repeats = 5;
+  int resample = 0, repeats = 5, threads = 0;
   double threshold = 0.15;
   for (int i = 1; i < argc; ++i)
   {
@@ -140,17 +140,21 @@ int main(int argc, char* argv[])
       repeats = std::max(1, std::atoi(next().c_str()));
     else if (arg == "--threshold")
       threshold = std::atof(next().c_str());
+    else if (arg == "--threads")
+      threads = std::max(0, std::atoi(next().c_str()));
     else
     {
       std::fprintf(stderr,
         "usage: %s [--volume NAME|PATH] [--sizes 128,64,32,16,8] [--resample N] [--repeats K] "
-        "[--threshold F]\n",
+        "[--threshold F] [--threads N]\n",
         argv[0]);
       return arg == "--help" ? 0 : 2;
     }
   }
 
-  const ParallelFor parallel = threadParallelFor();
+  const unsigned nThreads = threads > 0 ? static_cast<unsigned>(threads)
+                                        : std::max(1u, std::thread::hardware_concurrency());
+  const ParallelFor parallel = threadParallelFor(nThreads);
   test::OwnedVolume vol;
   try
   {
@@ -179,7 +183,7 @@ int main(int argc, char* argv[])
               "(std::thread), median of %d\n",
     volume.c_str(), dims.x, dims.y, dims.z, scalarTypeName(vol.view.type), lo, hi,
     resample > 0 ? "resampled trilinearly" : "as read", t0,
-    static_cast<int>(std::max(1u, std::thread::hardware_concurrency())), repeats);
+    static_cast<int>(nThreads), repeats);
   std::printf("| region | regions | active | T_act ms | SAT clusters | T_SAT ms | ours clusters | "
               "T_ours ms | BVH nodes | T_bvh ms | ours total ms | grid build ms |\n");
   std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|\n");

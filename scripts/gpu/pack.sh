@@ -37,8 +37,15 @@ mkdir -p "$out/data" "$stage/bundle/bin" "$stage/bundle/lib"
 # loaders, which come from Debian's glvnd packages below.
 cp "$bench" "$stage/bundle/bin/"
 strip --strip-unneeded "$stage/bundle/bin/bvhv_egl_bench"
+# The core's rebuild table (CPU only) rides along: the device's many cores.
+core=$build/Testing/Benchmarks/bvhv_core_table
+if [ -x "$core" ]; then
+  cp "$core" "$stage/bundle/bin/"
+  strip --strip-unneeded "$stage/bundle/bin/bvhv_core_table"
+fi
 system='^(linux-vdso|ld-linux-x86-64|libc|libm|libdl|libpthread|librt|libresolv|libutil|libEGL|libGL|libGLX|libGLdispatch|libOpenGL|libGLESv2)\.so'
-ldd "$bench" | awk '$2 == "=>" && $3 ~ /^\// {print $1, $3}' | while read -r soname path; do
+{ ldd "$bench"; [ -x "$core" ] && ldd "$core"; } | awk '$2 == "=>" && $3 ~ /^\// {print $1, $3}' | sort -u | while read -r soname path; do
+  [ -e "$stage/bundle/lib/$soname" ] && continue
   if [[ "$soname" =~ $system ]]; then continue; fi
   cp -L "$path" "$stage/bundle/lib/$soname"
   strip --strip-unneeded "$stage/bundle/lib/$soname" 2>/dev/null || true

@@ -65,6 +65,19 @@ bench=$work/bin/bvhv_egl_bench
 cat "$out/env.txt"
 if ldd "$bench" | grep -q "not found"; then echo "unresolved libraries, see env.txt"; exit 1; fi
 
+# BVHV_GPU_CORE=1: first the core's per-TF rebuild table at the paper's
+# largest grid (ch2better resampled to 2048^3, 8^3 regions: 16.8 M), with
+# every core and pinned to 2 cores (the development VM's count).
+if [ "${BVHV_GPU_CORE:-0}" = 1 ] && [ -x "$work/bin/bvhv_core_table" ]; then
+  {
+    echo "## core table, $(nproc) threads"
+    BVHV_DATA_DIR=$work/data "$work/bin/bvhv_core_table" --volume "$work/data/ch2better.nii.gz" --resample 2048 --sizes 8
+    echo "## core table, pinned to 2 cores (taskset -c 0,1)"
+    BVHV_DATA_DIR=$work/data taskset -c 0,1 "$work/bin/bvhv_core_table" --volume "$work/data/ch2better.nii.gz" --resample 2048 --sizes 8 --threads 2
+  } 2>&1 | tee "$out/core.md"
+  [ "${BVHV_GPU_CORE_ONLY:-0}" = 1 ] && exit 0
+fi
+
 args=("$@")
 if [ "${BVHV_GPU_DUMP:-0}" = 1 ]; then
   mkdir -p "$work/png"
