@@ -16,6 +16,9 @@ option(BUILD_SHARED_LIBS "Build the mapper module as a shared library" ON)
 
 find_package(glm REQUIRED)
 
+# -DBVHV_SANITIZE=address,undefined instruments our targets (scripts/sanitize.sh).
+include(cmake/BVHVSanitize.cmake)
+
 # The VTK-free core.
 add_subdirectory(Module)
 
