@@ -58,10 +58,14 @@ OpacityQuery::OpacityQuery(const OpacityTable& table)
   {
     throw std::invalid_argument("OpacityQuery: empty table");
   }
-  // A zero-width range leaves the lookup coordinate undefined: any entry may be read.
-  this->Degenerate = !(table.rangeMax > table.rangeMin) || !std::isfinite(table.rangeMin) ||
-    !std::isfinite(table.rangeMax);
-  this->Scale = this->Degenerate ? 1.0 : static_cast<double>(this->Size) / (table.rangeMax - table.rangeMin);
+  // A zero-width range leaves the lookup coordinate undefined: any entry may
+  // be read. So does a width that overflows (finite ends 1e300 apart) or one
+  // so small that entries per unit overflow (a denormal width): entrySpan's
+  // arithmetic would produce NaN there, and its integer conversion is UB.
+  const double width = table.rangeMax - table.rangeMin;
+  const double scale = static_cast<double>(this->Size) / width;
+  this->Degenerate = !(width > 0.0) || !std::isfinite(width) || !std::isfinite(scale);
+  this->Scale = this->Degenerate ? 1.0 : scale;
   this->Count.resize(this->Size + 1);
   this->Count[0] = 0;
   for (std::size_t i = 0; i < this->Size; ++i)
@@ -107,16 +111,21 @@ OpacityTable conservativeTable(const std::vector<std::pair<double, double>>& poi
     }
   }
   const double spacing = (hi > lo) ? (hi - lo) / (n - 1) : 0.0;
+  // Entry scalars are undefined for an empty or infinite range or a spacing
+  // that overflows (scalar ranges from vtkDataArray::GetRange keep +-Inf
+  // voxels): then every entry may be read near a piece.
+  const bool undefined = !(spacing > 0.0) || !std::isfinite(spacing) || !std::isfinite(lo);
   for (const auto& piece : pieces)
   {
-    if (spacing <= 0.0)
+    // Entries whose scalar lies within one spacing of the piece (NaN for a
+    // NaN node, whose conversion to long would be UB).
+    const double first = undefined ? 0.0 : std::floor((piece.first - lo) / spacing) - 1.0;
+    const double last = undefined ? 0.0 : std::ceil((piece.second - lo) / spacing) + 1.0;
+    if (undefined || std::isnan(first) || std::isnan(last))
     {
       std::fill(table.values.begin(), table.values.end(), 1.0f);
       break;
     }
-    // Entries whose scalar lies within one spacing of the piece.
-    const double first = std::floor((piece.first - lo) / spacing) - 1.0;
-    const double last = std::ceil((piece.second - lo) / spacing) + 1.0;
     const long a = static_cast<long>(std::clamp(first, 0.0, double(n - 1)));
     const long b = static_cast<long>(std::clamp(last, 0.0, double(n - 1)));
     if (last < 0.0 || first > double(n - 1))

@@ -11,7 +11,9 @@
 /// entry, so every query here widens the entry span by one entry on each side.
 /// That keeps answers conservative under either convention (and under GPU
 /// rounding of the coordinate) at the cost of at most two entries of
-/// tightness.
+/// tightness. A range of zero or negative width, with an infinite end, or
+/// too wide or too narrow for double arithmetic (width or entries per unit
+/// not finite) leaves the coordinate undefined: any entry may be read.
 #pragma once
 
 #include <algorithm>

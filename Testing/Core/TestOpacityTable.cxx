@@ -86,7 +86,44 @@ TEST(OpacityTable, InfiniteAndDegenerateRanges)
   OpacityTable flat = t;
   flat.rangeMax = flat.rangeMin;
   EXPECT_TRUE(OpacityQuery(flat).anyPositive(0.0, 0.0));
+  // Widths double arithmetic cannot scale (found by Testing/Fuzz): one
+  // denormal wide (entries per unit overflow) and 1e300-apart ends (the
+  // width overflows). Both used to compute NaN entry positions (UB when
+  // converted to long) and answer false for a table that is all positive.
+  const OpacityTable one = samplePiecewiseLinear({ { 0.0, 1.0 } }, 0.0, 1.0, 16);
+  OpacityTable tiny = one;
+  tiny.rangeMax = std::numeric_limits<double>::denorm_min();
+  EXPECT_TRUE(OpacityQuery(tiny).anyPositive(0.0, 0.0));
+  OpacityTable huge = one;
+  huge.rangeMin = -1e300;
+  huge.rangeMax = std::numeric_limits<double>::max();
+  EXPECT_TRUE(OpacityQuery(huge).anyPositive(1e308, std::numeric_limits<double>::max()));
   OpacityTable zero = samplePiecewiseLinear({ { 0.0, 0.0 } }, 0.0, 1.0, 64);
   EXPECT_FALSE(OpacityQuery(zero).anyPositive(-inf, inf));
   EXPECT_THROW(OpacityQuery(OpacityTable{}), std::invalid_argument);
+}
+
+TEST(OpacityTable, ConservativeTableOverNonFiniteRanges)
+{
+  // The mapper's table range is vtkDataArray::GetRange, which keeps +-Inf
+  // voxels. With lo = -Inf every entry position was NaN, converted to long
+  // (UB; on x86 LONG_MIN, so the write to entry LONG_MIN wrapped onto entry 0).
+  // Found by Testing/Fuzz under UBSan; now every entry is marked.
+  const double inf = std::numeric_limits<double>::infinity();
+  const std::vector<std::pair<double, double>> ramp = { { 0.0, 0.0 }, { 10.0, 1.0 } };
+  for (const auto& range : { std::make_pair(-inf, 100.0), std::make_pair(0.0, inf),
+         std::make_pair(-inf, inf), std::make_pair(-1e300, std::numeric_limits<double>::max()) })
+  {
+    const OpacityTable t = conservativeTable(ramp, true, range.first, range.second, 1024);
+    EXPECT_EQ(std::count(t.values.begin(), t.values.end(), 1.0f), 1024)
+      << range.first << ".." << range.second;
+    EXPECT_TRUE(OpacityQuery(t).anyPositive(5.0, 5.0));
+  }
+  // A NaN node: nothing is known about where the function is positive.
+  const OpacityTable n = conservativeTable(
+    { { std::numeric_limits<double>::quiet_NaN(), 1.0 } }, false, 0.0, 1.0, 64);
+  EXPECT_EQ(std::count(n.values.begin(), n.values.end(), 1.0f), 64);
+  // Without positive nodes nothing is marked, whatever the range.
+  const OpacityTable z = conservativeTable({ { 0.0, 0.0 } }, true, -inf, inf, 64);
+  EXPECT_EQ(std::count(z.values.begin(), z.values.end(), 1.0f), 0);
 }
