@@ -26,18 +26,20 @@ OpacityTable samplePiecewiseLinear(
     double v = 0.0;
     if (!points.empty())
     {
-      if (s <= points.front().first)
+      // An entry scalar that is NaN (an infinite range: -Inf + Inf * 0) or
+      // NaN nodes would send upper_bound past either end: clamp instead.
+      auto it = std::upper_bound(points.begin(), points.end(), s,
+        [](double x, const std::pair<double, double>& p) { return x < p.first; });
+      if (!(s > points.front().first) || it == points.begin())
       {
         v = points.front().second;
       }
-      else if (s >= points.back().first)
+      else if (s >= points.back().first || it == points.end())
       {
         v = points.back().second;
       }
       else
       {
-        auto it = std::upper_bound(points.begin(), points.end(), s,
-          [](double x, const std::pair<double, double>& p) { return x < p.first; });
         const auto& b = *it;
         const auto& a = *(it - 1);
         const double w = b.first > a.first ? (s - a.first) / (b.first - a.first) : 1.0;

@@ -127,3 +127,27 @@ TEST(OpacityTable, ConservativeTableOverNonFiniteRanges)
   const OpacityTable z = conservativeTable({ { 0.0, 0.0 } }, true, -inf, inf, 64);
   EXPECT_EQ(std::count(z.values.begin(), z.values.end(), 1.0f), 0);
 }
+
+TEST(OpacityTable, SamplingOverNonFiniteRanges)
+{
+  // Entry scalars of an infinite range are NaN (-Inf + Inf * 0): upper_bound
+  // then returned end() and the interpolation read the node past the end
+  // (found by Testing/Fuzz; ASan reports it). Such entries take the first
+  // node's value now, and a NaN node cannot send the search out either.
+  const double inf = std::numeric_limits<double>::infinity();
+  const std::vector<std::pair<double, double>> pts = { { 0.0, 0.25 }, { 1.0, 0.5 }, { 2.0, 0.75 } };
+  for (const auto& range : { std::make_pair(-inf, inf), std::make_pair(0.0, inf), std::make_pair(-inf, 0.0) })
+  {
+    const OpacityTable t = samplePiecewiseLinear(pts, range.first, range.second, 16);
+    for (float v : t.values)
+    {
+      EXPECT_TRUE(v == 0.25f || v == 0.5f || v == 0.75f) << v;
+    }
+  }
+  const OpacityTable n = samplePiecewiseLinear(
+    { { 0.0, 0.25 }, { std::numeric_limits<double>::quiet_NaN(), 1.0 }, { 2.0, 0.75 } }, 0.0, 2.0, 9);
+  for (float v : n.values)
+  {
+    EXPECT_TRUE(v >= 0.0f && v <= 1.0f) << v;
+  }
+}
