@@ -22,7 +22,9 @@ OpacityTable samplePiecewiseLinear(
   table.values.resize(static_cast<std::size_t>(n));
   for (int i = 0; i < n; ++i)
   {
-    const double s = n > 1 ? lo + (hi - lo) * i / (n - 1) : lo;
+    // (hi - lo) * i could overflow for finite ranges near DBL_MAX; the
+    // fraction first keeps every entry scalar inside [lo, hi].
+    const double s = n > 1 ? lo + (hi - lo) * (static_cast<double>(i) / (n - 1)) : lo;
     double v = 0.0;
     if (!points.empty())
     {

@@ -22,6 +22,17 @@ TEST(OpacityTable, SamplesLikeVtkGetTable)
   EXPECT_FLOAT_EQ(t.values[3], 1.0f);  // s = 30, clamped
 }
 
+TEST(OpacityTable, SamplesHugeFiniteRanges)
+{
+  // (hi - lo) * i overflowed to Inf for ranges near DBL_MAX, so later
+  // entries read the clamped last node (found by Testing/Fuzz).
+  const OpacityTable t = samplePiecewiseLinear({ { 0.0, 0.0 }, { 1e308, 1.0 } }, 0.0, 1e308, 16);
+  for (int i = 0; i < 16; ++i)
+  {
+    EXPECT_NEAR(t.values[static_cast<std::size_t>(i)], i / 15.0, 1e-6) << i;
+  }
+}
+
 TEST(OpacityTable, ConservativeAndTightOnRandomTables)
 {
   std::mt19937 rng(1234);
