@@ -188,7 +188,11 @@ void vtkBVHVolumeMapper::UpdateSkipping(vtkRenderer* ren, vtkVolume* vol)
   }
   if (!present)
   {
-    keys->Append(vtkOpenGLRenderPass::RenderPasses(), in.Pass);
+    // Set at the end, not Append: vtkInformation::Append(ObjectBaseVectorKey)
+    // registers the object twice and releases it once (VTK 9.1 and 9.2), so
+    // the pass would never be freed (LeakSanitizer, TestLossless MapperLifetime).
+    keys->Set(vtkOpenGLRenderPass::RenderPasses(), in.Pass,
+      keys->Length(vtkOpenGLRenderPass::RenderPasses()));
   }
 
   auto off = [&](const std::string& status) {

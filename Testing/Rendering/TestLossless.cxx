@@ -17,8 +17,11 @@
 
 #include "vtkBVHVolumeMapper.h"
 
+#include <vtkInformation.h>
 #include <vtkOpenGLGPUVolumeRayCastMapper.h>
+#include <vtkOpenGLRenderPass.h>
 #include <vtkPointData.h>
+#include <vtkWeakPointer.h>
 
 #include <gtest/gtest.h>
 
@@ -318,6 +321,55 @@ TEST_P(Lossless, EssOnEqualsEssOffAndStock)
   }
   std::printf("[lossless] %s: worst max |diff| over %zu scenes = %d (bound %d)\n", name.c_str(),
     scenes().size(), worst, kBound);
+}
+
+// The shader pass the mapper puts into the volume's property keys dies with
+// the mapper and the volume. vtkInformation::Append(ObjectBaseVectorKey)
+// registers the object twice and releases it once (VTK 9.1 and 9.2), so
+// the pass leaked; found by LeakSanitizer (scripts/sanitize.sh).
+TEST(MapperLifetime, ShaderPassIsReleased)
+{
+  vtkNew<vtkImageData> image;
+  image->SetDimensions(12, 12, 12);
+  image->AllocateScalars(VTK_UNSIGNED_CHAR, 1);
+  auto* v = static_cast<unsigned char*>(image->GetScalarPointer());
+  for (int i = 0; i < 12 * 12 * 12; ++i)
+  {
+    v[i] = (i % 12) < 4 ? 200 : 0; // one visible slab, the rest empty
+  }
+  vtkRenderWindow* window = sharedWindow(kWindow);
+  vtkRenderer* renderer = sharedRenderer(window);
+  renderer->RemoveAllViewProps();
+  vtkWeakPointer<vtkObjectBase> pass;
+  {
+    vtkNew<vtkBVHVolumeMapper> mapper;
+    mapper->SetInputData(image);
+    mapper->SetMaxActiveFraction(1.0);
+    vtkNew<vtkPiecewiseFunction> opacity;
+    opacity->AddPoint(0.0, 0.0);
+    opacity->AddPoint(100.0, 0.0);
+    opacity->AddPoint(200.0, 0.5);
+    vtkNew<vtkVolumeProperty> property;
+    property->SetScalarOpacity(opacity);
+    vtkNew<vtkVolume> volume;
+    volume->SetMapper(mapper);
+    volume->SetProperty(property);
+    renderer->AddVolume(volume);
+    renderer->ResetCamera();
+    window->Render();
+    vtkInformation* keys = volume->GetPropertyKeys();
+    ASSERT_TRUE(keys && keys->Has(vtkOpenGLRenderPass::RenderPasses()));
+    ASSERT_EQ(keys->Length(vtkOpenGLRenderPass::RenderPasses()), 1);
+    pass = keys->Get(vtkOpenGLRenderPass::RenderPasses(), 0);
+    ASSERT_NE(pass.GetPointer(), nullptr);
+    window->Render(); // a second frame must not add the pass again
+    EXPECT_EQ(keys->Length(vtkOpenGLRenderPass::RenderPasses()), 1);
+    renderer->RemoveAllViewProps();
+    mapper->ReleaseGraphicsResources(window);
+  }
+  EXPECT_EQ(pass.GetPointer(), nullptr)
+    << "the shader pass outlives its mapper and volume, reference count "
+    << (pass ? pass->GetReferenceCount() : 0);
 }
 
 INSTANTIATE_TEST_SUITE_P(RealVolumes, Lossless,
