@@ -64,6 +64,9 @@ APT_PKGS=(
   # build and test tools
   cmake ninja-build g++ make pkg-config git ca-certificates
   xvfb xauth libgtest-dev googletest libglm-dev
+  # scripts/sanitize.sh: clang for the libFuzzer target (libclang_rt.fuzzer and
+  # clang's ASan/UBSan runtimes are in libclang-rt-14-dev; GCC's come with g++)
+  clang-14 libclang-rt-14-dev
   python3 python3-dev python3-numpy python3-pip python3-setuptools
   # OpenGL / EGL / OSMesa headers and GL loader libs
   libosmesa6-dev libgl-dev libglx-dev libopengl-dev libegl-dev libglu1-mesa-dev

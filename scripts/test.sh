@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Every test, from a fresh Debian 12 machine: installs what is missing
 # (scripts/setup.sh, idempotent), builds against VTK 9.2 (ParaView 5.11) and
-# VTK 9.1 (Debian), and runs CTest in both trees.
+# VTK 9.1 (Debian), and runs CTest in both trees; then the sanitizer stage
+# (scripts/sanitize.sh: ASan+UBSan build and tests, 120 s of libFuzzer).
 set -euo pipefail
 repo=$(cd "$(dirname "$0")/.." && pwd)
 bash "$repo/scripts/setup.sh"
@@ -15,4 +16,6 @@ for flavour in vtk92 vtk91; do
   # The mapper tests render: Debian's VTK needs an X display (Xvfb here).
   (cd "$repo/build/$flavour" && xvfb-run -a ctest --output-on-failure -j2) || status=1
 done
+echo "=== sanitizers (ASan+UBSan) and the core fuzzer"
+bash "$repo/scripts/sanitize.sh" || status=1
 exit $status
