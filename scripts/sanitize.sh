@@ -26,7 +26,7 @@ while [ $# -gt 0 ]; do
     --fuzz-seconds) fuzz_seconds=${2:?}; shift ;;
     --no-fuzz) do_fuzz=0 ;;
     --no-tests) do_tests=0 ;;
-    -h|--help) sed -n '2,19p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    -h|--help) sed -n '2,18p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
     *) echo "sanitize.sh: unknown option $1" >&2; exit 2 ;;
   esac
   shift
