@@ -116,7 +116,7 @@ int pickDim(ByteSource& src)
 /// A value scale [lo, hi] for the type: small, full, near an extreme, tiny.
 void pickScale(ByteSource& src, ScalarType t, double& lo, double& hi)
 {
-  double tl, th;
+  double tl = 0.0, th = 0.0;
   typeRange(t, tl, th);
   switch (src.range(0, 4))
   {
@@ -211,7 +211,7 @@ void fillComponent(ByteSource& src, FuzzScene& s, int c)
 
 double specialValue(ByteSource& src, ScalarType t)
 {
-  double tl, th;
+  double tl = 0.0, th = 0.0;
   typeRange(t, tl, th);
   if (!isFloating(t))
   {
