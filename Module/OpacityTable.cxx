@@ -22,22 +22,26 @@ OpacityTable samplePiecewiseLinear(
   table.values.resize(static_cast<std::size_t>(n));
   for (int i = 0; i < n; ++i)
   {
-    const double s = n > 1 ? lo + (hi - lo) * i / (n - 1) : lo;
+    // (hi - lo) * i could overflow for finite ranges near DBL_MAX; the
+    // fraction first keeps every entry scalar inside [lo, hi].
+    const double s = n > 1 ? lo + (hi - lo) * (static_cast<double>(i) / (n - 1)) : lo;
     double v = 0.0;
     if (!points.empty())
     {
-      if (s <= points.front().first)
+      // An entry scalar that is NaN (an infinite range: -Inf + Inf * 0) or
+      // NaN nodes would send upper_bound past either end: clamp instead.
+      auto it = std::upper_bound(points.begin(), points.end(), s,
+        [](double x, const std::pair<double, double>& p) { return x < p.first; });
+      if (!(s > points.front().first) || it == points.begin())
       {
         v = points.front().second;
       }
-      else if (s >= points.back().first)
+      else if (s >= points.back().first || it == points.end())
       {
         v = points.back().second;
       }
       else
       {
-        auto it = std::upper_bound(points.begin(), points.end(), s,
-          [](double x, const std::pair<double, double>& p) { return x < p.first; });
         const auto& b = *it;
         const auto& a = *(it - 1);
         const double w = b.first > a.first ? (s - a.first) / (b.first - a.first) : 1.0;
@@ -58,10 +62,14 @@ OpacityQuery::OpacityQuery(const OpacityTable& table)
   {
     throw std::invalid_argument("OpacityQuery: empty table");
   }
-  // A zero-width range leaves the lookup coordinate undefined: any entry may be read.
-  this->Degenerate = !(table.rangeMax > table.rangeMin) || !std::isfinite(table.rangeMin) ||
-    !std::isfinite(table.rangeMax);
-  this->Scale = this->Degenerate ? 1.0 : static_cast<double>(this->Size) / (table.rangeMax - table.rangeMin);
+  // A zero-width range leaves the lookup coordinate undefined: any entry may
+  // be read. So does a width that overflows (finite ends 1e300 apart) or one
+  // so small that entries per unit overflow (a denormal width): entrySpan's
+  // arithmetic would produce NaN there, and its integer conversion is UB.
+  const double width = table.rangeMax - table.rangeMin;
+  const double scale = static_cast<double>(this->Size) / width;
+  this->Degenerate = !(width > 0.0) || !std::isfinite(width) || !std::isfinite(scale);
+  this->Scale = this->Degenerate ? 1.0 : scale;
   this->Count.resize(this->Size + 1);
   this->Count[0] = 0;
   for (std::size_t i = 0; i < this->Size; ++i)
@@ -107,16 +115,21 @@ OpacityTable conservativeTable(const std::vector<std::pair<double, double>>& poi
     }
   }
   const double spacing = (hi > lo) ? (hi - lo) / (n - 1) : 0.0;
+  // Entry scalars are undefined for an empty or infinite range or a spacing
+  // that overflows (scalar ranges from vtkDataArray::GetRange keep +-Inf
+  // voxels): then every entry may be read near a piece.
+  const bool undefined = !(spacing > 0.0) || !std::isfinite(spacing) || !std::isfinite(lo);
   for (const auto& piece : pieces)
   {
-    if (spacing <= 0.0)
+    // Entries whose scalar lies within one spacing of the piece (NaN for a
+    // NaN node, whose conversion to long would be UB).
+    const double first = undefined ? 0.0 : std::floor((piece.first - lo) / spacing) - 1.0;
+    const double last = undefined ? 0.0 : std::ceil((piece.second - lo) / spacing) + 1.0;
+    if (undefined || std::isnan(first) || std::isnan(last))
     {
       std::fill(table.values.begin(), table.values.end(), 1.0f);
       break;
     }
-    // Entries whose scalar lies within one spacing of the piece.
-    const double first = std::floor((piece.first - lo) / spacing) - 1.0;
-    const double last = std::ceil((piece.second - lo) / spacing) + 1.0;
     const long a = static_cast<long>(std::clamp(first, 0.0, double(n - 1)));
     const long b = static_cast<long>(std::clamp(last, 0.0, double(n - 1)));
     if (last < 0.0 || first > double(n - 1))
