@@ -75,6 +75,8 @@ APT_PKGS=(
   libsm-dev libice-dev
   # real volumes (shared/DATA.md)
   mricron-data invesalius-examples python3-imageio
+  # the benchmark suite's report (Testing/Benchmarks/bvhv_bench.py): plots, SSIM
+  python3-matplotlib python3-scipy python3-skimage
 )
 # Debian's VTK 9.1 packages unpacked into the prefix (not apt-installed)
 VTK91_DEBS=(libvtk9.1 libvtk9-dev python3-vtk9 libvtk9.1-qt vtk9 libvtk9-java)
