@@ -1218,7 +1218,7 @@ def main():
         args.sizes = [int(s) for s in (args.sizes or "512").split(",")]
         args.views = args.views or 6
     else:
-        args.volumes = (args.volumes or "cthead,ch2better,frog,stent,lung1,cthead2x").split(",")
+        args.volumes = (args.volumes or "cthead,ch2better,frog,stent,lung1,ctheadx2").split(",")
         args.sizes = [int(s) for s in (args.sizes or "512,1024").split(",")]
     for v in args.volumes:
         if (v[:-2] if v.endswith("x2") else v) not in VOLUMES:
