@@ -104,6 +104,7 @@ done
   du -ab "$out" | sort -k2
 } > "$out/MANIFEST.txt"
 
+git -C "$repo" rev-parse --short HEAD > "$out/COMMIT" 2>/dev/null || echo '?' > "$out/COMMIT"
 total=$(du -sb "$out" | cut -f1)
 echo "gpu_carry/: $(numfmt --to=iec-i --suffix=B "$total") ($(du -sh "$out/bundle.tar.gz" | cut -f1) programs+libraries, $(du -sh "$out/data" | cut -f1) volumes)"
 if [ "$total" -gt $((limit_mib * 1024 * 1024)) ]; then

@@ -8,6 +8,9 @@
 #   env.txt    date, GPU, driver, EGL vendor file, library resolution
 #   bench.md   the benchmark's whole output (the Markdown tables)
 #   png.tar.gz first views (stock and ESS on) when BVHV_GPU_DUMP=1
+#   runs.csv + meta.json  bvhv_bench.py's CSV schema when BVHV_GPU_CSV=1 (add
+#              --csv-only to skip the Markdown tables); back on this machine:
+#              python3 Testing/Benchmarks/bvhv_bench.py --report DIR
 set -uo pipefail
 repo=$(cd "$(dirname "$0")/../.." && pwd)
 carry=$repo/gpu_carry
@@ -66,6 +69,10 @@ cat "$out/env.txt"
 if ldd "$bench" | grep -q "not found"; then echo "unresolved libraries, see env.txt"; exit 1; fi
 
 args=("$@")
+if [ "${BVHV_GPU_CSV:-0}" = 1 ]; then
+  args+=(--csv "$out/runs.csv")
+  export BVHV_COMMIT=${BVHV_COMMIT:-$(cat "$carry/COMMIT" 2>/dev/null || echo '?')}
+fi
 if [ "${BVHV_GPU_DUMP:-0}" = 1 ]; then
   mkdir -p "$work/png"
   args+=(--dump "$work/png")
