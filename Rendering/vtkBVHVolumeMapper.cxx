@@ -180,12 +180,23 @@ void vtkBVHVolumeMapper::UpdateSkipping(vtkRenderer* ren, vtkVolume* vol)
     keys = fresh;
   }
   bool present = false;
+  // With ImageSampleDistance != 1 VTK sizes its image-sample framebuffer by
+  // the last pass's ActiveDrawBuffers; vtkOpenGLRenderPass's default is 0 (a
+  // framebuffer without attachments: "Failed to attach ImageSampleFBO", then
+  // a crash). Ours draws what the passes before it draw: at least one buffer.
+  unsigned int drawBuffers = 1;
   for (int i = 0; keys->Has(vtkOpenGLRenderPass::RenderPasses()) &&
        i < keys->Length(vtkOpenGLRenderPass::RenderPasses());
        ++i)
   {
-    present = present || keys->Get(vtkOpenGLRenderPass::RenderPasses(), i) == in.Pass.GetPointer();
+    vtkObjectBase* other = keys->Get(vtkOpenGLRenderPass::RenderPasses(), i);
+    present = present || other == in.Pass.GetPointer();
+    if (other != in.Pass.GetPointer())
+    {
+      drawBuffers = std::max(drawBuffers, static_cast<vtkOpenGLRenderPass*>(other)->GetActiveDrawBuffers());
+    }
   }
+  in.Pass->SetActiveDrawBuffers(drawBuffers);
   if (!present)
   {
     keys->Append(vtkOpenGLRenderPass::RenderPasses(), in.Pass);
