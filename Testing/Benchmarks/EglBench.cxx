@@ -545,18 +545,16 @@ void writeCsvRow(FILE* f, const CsvRow& r)
 
 double quantile(std::vector<double> t, double q)
 {
+  // Python's statistics.quantiles(method="inclusive"), as bvhv_bench.py
   std::sort(t.begin(), t.end());
   if (t.size() < 2)
   {
     return t.empty() ? 0.0 : t.front();
   }
-  // Python's statistics.quantiles(method="exclusive") for q = 0.25 / 0.75
-  const double pos = q * (t.size() + 1) - 1.0;
-  const double lo = std::floor(pos);
-  const std::size_t i = static_cast<std::size_t>(std::max(0.0, std::min(lo, double(t.size() - 1))));
+  const double pos = q * double(t.size() - 1);
+  const std::size_t i = static_cast<std::size_t>(pos);
   const std::size_t j = std::min(i + 1, t.size() - 1);
-  const double w = std::max(0.0, std::min(1.0, pos - lo));
-  return pos < 0 ? t.front() : t[i] + w * (t[j] - t[i]);
+  return t[i] + (pos - double(i)) * (t[j] - t[i]);
 }
 
 /// RMSE, PSNR, max |diff| over RGB of every frame.

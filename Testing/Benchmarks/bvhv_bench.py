@@ -125,6 +125,7 @@ def build_matrix(args):
                 base = dict(volume=v, tf="hide", window=w, views=main_views, error_views=err_views)
                 cfgs = [config("stock", sd=s) for s in sds] + [config("bvh", sd=s) for s in sds]
                 cfgs += [config("bvh", sd=0.5, ess=False)]
+                cfgs += [config("stock", sd=0.5, isd=2.0), config("bvh", sd=0.5, isd=2.0)]
                 if not args.no_fixed:
                     cfgs += [config("fixed", sd=s) for s in sds]
                 cfgs += [config("bvh", sd=0.5, region=r, clustering=c) for r in regions
@@ -215,6 +216,9 @@ def run_bench(args):
     out = args.out
     os.makedirs(os.path.join(out, "images"), exist_ok=True)
     groups = build_matrix(args)
+    if args.groups:
+        keep = args.groups.split(",")
+        groups = [g for g in groups if g["name"] in keep]
     total_cost = sum(group_cost(g) for g in groups)
     nconf = sum(len(g["configs"]) for g in groups)
 
@@ -491,8 +495,8 @@ def run_bench(args):
         stock_counts = {}
         for e in entries:
             cf, m = e["cf"], e["m"]
-            if not g.get("counts") or cf["renderer"] == "fixed":
-                continue
+            if not g.get("counts") or cf["renderer"] == "fixed" or cf["isd"] != 1:
+                continue  # (with ImageSampleDistance != 1 the count image is scaled up, filtered: not exact)
             solo(vols, e["vol"])
             key = (cf["sd"], cf["isd"])
             if cf["renderer"] == "stock":
@@ -532,7 +536,7 @@ def run_bench(args):
         for e in entries:
             cf, m = e["cf"], e["m"]
             t = sorted(e["times"])
-            q = statistics.quantiles(t, n=4) if len(t) >= 2 else [t[0], t[0], t[0]]
+            q = statistics.quantiles(t, n=4, method="inclusive") if len(t) >= 2 else [t[0], t[0], t[0]]
             row = {f: "" for f in FIELDS}
             row.update(platform=args.platform, device=meta["device"], group=g["name"], volume=vname,
                        dims=dims, tf=tf, window=size, views=len(t), error_views=len(e["imgs"]),
@@ -1196,6 +1200,8 @@ def main():
     ap.add_argument("--sizes", help="window sizes, comma-separated (full: 512,1024)")
     ap.add_argument("--big-sizes-volumes", default="cthead,stent,frog",
                     help="full mode: volumes also rendered at the larger window sizes")
+    ap.add_argument("--groups", help="only these groups (main, sample-distance, region-size, tf-band, "
+                    "tf-opaque, window-N)")
     ap.add_argument("--views", type=int, default=0, help="quick/tiny: views of the orbit")
     ap.add_argument("--ref-factor", type=float, default=8.0,
                     help="reference sample distance = finest tested / this (default 8)")

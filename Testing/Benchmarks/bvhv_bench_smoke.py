@@ -84,15 +84,17 @@ def check(out):
             if r["edit_activity_ms"] == "":
                 errs.append("%s: no TF-edit rebuild times" % name)
     # pairs ESS on/off at the same sample distance
-    on = {(r["group"], r["sd"]): r for r in rows if r["renderer"] == "bvh" and r["ess"] == "1" and r["region_req"] == "0"}
+    on = {(r["group"], r["sd"], r["isd"]): r for r in rows
+          if r["renderer"] == "bvh" and r["ess"] == "1" and r["region_req"] == "0"}
     off = [r for r in rows if r["renderer"] == "bvh" and r["ess"] == "0"]
     if not off or not on:
         errs.append("no BVH runs with skipping on and off")
     for r in off:
-        o = on.get((r["group"], r["sd"]))
+        o = on.get((r["group"], r["sd"], r["isd"]))
         if o and o["rmse"] != r["rmse"]:
             errs.append("ESS on RMSE %s != ESS off RMSE %s at sd %s" % (o["rmse"], r["rmse"], r["sd"]))
-    st = sorted((num(r["sd"]), num(r["rmse"])) for r in rows if r["renderer"] == "stock" and r["rmse"] != "")
+    st = sorted((num(r["sd"]), num(r["rmse"])) for r in rows
+                if r["renderer"] == "stock" and r["rmse"] != "" and num(r["isd"]) == 1)
     for (sd1, e1), (sd2, e2) in zip(st, st[1:]):
         if e1 > e2 + 1e-9:
             errs.append("stock: RMSE %.4f at sd %g > %.4f at sd %g" % (e1, sd1, e2, sd2))
