@@ -434,11 +434,22 @@ def run_bench(args):
         return rmse, psnr, mx, statistics.mean(ss)
 
     rows = []
+    done = set()
+    if args.resume and os.path.exists(os.path.join(out, "runs.json")):
+        # keep the groups a previous (interrupted) run finished
+        with open(os.path.join(out, "runs.json")) as f:
+            rows = json.load(f)["runs"]
+        done = {(r["volume"], r["group"], r["tf"], r["window"]) for r in rows}
+        log("resume: %d runs of %d groups kept from %s/runs.json" % (len(rows), len(done), out))
     done_cost = 0.0
     t_start = time.perf_counter()
     ci = 0
     for gi, g in enumerate(groups):
         vname, tf, size = g["volume"], g["tf"], g["window"]
+        if (vname, g["name"], tf, size) in done:
+            done_cost += group_cost(g)
+            ci += len(g["configs"])
+            continue
         base = vname[:-2] if vname.endswith("x2") else vname
         spec = VOLUMES[base]
         image = load(vname)
@@ -1207,6 +1218,7 @@ def main():
                     help="reference sample distance = finest tested / this (default 8)")
     ap.add_argument("--no-ref-check", dest="ref_check", action="store_false",
                     help="skip rendering the reference's first view with the stock mapper too")
+    ap.add_argument("--resume", action="store_true", help="keep the groups already in OUT/runs.json")
     ap.add_argument("--no-fixed", action="store_true", help="leave out vtkFixedPointVolumeRayCastMapper")
     ap.add_argument("--no-core", action="store_true", help="leave out the core rebuild table")
     ap.add_argument("--core-table", help="path of bvhv_core_table (default build/vtk92/...)")
