@@ -520,6 +520,8 @@ def run_bench(args):
                 e["vol"].SetMapper(m)
                 cm.ReleaseGraphicsResources(window)
                 continue
+            if cf["ess"] and not m.GetSkippingActive():
+                continue  # skipping turned itself off: no diagnostic image to count
             e["samples"] = count_image(e["vol"], m, 2, size)
             if cf["ess"]:
                 if m.GetSkippingActive():
@@ -764,6 +766,11 @@ def report(d):
     meta, runs, core = load_results(d)
     os.makedirs(os.path.join(d, "plots"), exist_ok=True)
     for r in runs:
+        if r["renderer"] == "bvh" and r.get("ess") == 1 and r.get("skipping") == 0:
+            # skipping turned itself off: no diagnostic image was drawn, the
+            # "counts" of such a run (before the runner skipped them) are pixels
+            r["samples_taken"] = r["samples_useful"] = r["nodes_visited"] = None
+    for r in runs:
         s = _stock_of(runs, r)
         r["speedup"] = (s["median_ms"] / r["median_ms"]) if s and r.get("median_ms") else None
     plots = make_plots(d, meta, runs, core)
@@ -863,8 +870,8 @@ def summary_md(meta, runs, core, plots):
         for r in rs:
             L.append(_row(r, sd=True))
         L.append("")
-    rs = [r for r in runs if r["group"] == "region-size" or (r["group"] == "main" and r["renderer"] == "bvh"
-                                                             and r["ess"] and r.get("region_req"))]
+    rs = [r for r in runs if r["renderer"] == "bvh" and r["ess"] and (r["group"] == "region-size" or (
+        r["group"] == "main" and r.get("region_req")))]
     if rs:
         L.append("## Region sizes and clusterings (ESS on, sample distance 0.5 voxel)")
         L.append("")
@@ -1022,8 +1029,8 @@ def make_plots(d, meta, runs, core):
         for ax in list(axes.flat)[n:]:
             ax.axis("off")
         axes.flat[0].legend(fontsize=7)
-        fig.suptitle("Error vs frame time (labels: sample distance in voxels / image sample distance); "
-                     "lines: Pareto fronts" + title_tail, fontsize=9)
+        fig.suptitle("Error vs frame time; labels: sample distance in voxels[/image sample distance]; "
+                     "lines: Pareto front per renderer\n" + title_tail.strip(" —"), fontsize=8)
         fig.tight_layout()
         fig.savefig(os.path.join(pdir, "error_vs_time.png"), dpi=80)
         plt.close(fig)
@@ -1061,23 +1068,33 @@ def make_plots(d, meta, runs, core):
     if core or mr:
         fig, ax = plt.subplots(figsize=(6.5, 4.5))
         if core:
-            cs = sorted(core, key=lambda c: c["regions"])
-            x = [c["regions"] for c in cs]
-            ax.plot(x, [c["act_ms"] for c in cs], "o-", color="tab:orange", ms=3, label="ours: activity (core)")
-            ax.plot(x, [c["sat_ms"] for c in cs], "s-", color="tab:purple", ms=3, label="ours: SAT-cube clustering (core)")
-            ax.plot(x, [c["greedy_ms"] for c in cs], "^-", color="tab:red", ms=3, label="ours: greedy clustering (core)")
-            ax.plot(x, [c["bvh_ms"] for c in cs], "v-", color="tab:brown", ms=3, label="ours: BVH build (core)")
-            ax.plot(x, [c["greedy_total_ms"] for c in cs], "k-", lw=1.5, label="ours: act+greedy+BVH (core)")
+            # one line per source grid (ch2better as read; resampled grids joined), zeros left out (log axes)
+            series = {}
+            for c in core:
+                series.setdefault("ch2better" if c["grid"] == "ch2better" else "resampled", []).append(c)
+            for gname, cs in series.items():
+                cs = sorted(cs, key=lambda c: c["regions"])
+                ls = "-" if gname == "ch2better" else "--"
+                tag = " (core, %s)" % ("ch2better" if gname == "ch2better" else "1024^3/2048^3")
+                for key, mk, col, lab in (("act_ms", "o", "tab:orange", "ours: activity"),
+                                          ("sat_ms", "s", "tab:purple", "ours: SAT-cube clustering"),
+                                          ("greedy_ms", "^", "tab:red", "ours: greedy clustering"),
+                                          ("bvh_ms", "v", "tab:brown", "ours: BVH build"),
+                                          ("greedy_total_ms", None, "k", "ours: act+greedy+BVH")):
+                    pts = [(c["regions"], c[key]) for c in cs if c[key] and c[key] > 0]
+                    if pts:
+                        ax.plot([p[0] for p in pts], [p[1] for p in pts], ls, marker=mk, ms=3, color=col,
+                                lw=1.5 if mk is None else 1.0, label=lab + tag)
         if mr:
             ax.scatter([r["regions"] for r in mr],
-                       [max(1e-3, (r["edit_activity_ms"] or 0) + (r["edit_clustering_ms"] or 0) + (r["edit_bvh_ms"] or 0)
+                       [max(1e-2, (r["edit_activity_ms"] or 0) + (r["edit_clustering_ms"] or 0) + (r["edit_bvh_ms"] or 0)
                             + (r["edit_upload_ms"] or 0)) for r in mr],
                        s=10, color="tab:cyan", label="mapper TF edit: act+clu+BVH+upload", zorder=4)
         for name, mk in (("Flower 1024^3", "D"), ("Supernova 2048^3", "*")):
             p = PAPER[name]
             ax.plot([q[0] for q in p], [q[1] for q in p], mk, ls=":", color="tab:gray", ms=5,
                     label="paper %s: T_tf" % name.split()[0])
-            ax.plot([q[0] for q in p], [q[2] for q in p], mk, ls="--", color="k", ms=5, mfc="none",
+            ax.plot([q[0] for q in p], [q[2] for q in p], mk, ls="-.", color="tab:pink", ms=5, mfc="none",
                     label="paper %s: T_cluster" % name.split()[0])
         ax.set_xscale("log")
         ax.set_yscale("log")
