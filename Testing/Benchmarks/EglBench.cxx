@@ -786,6 +786,7 @@ void csvSweep(FILE* f, Bench& bench, const CsvCase& c, int views, const CsvSweep
       vtkPiecewiseFunction* o = c.prop->GetScalarOpacity();
       const double span = c.hi - c.lo;
       const long long passes = m->GetClusteringPasses();
+      const long long builds = m->GetBVHBuilds(), uploads = m->GetBVHUploads();
       auto setPoints = [&](double shift) {
         o->RemoveAllPoints();
         o->AddPoint(c.lo, 0.0);
@@ -799,8 +800,9 @@ void csvSweep(FILE* f, Bench& bench, const CsvCase& c, int views, const CsvSweep
       row.set("edit_frame_ms", e.first);
       row.set("edit_activity_ms", m->GetLastActivityTime());
       row.set("edit_clustering_ms", reclustered ? m->GetLastClusteringTime() : 0.0);
-      row.set("edit_bvh_ms", m->GetLastBVHBuildTime());
-      row.set("edit_upload_ms", m->GetLastUploadTime());
+      // a pass that did not run keeps its last time: 0 then
+      row.set("edit_bvh_ms", m->GetBVHBuilds() > builds ? m->GetLastBVHBuildTime() : 0.0);
+      row.set("edit_upload_ms", m->GetBVHUploads() > uploads ? m->GetLastUploadTime() : 0.0);
       row.seti("edit_reclustered", m->GetClusteringPasses() - passes);
       setPoints(0.0);
     }

@@ -537,13 +537,17 @@ def run_bench(args):
                     continue
                 solo(vols, e["vol"])
                 passes = m.GetClusteringPasses()
+                builds, uploads = m.GetBVHBuilds(), m.GetBVHUploads()
                 o = e["prop"].GetScalarOpacity()
                 o.RemoveAllPoints()
                 for x, y in opacity_points(tf, lo, hi, spec, shift=EDIT_SHIFT):
                     o.AddPoint(x, y)
                 e["edit_frame"] = render()
-                e["edit"] = (m.GetLastActivityTime(), m.GetLastClusteringTime(), m.GetLastBVHBuildTime(),
-                             m.GetLastUploadTime(), m.GetClusteringPasses() - passes)
+                # a pass that did not run keeps its last time: 0 then
+                e["edit"] = (m.GetLastActivityTime(), m.GetLastClusteringTime(),
+                             m.GetLastBVHBuildTime() if m.GetBVHBuilds() > builds else 0.0,
+                             m.GetLastUploadTime() if m.GetBVHUploads() > uploads else 0.0,
+                             m.GetClusteringPasses() - passes)
         # rows
         stock_imgs = {(e["cf"]["sd"], e["cf"]["isd"]): e["imgs"] for e in entries if e["cf"]["renderer"] == "stock"}
         for e in entries:
@@ -770,6 +774,10 @@ def report(d):
             # skipping turned itself off: no diagnostic image was drawn, the
             # "counts" of such a run (before the runner skipped them) are pixels
             r["samples_taken"] = r["samples_useful"] = r["nodes_visited"] = None
+        if r.get("edit_reclustered") == 0:
+            # the edit left the activity bits as they were: nothing was re-clustered,
+            # so neither BVH nor upload ran (older runs kept the passes' last times)
+            r["edit_bvh_ms"] = r["edit_upload_ms"] = 0.0
     for r in runs:
         s = _stock_of(runs, r)
         r["speedup"] = (s["median_ms"] / r["median_ms"]) if s and r.get("median_ms") else None
@@ -810,7 +818,7 @@ def summary_md(meta, runs, core, plots):
              "the stock ray caster's samples are counted by vtkBVHVolumeMapper with skipping off (the stock "
              "shader); 'useful' = samples that read a positive opacity. TF edit: the opacity points move up "
              "by %g%% of the scalar range; one render; the mapper's last activity / clustering / BVH / upload "
-             "times (clustering 0 when the bits did not change)." % (EDIT_SHIFT * 100))
+             "times (clustering, BVH and upload 0 when the edit left the activity bits unchanged)." % (EDIT_SHIFT * 100))
     L.append("")
     if meta.get("groups"):
         L.append("## What was sampled how")
