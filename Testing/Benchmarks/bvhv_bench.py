@@ -19,8 +19,8 @@ plots/*.png, images/*.npz (small copies of the images for the image grid).
 
   # run (under Xvfb; one render window for the whole run)
   PYTHONPATH=build/vtk92/python xvfb-run -a -s "-screen 0 2100x2100x24" \\
-      /usr/bin/python3 Testing/Benchmarks/bvhv_bench.py --quick --out /tmp/bq
-  ... bvhv_bench.py --out results/llvmpipe-full        # full matrix (~50 min on 2 cores)
+      /usr/bin/python3 Testing/Benchmarks/bvhv_bench.py --quick --out /tmp/bq   # ~3 min
+  ... bvhv_bench.py --out DIR      # full matrix (52 min on this 2-core VM, llvmpipe)
   # report only (no VTK needed): Markdown + plots again from CSV/JSON, e.g. a GPU run
   /usr/bin/python3 Testing/Benchmarks/bvhv_bench.py --report DIR
 
@@ -1045,7 +1045,9 @@ def make_plots(d, meta, runs, core):
         plots.append("error_vs_time.png")
 
     # 2. speedup vs region size
-    rs = [r for r in runs if r["group"] == "region-size" and r["renderer"] == "bvh" and r.get("speedup")]
+    rs = [r for r in runs if r["renderer"] == "bvh" and r.get("speedup") and r.get("ess") == 1 and r.get("region_req")
+          and r["sd"] == 0.5 and r["isd"] == 1 and r["tf"] == "hide"
+          and (r["group"] == "region-size" or not any(q["group"] == "region-size" for q in runs))]
     if rs:
         fig, ax = plt.subplots(figsize=(6, 4))
         for i, v in enumerate(_ordered(r["volume"] for r in rs)):
