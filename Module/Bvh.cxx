@@ -83,19 +83,75 @@ struct Builder
 
   /// Splits prims[begin, end) (at least two); returns mid, begin < mid < end,
   /// and the node's bounds.
+  /// Set while the top levels are built: their passes over many boxes run
+  /// in chunks through it (merged in chunk order: the same result).
+  const ParallelFor* top = nullptr;
+
+  /// f(b, e) over [begin, end), in chunks through `top` when it is set and
+  /// the range is large; results merged in order.
+  template <typename R, typename F, typename M>
+  R reduce(int begin, int end, F&& f, M&& merge) const
+  {
+    constexpr int chunk = 8192;
+    if (!this->top || end - begin < 2 * chunk)
+    {
+      return f(begin, end);
+    }
+    const std::size_t chunks = static_cast<std::size_t>((end - begin + chunk - 1) / chunk);
+    std::vector<R> parts(chunks);
+    (*this->top)(chunks, 1, [&](std::size_t cb, std::size_t ce) {
+      for (std::size_t c = cb; c < ce; ++c)
+      {
+        const int b = begin + static_cast<int>(c) * chunk;
+        parts[c] = f(b, std::min(end, b + chunk));
+      }
+    });
+    R r = parts[0];
+    for (std::size_t c = 1; c < chunks; ++c)
+    {
+      merge(r, parts[c]);
+    }
+    return r;
+  }
+
+  struct Extent
+  {
+    Bounds bounds;
+    glm::dvec3 cmin{ std::numeric_limits<double>::max() };
+    glm::dvec3 cmax{ -std::numeric_limits<double>::max() };
+  };
+
+  struct Binned
+  {
+    std::array<std::array<Bounds, kBins>, 3> bins;
+    std::array<std::array<int, kBins>, 3> counts{};
+  };
+
   int split(int begin, int end, int depth, Bounds& bounds)
   {
-    glm::dvec3 cmin(std::numeric_limits<double>::max());
-    glm::dvec3 cmax(-std::numeric_limits<double>::max());
-    for (int i = begin; i < end; ++i)
-    {
-      const Prim& p = prims[i];
-      bounds.lo = glm::min(bounds.lo, p.lo);
-      bounds.hi = glm::max(bounds.hi, p.hi);
-      const glm::dvec3 c = glm::dvec3(p.lo) + glm::dvec3(p.hi);
-      cmin = glm::min(cmin, c);
-      cmax = glm::max(cmax, c);
-    }
+    const Extent extent = this->reduce<Extent>(
+      begin, end,
+      [&](int b, int e) {
+        Extent x;
+        for (int i = b; i < e; ++i)
+        {
+          const Prim& p = prims[i];
+          x.bounds.lo = glm::min(x.bounds.lo, p.lo);
+          x.bounds.hi = glm::max(x.bounds.hi, p.hi);
+          const glm::dvec3 c = glm::dvec3(p.lo) + glm::dvec3(p.hi);
+          x.cmin = glm::min(x.cmin, c);
+          x.cmax = glm::max(x.cmax, c);
+        }
+        return x;
+      },
+      [](Extent& a, const Extent& o) {
+        a.bounds.grow(o.bounds);
+        a.cmin = glm::min(a.cmin, o.cmin);
+        a.cmax = glm::max(a.cmax, o.cmax);
+      });
+    bounds = extent.bounds;
+    const glm::dvec3 cmin = extent.cmin;
+    const glm::dvec3 cmax = extent.cmax;
     const glm::dvec3 ext = cmax - cmin;
     int axis = ext.x >= ext.y && ext.x >= ext.z ? 0 : (ext.y >= ext.z ? 1 : 2);
     if (end - begin == 2)
@@ -116,24 +172,38 @@ struct Builder
       // Binning every axis with a usable centroid extent, in one pass over
       // the boxes: 20% fewer nodes visited per ray than the longest axis
       // alone (ch2better, 512^2), for about twice the build work.
-      std::array<std::array<Bounds, kBins>, 3> bins;
-      std::array<std::array<int, kBins>, 3> counts{};
       glm::dvec3 scale(0.0);
       for (int a = 0; a < 3; ++a)
       {
         scale[a] = ext[a] > 0.0 ? kBins / ext[a] : 0.0;
       }
-      for (int i = begin; i < end; ++i)
-      {
-        const Prim& p = prims[i];
-        for (int a = 0; a < 3; ++a)
-        {
-          const int b = std::min(kBins - 1, int((p.c2(a) - cmin[a]) * scale[a]));
-          counts[a][b]++;
-          bins[a][b].lo = glm::min(bins[a][b].lo, p.lo);
-          bins[a][b].hi = glm::max(bins[a][b].hi, p.hi);
-        }
-      }
+      const Binned binned = this->reduce<Binned>(
+        begin, end,
+        [&](int b, int e) {
+          Binned x;
+          for (int i = b; i < e; ++i)
+          {
+            const Prim& p = prims[i];
+            for (int a = 0; a < 3; ++a)
+            {
+              const int k = std::min(kBins - 1, int((p.c2(a) - cmin[a]) * scale[a]));
+              x.counts[a][k]++;
+              x.bins[a][k].lo = glm::min(x.bins[a][k].lo, p.lo);
+              x.bins[a][k].hi = glm::max(x.bins[a][k].hi, p.hi);
+            }
+          }
+          return x;
+        },
+        [](Binned& a, const Binned& o) {
+          for (int ax = 0; ax < 3; ++ax)
+            for (int k = 0; k < kBins; ++k)
+            {
+              a.counts[ax][k] += o.counts[ax][k];
+              a.bins[ax][k].grow(o.bins[ax][k]);
+            }
+        });
+      const auto& bins = binned.bins;
+      const auto& counts = binned.counts;
       for (int a = 0; a < 3; ++a)
       {
         if (!(ext[a] > 0.0))
@@ -293,6 +363,7 @@ Bvh buildBvh(const std::vector<VoxelBox>& boxes, const ParallelFor& parallel)
   // thread count.
   std::vector<Job> jobs{ { 0, n, 0, 1 } };
   std::vector<Job> ready;
+  b.top = &parallel;
   for (int level = 0; level < kSerialLevels && !jobs.empty(); ++level)
   {
     std::vector<Job> next;
@@ -313,6 +384,7 @@ Bvh buildBvh(const std::vector<VoxelBox>& boxes, const ParallelFor& parallel)
     jobs.swap(next);
   }
   ready.insert(ready.end(), jobs.begin(), jobs.end());
+  b.top = nullptr; // the subtrees run in parallel themselves
   std::vector<int> depths(ready.size(), 0);
   parallel(ready.size(), 1, [&](std::size_t begin, std::size_t end) {
     for (std::size_t i = begin; i < end; ++i)

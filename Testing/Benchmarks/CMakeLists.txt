@@ -10,7 +10,7 @@ if(OpenGL_EGL_FOUND)
   add_executable(bvhv_egl_bench EglBench.cxx)
   target_link_libraries(bvhv_egl_bench PRIVATE
     BVHVolume::Rendering BVHVolumeTestData OpenGL::EGL
-    VTK::CommonCore VTK::CommonDataModel VTK::IOImage VTK::RenderingCore VTK::RenderingOpenGL2
+    VTK::CommonCore VTK::CommonDataModel VTK::IOImage VTK::ImagingCore VTK::RenderingCore VTK::RenderingOpenGL2
     VTK::RenderingVolume VTK::RenderingVolumeOpenGL2 VTK::glew)
   # Our glewInit must win over libGLEW's (see EglBench.cxx).
   target_link_options(bvhv_egl_bench PRIVATE LINKER:--export-dynamic-symbol=glewInit)

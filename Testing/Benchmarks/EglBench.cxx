@@ -17,7 +17,7 @@
 // view). The transfer functions are bench_mapper.py's. A last case per size
 // renders the first volume all opaque (skipping turns itself off).
 //
-//   bvhv_egl_bench [--size 1024,2048] [--views 12] [--volumes cthead,stent,...]
+//   bvhv_egl_bench [--size 1024,2048] [--views 12] [--volumes cthead,stent,...|ch2better@2048]
 //                  [--data DIR] [--platform device|default|surfaceless]
 //                  [--egl-device N] [--intervals K] [--no-dense] [--no-counts]
 //                  [--dump DIR]
@@ -29,6 +29,8 @@
 #include <vtkColorTransferFunction.h>
 #include <vtkCommand.h>
 #include <vtkGenericOpenGLRenderWindow.h>
+#include <vtkImageInterpolator.h>
+#include <vtkImageResize.h>
 #include <vtkImageData.h>
 #include <vtkNew.h>
 #include <vtkOpenGLGPUVolumeRayCastMapper.h>
@@ -926,9 +928,15 @@ int main(int argc, char* argv[])
       return a == "--help" || a == "-h" ? 0 : 2;
     }
   }
+  // NAME@N: the volume resampled (trilinear, vtkImageResize) to N^3 voxels.
+  auto baseName = [](const std::string& n) { return n.substr(0, n.find('@')); };
+  auto resampleTo = [](const std::string& n) {
+    const auto at = n.find('@');
+    return at == std::string::npos ? 0 : std::atoi(n.c_str() + at + 1);
+  };
   for (const auto& n : names)
   {
-    if (!volumeSpecs().count(n))
+    if (!volumeSpecs().count(baseName(n)))
     {
       std::fprintf(stderr, "unknown volume %s\n", n.c_str());
       return 2;
@@ -984,12 +992,26 @@ int main(int argc, char* argv[])
   std::vector<Loaded> volumes;
   for (const auto& n : names)
   {
-    const VolumeSpec& spec = volumeSpecs().at(n);
+    const VolumeSpec& spec = volumeSpecs().at(baseName(n));
     Loaded l;
     l.name = n;
     try
     {
       l.image = bvhv::test::readImage(dataDir + "/" + spec.file);
+      if (const int to = resampleTo(n))
+      {
+        const auto t0 = std::chrono::steady_clock::now();
+        vtkNew<vtkImageResize> resize;
+        vtkNew<vtkImageInterpolator> linear;
+        linear->SetInterpolationModeToLinear();
+        resize->SetInterpolator(linear);
+        resize->SetInputData(l.image);
+        resize->SetOutputDimensions(to, to, to);
+        resize->Update();
+        l.image = resize->GetOutput();
+        std::printf("resampled %s to %d^3 in %.1f s\n", baseName(n).c_str(), to,
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+      }
     }
     catch (const std::exception& e)
     {
@@ -1189,7 +1211,7 @@ int main(int argc, char* argv[])
       Bench bench{ window, renderer, size };
       for (const auto& l : volumes)
       {
-        const VolumeSpec& spec = volumeSpecs().at(l.name);
+        const VolumeSpec& spec = volumeSpecs().at(l.name.substr(0, l.name.find('@')));
         double range[2];
         l.image->GetScalarRange(range);
         csvSweep(csv, bench, { l.name, l.image, l.prop, "hide", range[0], range[1], spec.start, spec.full, spec.alpha },

@@ -932,8 +932,14 @@ TEST(Lifecycle, ThousandTransferFunctionEdits)
     rssEnd - rss100, (long long)mapper->GetHostMemoryBytes(), gpu100,
     (long long)mapper->GetGPUMemoryBytes(), maxGpu);
   EXPECT_GT(mapper->GetClusteringPasses(), edits / 2) << "the edits should change the bits";
-  // 900 rebuilds leaking even 10 KiB each would add 9 MiB.
+  // 900 rebuilds leaking even 10 KiB each would add 9 MiB. Under
+  // AddressSanitizer freed blocks sit in its quarantine (RSS grows by design)
+  // and LeakSanitizer checks for leaks at exit instead.
+#if defined(__SANITIZE_ADDRESS__)
+  std::printf("[lifecycle] AddressSanitizer build: RSS not checked (quarantine), LSan checks leaks\n");
+#else
   EXPECT_LT(rssEnd - rss100, 4 * 1024) << "host memory grows with TF edits";
+#endif
   EXPECT_LE(maxGpu, 16 * 4096 * 4) << "the node texture should stay a few rows";
   renderer->RemoveAllViewProps();
 }
