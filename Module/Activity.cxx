@@ -76,11 +76,13 @@ struct ComponentRule
 };
 
 /// Sets each region's bit to forcedActive || rule(region), whole words per
-/// task so parallel chunks never share a word.
+/// task so parallel chunks never share a word. The forced flags are read
+/// only when the grid has any.
 template <typename Rule>
 void fillWords(ActivityMask& mask, const RegionGrid& grid, const ParallelFor& parallel, Rule&& rule)
 {
   const std::size_t n = grid.regionCount();
+  const bool forced = grid.forcedActiveCount() > 0;
   std::vector<std::uint64_t>& words = mask.words();
   parallel(words.size(), 1024, [&](std::size_t wb, std::size_t we) {
     for (std::size_t w = wb; w < we; ++w)
@@ -90,7 +92,7 @@ void fillWords(ActivityMask& mask, const RegionGrid& grid, const ParallelFor& pa
       const std::size_t end = std::min(n, base + 64);
       for (std::size_t i = base; i < end; ++i)
       {
-        const bool on = grid.forcedActive(i) || rule(i);
+        const bool on = (forced && grid.forcedActive(i)) || rule(i);
         bits |= std::uint64_t(on) << (i - base);
       }
       words[w] = bits;
@@ -101,37 +103,6 @@ void fillWords(ActivityMask& mask, const RegionGrid& grid, const ParallelFor& pa
 /// The compact path tabulates every value of the grid's span per TF: worth
 /// it when there are at least this many regions per value.
 constexpr std::size_t kCompactRegionsPerValue = 4;
-
-/// fillWords for compact ranges: region i is active when
-/// through[hi_i] > from[lo_i] (or it is forced active).
-template <typename V>
-void fillCompactWords(ActivityMask& mask, const RegionGrid& grid, const ParallelFor& parallel,
-  const V* values, const std::uint32_t* from, const std::uint32_t* through, bool forced)
-{
-  const std::size_t n = grid.regionCount();
-  std::vector<std::uint64_t>& words = mask.words();
-  parallel(words.size(), 1024, [&](std::size_t wb, std::size_t we) {
-    for (std::size_t w = wb; w < we; ++w)
-    {
-      std::uint64_t bits = 0;
-      const std::size_t base = w * 64;
-      const std::size_t end = std::min(n, base + 64);
-      const V* v = values + 2 * base;
-      for (std::size_t i = 0; i < end - base; ++i)
-      {
-        bits |= std::uint64_t(through[v[2 * i + 1]] > from[v[2 * i]]) << i;
-      }
-      if (forced)
-      {
-        for (std::size_t i = base; i < end; ++i)
-        {
-          bits |= std::uint64_t(grid.forcedActive(i)) << (i - base);
-        }
-      }
-      words[w] = bits;
-    }
-  });
-}
 
 void checkComponent(int c, const RegionGrid& grid)
 {
@@ -210,9 +181,12 @@ ActivityMask computeActivity(
         from[q] = static_cast<std::uint32_t>(rule.query.countFrom(useLo ? v : -kInf));
         through[q] = static_cast<std::uint32_t>(rule.query.countThrough(useHi ? v : kInf));
       }
-      const bool forced = grid.forcedActiveCount() > 0;
+      // Region i is active when through[hi_i] > from[lo_i].
       auto run = [&](const auto* values) {
-        fillCompactWords(mask, grid, parallel, values, from.data(), through.data(), forced);
+        const std::uint32_t* f = from.data();
+        const std::uint32_t* t = through.data();
+        fillWords(mask, grid, parallel,
+          [&](std::size_t i) { return t[values[2 * i + 1]] > f[values[2 * i]]; });
       };
       if (!compact.values8.empty())
       {
