@@ -92,6 +92,21 @@ public:
   std::map<vtkWindow*, Upload> Uploads;
   vtkTextureObject* NodeTexture = nullptr;
 
+  /// Bytes of every context's node texture (RGBA32UI: 16 per texel).
+  vtkIdType uploadedBytes() const
+  {
+    vtkIdType bytes = 0;
+    for (const auto& u : this->Uploads)
+    {
+      bytes += static_cast<vtkIdType>(u.second.Texture->GetWidth()) * u.second.Texture->GetHeight() * 16;
+    }
+    return bytes;
+  }
+
+  // GL_MAX_3D_TEXTURE_SIZE of the window it was queried in.
+  vtkWindow* LimitWindow = nullptr;
+  int MaxTexture3D = 0;
+
   // Uniforms.
   float TexToVoxel[3] = { 1.f, 1.f, 1.f };
   float GridMax[3] = { 0.f, 0.f, 0.f };
@@ -132,12 +147,7 @@ void vtkBVHVolumeMapper::ReleaseGraphicsResources(vtkWindow* window)
     it->second.Texture->ReleaseGraphicsResources(window);
     uploads.erase(it);
   }
-  vtkIdType bytes = 0;
-  for (const auto& u : uploads)
-  {
-    bytes += static_cast<vtkIdType>(u.second.Texture->GetWidth()) * u.second.Texture->GetHeight() * 16;
-  }
-  this->GPUMemoryBytes = bytes;
+  this->GPUMemoryBytes = this->Internals->uploadedBytes();
   this->Superclass::ReleaseGraphicsResources(window);
 }
 
@@ -409,12 +419,7 @@ void vtkBVHVolumeMapper::UpdateSkipping(vtkRenderer* ren, vtkVolume* vol)
       return;
     }
     slot.Build = build;
-    vtkIdType bytes = 0;
-    for (const auto& u : in.Uploads)
-    {
-      bytes += static_cast<vtkIdType>(u.second.Texture->GetWidth()) * u.second.Texture->GetHeight() * 16;
-    }
-    this->GPUMemoryBytes = bytes;
+    this->GPUMemoryBytes = in.uploadedBytes();
     this->LastUploadTime = msSince(t0);
     ++this->BVHUploads;
   }
@@ -527,14 +532,21 @@ void vtkBVHVolumeMapper::PartitionForTextureLimit(vtkRenderer* ren)
   {
     info->Get(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT(), extent);
   }
-  GLint limit = 0;
-  glGetIntegerv(GL_MAX_3D_TEXTURE_SIZE, &limit);
+  vtkInternals& in = *this->Internals;
+  if (in.LimitWindow != window || in.MaxTexture3D <= 0)
+  {
+    GLint queried = 0;
+    glGetIntegerv(GL_MAX_3D_TEXTURE_SIZE, &queried);
+    in.LimitWindow = window;
+    in.MaxTexture3D = static_cast<int>(queried);
+  }
+  const int limit = in.MaxTexture3D;
   if (limit <= 0)
   {
     return;
   }
   // Blocks overlap by one voxel; a little headroom keeps each within the limit.
-  const int usable = std::max(2, static_cast<int>(limit) - 2);
+  const int usable = std::max(2, limit - 2);
   unsigned short parts[3] = { 1, 1, 1 };
   bool needed = false;
   for (int a = 0; a < 3; ++a)
