@@ -883,6 +883,24 @@ long residentKiB()
   return -1;
 }
 
+/// A volume showing `s` through `mapper` (ESS forced on), kept in the
+/// renderers given, which look through the case's camera.
+vtkSmartPointer<vtkVolume> showVolume(
+  vtkBVHVolumeMapper* mapper, const Case& s, std::initializer_list<vtkRenderer*> renderers)
+{
+  mapper->SetMaxActiveFraction(1.0);
+  mapper->SetInputData(s.image);
+  auto volume = vtkSmartPointer<vtkVolume>::New();
+  volume->SetMapper(mapper);
+  volume->SetProperty(s.property);
+  for (vtkRenderer* r : renderers)
+  {
+    r->AddVolume(volume);
+    r->SetActiveCamera(s.camera);
+  }
+  return volume;
+}
+
 TEST(Lifecycle, ThousandTransferFunctionEdits)
 {
   // 1000 opacity edits that move a band across the range (the bits change on
@@ -895,13 +913,7 @@ TEST(Lifecycle, ThousandTransferFunctionEdits)
   vtkRenderer* renderer = sharedRenderer(window);
   renderer->RemoveAllViewProps();
   vtkNew<vtkBVHVolumeMapper> mapper;
-  mapper->SetMaxActiveFraction(1.0);
-  mapper->SetInputData(s.image);
-  vtkNew<vtkVolume> volume;
-  volume->SetMapper(mapper);
-  volume->SetProperty(s.property);
-  renderer->AddVolume(volume);
-  renderer->SetActiveCamera(s.camera);
+  const vtkSmartPointer<vtkVolume> volume = showVolume(mapper, s, { renderer });
   vtkPiecewiseFunction* o = s.property->GetScalarOpacity();
   long rss100 = 0, gpu100 = 0, maxGpu = 0;
   const int edits = 1000;
@@ -956,13 +968,7 @@ TEST(Lifecycle, ReleaseRemoveReAddToggle)
 
   renderer->RemoveAllViewProps();
   vtkNew<vtkBVHVolumeMapper> mapper;
-  mapper->SetMaxActiveFraction(1.0);
-  mapper->SetInputData(s.image);
-  vtkNew<vtkVolume> volume;
-  volume->SetMapper(mapper);
-  volume->SetProperty(s.property);
-  renderer->AddVolume(volume);
-  renderer->SetActiveCamera(s.camera);
+  const vtkSmartPointer<vtkVolume> volume = showVolume(mapper, s, { renderer });
   auto frame = [&](const char* what, bool expectSkipping) {
     window->Render();
     const ImageDiff d = compareImages(grabRGBA(window), reference);
@@ -1016,15 +1022,7 @@ TEST(Lifecycle, TwoWindowsShareOneMapper)
   second->AddRenderer(r2);
 
   vtkNew<vtkBVHVolumeMapper> mapper;
-  mapper->SetMaxActiveFraction(1.0);
-  mapper->SetInputData(s.image);
-  vtkNew<vtkVolume> volume;
-  volume->SetMapper(mapper);
-  volume->SetProperty(s.property);
-  r1->AddVolume(volume);
-  r2->AddVolume(volume);
-  r1->SetActiveCamera(s.camera);
-  r2->SetActiveCamera(s.camera);
+  const vtkSmartPointer<vtkVolume> volume = showVolume(mapper, s, { r1, r2 });
   vtkIdType uploadsAfterRound0 = 0;
   for (int round = 0; round < 2; ++round)
   {
