@@ -857,21 +857,14 @@ def summary_md(meta, runs, core, plots):
                  "GPU mapper%s." % (len(sp), _geo(sp), (" and **%.2fx** faster than the fixed-point CPU mapper"
                                                         % _geo(spf)) if spf else ""))
         L.append("")
-    for name, title in (("sample-distance", "Sample distances and image sample distances"),
-                        ("tf-band", "Narrow-band TF"), ("tf-opaque", "All-opaque TF (skipping turns itself off)")):
-        rs = [r for r in runs if r["group"] == name]
+    for match, title in ((lambda g: g == "sample-distance", "Sample distances and image sample distances"),
+                         (lambda g: g == "tf-band", "Narrow-band TF"),
+                         (lambda g: g == "tf-opaque", "All-opaque TF (skipping turns itself off)"),
+                         (lambda g: g.startswith("window-"), "Larger windows")):
+        rs = [r for r in runs if match(r["group"])]
         if not rs:
             continue
         L.append("## " + title)
-        L.append("")
-        L.append("| volume | window | renderer | sd | isd | views | first ms | median ms | IQR ms | speedup vs stock | RMSE | PSNR dB | max abs | SSIM | = stock | samples taken | useful | nodes | active | clusters | ESS KiB |")
-        L.append("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
-        for r in rs:
-            L.append(_row(r, sd=True))
-        L.append("")
-    rs = [r for r in runs if r["group"].startswith("window-")]
-    if rs:
-        L.append("## Larger windows")
         L.append("")
         L.append("| volume | window | renderer | sd | isd | views | first ms | median ms | IQR ms | speedup vs stock | RMSE | PSNR dB | max abs | SSIM | = stock | samples taken | useful | nodes | active | clusters | ESS KiB |")
         L.append("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
