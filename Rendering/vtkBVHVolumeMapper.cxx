@@ -486,7 +486,8 @@ void vtkBVHVolumeMapper::SetShaderParameters(vtkShaderProgram* program)
   program->SetUniform3f("in_bvhTexToVoxel", in.TexToVoxel);
   program->SetUniformf("in_bvhPadSteps", in.PadSteps);
   program->SetUniformf("in_bvhNever", -3.4e38f);
-  program->SetUniformf("in_bvhMergeGap", 1.0f + 2.0f * in.PadSteps);
+  const double gap = this->IntervalMergeGap < 0.0 ? 1.0 : this->IntervalMergeGap;
+  program->SetUniformf("in_bvhMergeGap", static_cast<float>(gap) + 2.0f * in.PadSteps);
   program->SetUniformf("in_bvhDiagnosticScale", static_cast<float>(this->DiagnosticScale));
 }
 
@@ -612,6 +613,7 @@ void vtkBVHVolumeMapper::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "DiagnosticMode: " << this->DiagnosticMode << "\n";
   os << indent << "InLoopRequery: " << this->InLoopRequery << "\n";
   os << indent << "IntervalsPerQuery: " << this->IntervalsPerQuery << "\n";
+  os << indent << "IntervalMergeGap: " << this->IntervalMergeGap << "\n";
   os << indent << "ExactSamplePositions: " << this->ExactSamplePositions << "\n";
   os << indent << "DiagnosticScale: " << this->DiagnosticScale << "\n";
   os << indent << "DiagnosticCounts: " << this->DiagnosticCounts << "\n";

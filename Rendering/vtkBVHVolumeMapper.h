@@ -55,7 +55,8 @@ public:
     DIAGNOSTIC_BVH_NODES = 1, ///< per-pixel BVH nodes visited, as a heat ramp
     DIAGNOSTIC_SAMPLES = 2,   ///< per-pixel samples taken, as a heat ramp
     DIAGNOSTIC_USEFUL_SAMPLES = 3, ///< samples that read a positive opacity (composite)
-    DIAGNOSTIC_MISSED_SAMPLES = 4  ///< verification: positive-opacity samples skipping would drop
+    DIAGNOSTIC_MISSED_SAMPLES = 4, ///< verification: positive-opacity samples skipping would drop
+    DIAGNOSTIC_WALK_ONLY = 5 ///< cost probe: every ray walks the BVH, then takes every sample
   };
 
   ///@{
@@ -106,7 +107,10 @@ public:
   /// the image shows the stock ray caster's samples (every sample taken).
   /// DiagnosticCounts writes the exact count as a 24-bit integer in RGB
   /// (R = lowest byte) instead of the ramp, for benchmarks.
-  vtkSetClampMacro(DiagnosticMode, int, DIAGNOSTIC_OFF, DIAGNOSTIC_MISSED_SAMPLES);
+  /// DIAGNOSTIC_WALK_ONLY renders the normal image (that of skipping off) but
+  /// every ray still runs its BVH walks: its frame time minus skipping off's
+  /// is what the walks cost (a benchmark probe).
+  vtkSetClampMacro(DiagnosticMode, int, DIAGNOSTIC_OFF, DIAGNOSTIC_WALK_ONLY);
   vtkGetMacro(DiagnosticMode, int);
   vtkSetClampMacro(DiagnosticScale, double, 1.0, 1.0e9);
   vtkGetMacro(DiagnosticScale, double);
@@ -134,6 +138,12 @@ public:
   /// Box intervals a ray collects per BVH walk (1..32, default 16).
   vtkSetClampMacro(IntervalsPerQuery, int, 1, 32);
   vtkGetMacro(IntervalsPerQuery, int);
+  /// Intervals of a ray closer than this many sample steps are merged into
+  /// one (the samples in the gap are taken: inactive space, no change to the
+  /// image); fewer jumps against more samples. Negative (default) = 1 step
+  /// (plus the isosurface padding), the smallest gap worth a jump.
+  vtkSetClampMacro(IntervalMergeGap, double, -1.0, 1.0e6);
+  vtkGetMacro(IntervalMergeGap, double);
   ///@}
 
   ///@{
@@ -190,6 +200,7 @@ protected:
   bool DiagnosticCounts = false;
   int InLoopRequery = -1;
   int IntervalsPerQuery = 16;
+  double IntervalMergeGap = -1.0;
   bool ExactSamplePositions = true;
 
   bool SkippingActive = false;

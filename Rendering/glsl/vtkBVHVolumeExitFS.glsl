@@ -2,13 +2,14 @@
   // 1 = BVH nodes visited, 2 = samples taken, 3 = samples taken that read a
   // positive opacity (composite blending), 4 = verification: every sample is
   // taken and the count is of samples with positive opacity that skipping
-  // would have dropped (0 everywhere = lossless; composite blending).
+  // would have dropped (0 everywhere = lossless; composite blending), 5 = cost
+  // probe: the normal image, every sample taken after the ray's BVH walk.
   // BVH_DIAGNOSTIC_COUNT 0 draws a
   // heat ramp over in_bvhDiagnosticScale; 1 writes the exact count as a
   // 24-bit integer in RGB (R lowest byte), for benchmarks.
 // The sink is read, so the jump loop's use of each position stays.
   g_fragColor.a += float(g_bvhFold) * 1.0e-30;
-#if BVH_DIAGNOSTIC
+#if BVH_DIAGNOSTIC && BVH_DIAGNOSTIC != 5
   {
     int bvhCount = BVH_DIAGNOSTIC == 1 ? g_bvhNodesVisited
       : (BVH_DIAGNOSTIC == 2 ? g_bvhSamples : (BVH_DIAGNOSTIC == 3 ? g_bvhUseful : g_bvhMissed));

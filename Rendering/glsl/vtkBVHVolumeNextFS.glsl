@@ -4,6 +4,12 @@
     // ("break" leaves the loop around VTK's sample loop, see
     // vtkBVHVolumeShaderPass.cxx). BVH_INLOOP_REQUERY 1 collects more
     // intervals when the list runs out; 0 takes every remaining sample.
+#if BVH_DIAGNOSTIC == 5
+    // Cost probe: the ray walked the BVH (vtkBVHVolumeInitFS); the result is
+    // kept alive through the sink and every sample is taken.
+    g_bvhFold += g_bvhIntervals + (g_bvhLeaves[0].x == in_bvhNever ? 1 : 0);
+    g_bvhLastT = 3.0e38;
+#else
     if (in_bvhActive == 0)
     {
       g_bvhLastT = 3.0e38;
@@ -73,3 +79,4 @@
 #endif
       }
     }
+#endif

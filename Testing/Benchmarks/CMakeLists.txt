@@ -3,6 +3,11 @@
 add_executable(bvhv_core_table CoreTable.cxx)
 target_link_libraries(bvhv_core_table PRIVATE BVHVolume::Core BVHVolumeTestData)
 
+# BVH nodes a ray visits in its first-K walk: the shader's array order
+# against a near-child-first order (a CPU prediction for the GPU, issue 7).
+add_executable(bvhv_walk_order WalkOrder.cxx)
+target_link_libraries(bvhv_walk_order PRIVATE BVHVolume::Core BVHVolumeTestData)
+
 # bvhv_egl_bench: the mapper benchmark without X, through an EGL context of
 # its own (the GPU machine: scripts/gpu/). Only where EGL is found.
 find_package(OpenGL COMPONENTS EGL)

@@ -478,6 +478,7 @@ void usage()
   std::printf("bvhv_egl_bench [--size 1024,2048] [--views 12] [--volumes a,b,...] [--data DIR]\n"
               "               [--platform device|default|surfaceless] [--egl-device N]\n"
               "               [--intervals K] [--no-dense] [--no-counts] [--dump DIR]\n"
+              "               [--variants base,r4,k8,g4,e25,sat,fast,noreq,walk,empty,off,r4+g4,...]\n"
               "               [--csv FILE [--csv-only] [--csv-sd 1,0.5,0.25] [--csv-regions 8,16,32,64,128]\n"
               "                [--ref-factor 8]]\n"
               "--dump DIR writes the first view of the stock and the ESS-on image as PNG.\n"
@@ -820,6 +821,143 @@ void csvSweep(FILE* f, Bench& bench, const CsvCase& c, int views, const CsvSweep
 
 } // namespace
 
+// ------------------------------------------------------- variants ----
+// --variants LIST: stock, then each mapper variant of LIST, one volume and
+// window at a time, orbit medians side by side (for design decisions, issue 7).
+// A variant is settings joined by '+': base (defaults), off (ESS off), rN
+// (RegionSize N), kN (IntervalsPerQuery N), gN (IntervalMergeGap N steps), eN
+// (MaxEmptyFraction N/100), sat (SAT cubes), fast (ExactSamplePositions off),
+// noreq (InLoopRequery 0), walk (DIAGNOSTIC_WALK_ONLY: walks, then every
+// sample), empty (an all-transparent TF; its speedup is against the stock
+// mapper on the same TF: the fixed cost of a frame).
+struct VariantSpec
+{
+  std::string name;
+  bool ess = true;
+  int region = 0;
+  int k = 16;
+  double gap = -1.0;
+  double emptyFraction = 0.0;
+  bool sat = false;
+  bool exact = true;
+  int requery = -1;
+  bool walk = false;
+  bool empty = false;
+};
+
+bool parseVariant(const std::string& text, VariantSpec& v)
+{
+  v = VariantSpec();
+  v.name = text;
+  std::stringstream in(text);
+  std::string t;
+  while (std::getline(in, t, '+'))
+  {
+    const char* num = t.c_str() + 1;
+    if (t == "base") {}
+    else if (t == "off") { v.ess = false; }
+    else if (t == "sat") { v.sat = true; }
+    else if (t == "fast") { v.exact = false; }
+    else if (t == "noreq") { v.requery = 0; }
+    else if (t == "walk") { v.walk = true; }
+    else if (t == "empty") { v.empty = true; }
+    else if (t.size() > 1 && t[0] == 'r') { v.region = std::atoi(num); }
+    else if (t.size() > 1 && t[0] == 'k') { v.k = std::atoi(num); }
+    else if (t.size() > 1 && t[0] == 'g') { v.gap = std::atof(num); }
+    else if (t.size() > 1 && t[0] == 'e') { v.emptyFraction = std::atof(num) / 100.0; }
+    else { return false; }
+  }
+  return true;
+}
+
+double geomean(const std::vector<double>& v)
+{
+  double s = 0.0;
+  for (double x : v)
+  {
+    s += std::log(x);
+  }
+  return v.empty() ? 0.0 : std::exp(s / v.size());
+}
+
+template <class LoadedT>
+void variantSweep(Bench& bench, const std::vector<LoadedT>& volumes,
+  const std::vector<VariantSpec>& variants, int views, bool counts,
+  std::map<std::string, std::vector<double>>& sparseSpeed,
+  std::map<std::string, std::vector<double>>& allSpeed)
+{
+  std::printf("\n### variants, window %d^2, %d views (median ms; speedup = stock median / "
+              "variant median; samples and nodes visited: first view, summed)\n\n",
+    bench.size, views);
+  std::printf("| volume | size | variant | first | median | min | speedup | maxdiff | region | "
+              "active | clusters | nodes | samples | nodes visited | rebuild ms |\n");
+  std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+  std::fflush(stdout);
+  for (const auto& l : volumes)
+  {
+    double range[2];
+    l.image->GetScalarRange(range);
+    auto emptyProp = transfer(range[0], range[1], 0.0, 0.0, 0.0);
+    vtkNew<vtkOpenGLGPUVolumeRayCastMapper> stock;
+    Run ref = bench.run(stock, l.image, l.prop, views, true);
+    stock->ReleaseGraphicsResources(bench.window);
+    std::printf("| %s | %d | stock | %.1f | %.2f | %.2f | 1.00 | 0 | | | | | | | |\n",
+      l.name.c_str(), bench.size, ref.first, ref.median, ref.min);
+    Run refEmpty;
+    bool haveEmpty = false;
+    for (const VariantSpec& v : variants)
+    {
+      if (v.empty && !haveEmpty)
+      {
+        vtkNew<vtkOpenGLGPUVolumeRayCastMapper> s2;
+        refEmpty = bench.run(s2, l.image, emptyProp, views, true);
+        s2->ReleaseGraphicsResources(bench.window);
+        std::printf("| %s | %d | stock, empty TF | %.1f | %.2f | %.2f | 1.00 | 0 | | | | | | | |\n",
+          l.name.c_str(), bench.size, refEmpty.first, refEmpty.median, refEmpty.min);
+        haveEmpty = true;
+      }
+      vtkVolumeProperty* prop = v.empty ? emptyProp.Get() : l.prop.Get();
+      const Run& base = v.empty ? refEmpty : ref;
+      vtkNew<vtkBVHVolumeMapper> m;
+      m->SetEmptySpaceSkipping(v.ess);
+      m->SetRegionSize(v.region);
+      m->SetIntervalsPerQuery(v.k);
+      m->SetIntervalMergeGap(v.gap);
+      m->SetMaxEmptyFraction(v.emptyFraction);
+      m->SetClusteringMethod(v.sat ? vtkBVHVolumeMapper::SAT_CUBES : vtkBVHVolumeMapper::GREEDY_BOXES);
+      m->SetExactSamplePositions(v.exact);
+      m->SetInLoopRequery(v.requery);
+      m->SetDiagnosticMode(v.walk ? vtkBVHVolumeMapper::DIAGNOSTIC_WALK_ONLY : 0);
+      Run r = bench.run(m, l.image, prop, views, true);
+      const Diff diff = diffImages(r.frames, base.frames);
+      const double speed = base.median / r.median;
+      std::string samples, visited;
+      if (counts && v.ess && !v.walk && m->GetSkippingActive())
+      {
+        samples = std::to_string(bench.count(m, l.image, prop, vtkBVHVolumeMapper::DIAGNOSTIC_SAMPLES));
+        visited = std::to_string(bench.count(m, l.image, prop, vtkBVHVolumeMapper::DIAGNOSTIC_BVH_NODES));
+      }
+      std::printf("| %s | %d | %s | %.1f | %.2f | %.2f | %.2f | %d | %d | %.1f%% | %lld | %lld | %s | %s | "
+                  "%.2f |\n",
+        l.name.c_str(), bench.size, v.name.c_str(), r.first, r.median, r.min, speed, diff.max,
+        m->GetEffectiveRegionSize()[0],
+        m->GetNumberOfRegions() ? 100.0 * m->GetNumberOfActiveRegions() / m->GetNumberOfRegions() : 0.0,
+        (long long)m->GetNumberOfClusters(), (long long)m->GetNumberOfBVHNodes(), samples.c_str(),
+        visited.c_str(),
+        m->GetLastActivityTime() + m->GetLastClusteringTime() + m->GetLastBVHBuildTime() +
+          m->GetLastUploadTime());
+      std::fflush(stdout);
+      m->ReleaseGraphicsResources(bench.window);
+      const std::string base0 = l.name.substr(0, l.name.find('@'));
+      allSpeed[v.name].push_back(speed);
+      if (base0 != "ch2better")
+      {
+        sparseSpeed[v.name].push_back(speed);
+      }
+    }
+  }
+}
+
 int main(int argc, char* argv[])
 {
   std::vector<int> sizes = { 1024, 2048 };
@@ -835,6 +973,7 @@ int main(int argc, char* argv[])
   std::string csvPath;
   bool csvOnly = false;
   CsvSweep sweep;
+  std::vector<VariantSpec> variants;
   for (int i = 1; i < argc; ++i)
   {
     const std::string a = argv[i];
@@ -893,6 +1032,19 @@ int main(int argc, char* argv[])
     else if (a == "--csv")
     {
       csvPath = next();
+    }
+    else if (a == "--variants")
+    {
+      for (const auto& t : split(next()))
+      {
+        VariantSpec v;
+        if (!parseVariant(t, v))
+        {
+          std::fprintf(stderr, "unknown variant %s\n", t.c_str());
+          return 2;
+        }
+        variants.push_back(v);
+      }
     }
     else if (a == "--csv-only")
     {
@@ -1032,6 +1184,26 @@ int main(int argc, char* argv[])
   {
     std::fprintf(stderr, "no volume could be read from %s\n", dataDir.c_str());
     return 1;
+  }
+
+  if (!variants.empty())
+  {
+    std::map<std::string, std::vector<double>> sparseSpeed, allSpeed;
+    for (int size : sizes)
+    {
+      window->SetSize(size, size);
+      Bench bench{ window, renderer, size };
+      variantSweep(bench, volumes, variants, views, counts, sparseSpeed, allSpeed);
+    }
+    std::printf("\n### variants: geometric mean of the speedups over every window\n\n"
+                "| variant | all volumes | without ch2better |\n|---|---|---|\n");
+    for (const VariantSpec& v : variants)
+    {
+      std::printf("| %s | %.2fx (%zu) | %.2fx (%zu) |\n", v.name.c_str(), geomean(allSpeed[v.name]),
+        allSpeed[v.name].size(), geomean(sparseSpeed[v.name]), sparseSpeed[v.name].size());
+    }
+    std::fflush(stdout);
+    return 0;
   }
 
   bool checkedReadback = false;

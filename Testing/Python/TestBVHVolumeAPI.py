@@ -228,6 +228,36 @@ class Api(unittest.TestCase):
             self.assertTrue(m.GetSkippingActive() or "%" in m.GetSkippingStatus())
             self.assertLessEqual(max_diff(im, ref), 2, "region size %d" % size)
 
+    def test_merge_gap_and_walk_probe_keep_the_image(self):
+        prop = make_property(self.lo, self.hi)
+        ref = render(vtkOpenGLGPUVolumeRayCastMapper(), self.image, prop)
+        m = bvhvolume.vtkBVHVolumeMapper()
+        self.assertEqual(m.GetIntervalMergeGap(), -1.0)
+        m.SetIntervalMergeGap(-5)  # clamped
+        self.assertEqual(m.GetIntervalMergeGap(), -1.0)
+        samples = {}
+        for gap in (-1, 0, 40):
+            m = bvhvolume.vtkBVHVolumeMapper()
+            m.SetIntervalMergeGap(gap)
+            im = render(m, self.image, prop)
+            self.assertTrue(m.GetSkippingActive(), m.GetSkippingStatus())
+            self.assertEqual(max_diff(im, ref), 0, "merge gap %g" % gap)
+            m.SetDiagnosticMode(m.DIAGNOSTIC_SAMPLES)
+            m.DiagnosticCountsOn()
+            counts = render(m, self.image, prop)
+            samples[gap] = sum(counts[i] + 256 * counts[i + 1] + 65536 * counts[i + 2]
+                               for i in range(0, len(counts), 4) if counts[i + 3])
+        print("samples by merge gap: %s" % samples)
+        # A wider gap takes the samples in the gaps too.
+        self.assertLessEqual(samples[0], samples[-1])
+        self.assertLess(samples[-1], samples[40])
+        # The walk-only probe renders the normal image with every sample taken.
+        m = bvhvolume.vtkBVHVolumeMapper()
+        m.SetDiagnosticMode(m.DIAGNOSTIC_WALK_ONLY)
+        im = render(m, self.image, prop)
+        self.assertTrue(m.GetSkippingActive(), m.GetSkippingStatus())
+        self.assertEqual(max_diff(im, ref), 0)
+
     def test_toggle_and_auto_off(self):
         prop = make_property(self.lo, self.hi)
         m = bvhvolume.vtkBVHVolumeMapper()
