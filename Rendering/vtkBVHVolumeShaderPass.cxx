@@ -12,12 +12,23 @@
 #include "vtkBVHVolumeQueryFS.h"
 #include "vtkBVHVolumeStepFS.h"
 
+#include <algorithm>
+#include <cstdlib>
 #include <string>
 
 vtkStandardNewMacro(vtkBVHVolumeShaderPass);
 
 namespace
 {
+// Benchmark probe (issue 7), read at each shader build: how an exact jump is coded.
+// 0 = one step per iteration, each position kept alive by a compare;
+// 1 = the same, four steps per iteration; 2 = four steps per iteration on a
+// `precise` position (GL_ARB_gpu_shader5), no compare.
+int jumpMode()
+{
+  const char* v = std::getenv("BVHV_JUMP_MODE");
+  return v ? std::max(0, std::min(2, std::atoi(v))) : 0;
+}
 // Inserts `code` after the first occurrence of `tag`, keeping the tag.
 bool insertAfter(std::string& source, const std::string& tag, const std::string& code)
 {
@@ -137,7 +148,8 @@ bool vtkBVHVolumeShaderPass::PreReplaceShaderValues(std::string&, std::string&,
     "\n#define BVH_K " + std::to_string(this->IntervalsPerQuery) +
     "\n#define BVH_TEX_WIDTH_LOG2 12" +
     "\n#define BVH_ISOSURFACE " + (this->Isosurface ? "1" : "0") +
-    "\n#define BVH_EXACT_POSITIONS " + (this->ExactPositions ? "1" : "0") + "\n" +
+    "\n#define BVH_EXACT_POSITIONS " + (this->ExactPositions ? "1" : "0") +
+    "\n#define BVH_JUMP_MODE " + std::to_string(jumpMode()) + "\n" +
     vtkBVHVolumeQueryFS + "\n" + vtkBVHVolumeDecFS;
   insertAfter(fs, "//VTK::Termination::Dec", dec);
   insertAfter(fs, "//VTK::Shading::Init", vtkBVHVolumeInitFS);
@@ -163,6 +175,13 @@ bool vtkBVHVolumeShaderPass::PostReplaceShaderValues(std::string&, std::string&,
   {
     this->LastInjectionOk = false;
     return true;
+  }
+  if (jumpMode() == 2 && this->ExactPositions)
+  {
+    // Extension directives go before any other token: right after the
+    // version block VTK puts in place of this tag (preprocessor lines only).
+    vtkShaderProgram::Substitute(fs, "//VTK::System::Dec",
+      "//VTK::System::Dec\n#extension GL_ARB_gpu_shader5 : enable\n", false);
   }
   if (this->DiagnosticMode == 3 || this->DiagnosticMode == 4)
   {

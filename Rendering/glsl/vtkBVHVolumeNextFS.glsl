@@ -40,6 +40,35 @@
           // rounds differently, and a MIP maximum, an isosurface crossing or
           // a steep opacity ramp near a sample can move by that rounding).
           int bvhSteps = int(bvhJump);
+#if BVH_JUMP_MODE == 2
+          // `precise`: the additions happen as written, one by one.
+          precise vec3 bvhPos = g_dataPos;
+          for (; bvhSteps >= 4; bvhSteps -= 4)
+          {
+            bvhPos += g_dirStep;
+            bvhPos += g_dirStep;
+            bvhPos += g_dirStep;
+            bvhPos += g_dirStep;
+          }
+          for (; bvhSteps > 0; --bvhSteps)
+          {
+            bvhPos += g_dirStep;
+          }
+          g_dataPos = bvhPos;
+#else
+#if BVH_JUMP_MODE == 1
+          for (; bvhSteps >= 4; bvhSteps -= 4)
+          {
+            g_dataPos += g_dirStep;
+            g_bvhFold += g_dataPos.x == in_bvhNever ? 1 : 0;
+            g_dataPos += g_dirStep;
+            g_bvhFold += g_dataPos.x == in_bvhNever ? 1 : 0;
+            g_dataPos += g_dirStep;
+            g_bvhFold += g_dataPos.x == in_bvhNever ? 1 : 0;
+            g_dataPos += g_dirStep;
+            g_bvhFold += g_dataPos.x == in_bvhNever ? 1 : 0;
+          }
+#endif
           for (int bvhStep = 0; bvhStep < bvhSteps; ++bvhStep)
           {
             g_dataPos += g_dirStep;
@@ -47,6 +76,7 @@
             // cannot fold the additions into one multiply-add (NVIDIA does).
             g_bvhFold += g_dataPos.x == in_bvhNever ? 1 : 0;
           }
+#endif
 #else
           g_dataPos += bvhJump * g_dirStep;
 #endif

@@ -829,7 +829,8 @@ void csvSweep(FILE* f, Bench& bench, const CsvCase& c, int views, const CsvSweep
 // (MaxEmptyFraction N/100), sat (SAT cubes), fast (ExactSamplePositions off),
 // noreq (InLoopRequery 0), walk (DIAGNOSTIC_WALK_ONLY: walks, then every
 // sample), empty (an all-transparent TF; its speedup is against the stock
-// mapper on the same TF: the fixed cost of a frame).
+// mapper on the same TF: the fixed cost of a frame), jN (BVHV_JUMP_MODE=N:
+// how exact jumps are coded, see vtkBVHVolumeShaderPass.cxx).
 struct VariantSpec
 {
   std::string name;
@@ -843,6 +844,7 @@ struct VariantSpec
   int requery = -1;
   bool walk = false;
   bool empty = false;
+  int jump = -1; // BVHV_JUMP_MODE for this variant (-1: unset)
 };
 
 bool parseVariant(const std::string& text, VariantSpec& v)
@@ -861,6 +863,7 @@ bool parseVariant(const std::string& text, VariantSpec& v)
     else if (t == "noreq") { v.requery = 0; }
     else if (t == "walk") { v.walk = true; }
     else if (t == "empty") { v.empty = true; }
+    else if (t.size() > 1 && t[0] == 'j') { v.jump = std::atoi(num); }
     else if (t.size() > 1 && t[0] == 'r') { v.region = std::atoi(num); }
     else if (t.size() > 1 && t[0] == 'k') { v.k = std::atoi(num); }
     else if (t.size() > 1 && t[0] == 'g') { v.gap = std::atof(num); }
@@ -918,6 +921,14 @@ void variantSweep(Bench& bench, const std::vector<LoadedT>& volumes,
       }
       vtkVolumeProperty* prop = v.empty ? emptyProp.Get() : l.prop.Get();
       const Run& base = v.empty ? refEmpty : ref;
+      if (v.jump >= 0)
+      {
+        setenv("BVHV_JUMP_MODE", std::to_string(v.jump).c_str(), 1);
+      }
+      else
+      {
+        unsetenv("BVHV_JUMP_MODE");
+      }
       vtkNew<vtkBVHVolumeMapper> m;
       m->SetEmptySpaceSkipping(v.ess);
       m->SetRegionSize(v.region);
@@ -948,6 +959,7 @@ void variantSweep(Bench& bench, const std::vector<LoadedT>& volumes,
           m->GetLastUploadTime());
       std::fflush(stdout);
       m->ReleaseGraphicsResources(bench.window);
+      unsetenv("BVHV_JUMP_MODE");
       const std::string base0 = l.name.substr(0, l.name.find('@'));
       allSpeed[v.name].push_back(speed);
       if (base0 != "ch2better")
