@@ -56,7 +56,6 @@ OpacityTable samplePiecewiseLinear(
 OpacityQuery::OpacityQuery(const OpacityTable& table)
   : Size(table.values.size())
   , RangeMin(table.rangeMin)
-  , RangeMax(table.rangeMax)
 {
   if (this->Size == 0)
   {

@@ -119,7 +119,6 @@ private:
   std::vector<std::size_t> Count;
   std::size_t Size = 0;
   double RangeMin = 0.0;
-  double RangeMax = 1.0;
   double Scale = 1.0; // entries per scalar unit
   bool Degenerate = false;
 };
