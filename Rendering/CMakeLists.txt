@@ -18,7 +18,8 @@ set(shader_files
   glsl/vtkBVHVolumeInitFS.glsl
   glsl/vtkBVHVolumeStepFS.glsl
   glsl/vtkBVHVolumeNextFS.glsl
-  glsl/vtkBVHVolumeExitFS.glsl)
+  glsl/vtkBVHVolumeExitFS.glsl
+  glsl/vtkBVHVolumeLatticeFS.glsl)
 foreach(shader_file IN LISTS shader_files)
   vtk_encode_string(
     INPUT "${shader_file}"

@@ -9,6 +9,7 @@
 #include "vtkDataObject.h"
 #include "vtkImageData.h"
 #include "vtkInformation.h"
+#include "vtkMatrix3x3.h"
 #include "vtkMultiVolume.h"
 #include "vtkObjectFactory.h"
 #include "vtkOpenGLRenderWindow.h"
@@ -112,6 +113,13 @@ public:
   float GridMax[3] = { 0.f, 0.f, 0.f };
   float PadSteps = 0.f;
   int SoftwareGL = -1; // unknown until the first render
+  // Whole-volume lattice (vtkBVHVolumeLatticeFS.glsl).
+  float LatScale[3] = { 1.f, 1.f, 1.f };
+  float LatShift[3] = { 0.f, 0.f, 0.f };
+  float LatWholeMin[3] = { 0.f, 0.f, 0.f };
+  float LatWholeMax[3] = { 0.f, 0.f, 0.f };
+  float LatPieceMin[3] = { 0.f, 0.f, 0.f };
+  float LatPieceMax[3] = { 0.f, 0.f, 0.f };
   bool TakeAllSamples = false; // diagnostics with skipping off
 
   std::set<std::string> Warned;
@@ -456,6 +464,20 @@ void vtkBVHVolumeMapper::UpdateSkipping(vtkRenderer* ren, vtkVolume* vol)
 void vtkBVHVolumeMapper::SetShaderParameters(vtkShaderProgram* program)
 {
   vtkInternals& in = *this->Internals;
+  if (in.Pass->GetLattice())
+  {
+    program->SetUniform3f("in_bvhLatScale", in.LatScale);
+    program->SetUniform3f("in_bvhLatShift", in.LatShift);
+    program->SetUniform3f("in_bvhLatWholeMin", in.LatWholeMin);
+    program->SetUniform3f("in_bvhLatWholeMax", in.LatWholeMax);
+    program->SetUniform3f("in_bvhLatPieceMin", in.LatPieceMin);
+    program->SetUniform3f("in_bvhLatPieceMax", in.LatPieceMax);
+    program->SetUniformi("in_bvhLatJitter", this->GetUseJittering() ? 1 : 0);
+  }
+  if (!in.Pass->GetSkipping())
+  {
+    return;
+  }
   if (in.TakeAllSamples)
   {
     program->SetUniformi("in_bvhActive", 0);
@@ -583,10 +605,107 @@ void vtkBVHVolumeMapper::PartitionForTextureLimit(vtkRenderer* ren)
 }
 
 //------------------------------------------------------------------------------
+void vtkBVHVolumeMapper::UpdateLattice()
+{
+  vtkInternals& in = *this->Internals;
+  this->WholeVolumeLatticeActive = false;
+  const int* w = this->WholeVolumeExtent;
+  vtkImageData* input = vtkImageData::SafeDownCast(this->GetInput());
+  if (input && w[0] <= w[1] && w[2] <= w[3] && w[4] <= w[5])
+  {
+    int e[6];
+    input->GetExtent(e);
+    const bool whole = std::equal(e, e + 6, w);
+    const bool inside = e[0] >= w[0] && e[1] <= w[1] && e[2] >= w[2] && e[3] <= w[3] &&
+      e[4] >= w[4] && e[5] <= w[5];
+    std::string reason;
+    if (whole)
+    {
+      // The input is the whole volume: the stock rays are the whole volume's.
+    }
+    else if (!inside)
+    {
+      reason = "the input's extent is not inside WholeVolumeExtent";
+    }
+    else if (this->GetNumberOfInputConnections(0) != 1)
+    {
+      reason = "several inputs";
+    }
+    else if (this->GetNumberOfClippingPlanes() > 0)
+    {
+      reason = "clipping planes (they move the ray start)";
+    }
+    else if (this->AutoPartitioned || (this->AssembledInputs.count(0) &&
+               this->AssembledInputs[0].Texture &&
+               this->AssembledInputs[0].Texture->GetPartitions()[0] *
+                   this->AssembledInputs[0].Texture->GetPartitions()[1] *
+                   this->AssembledInputs[0].Texture->GetPartitions()[2] != 1))
+    {
+      reason = "a partitioned texture";
+    }
+    else if (input->GetDirectionMatrix() && !input->GetDirectionMatrix()->IsIdentity())
+    {
+      reason = "a direction matrix other than the identity";
+    }
+    else
+    {
+      double origin[3], spacing[3];
+      input->GetOrigin(origin);
+      input->GetSpacing(spacing);
+      for (int a = 0; a < 3; ++a)
+      {
+        in.LatScale[a] = static_cast<float>(1.0 / spacing[a]);
+        in.LatShift[a] = static_cast<float>(-origin[a] / spacing[a]);
+        in.LatWholeMin[a] = static_cast<float>(w[2 * a]);
+        in.LatWholeMax[a] = static_cast<float>(w[2 * a + 1]);
+        in.LatPieceMin[a] = static_cast<float>(e[2 * a]);
+        in.LatPieceMax[a] = static_cast<float>(e[2 * a + 1]);
+      }
+      this->WholeVolumeLatticeActive = true;
+    }
+    if (!reason.empty())
+    {
+      const std::string message = "WholeVolumeExtent is not applied: " + reason +
+        "; the piece's rays start on its own box (the image differs from the whole volume's)";
+      if (in.Warned.insert(message).second)
+      {
+        vtkWarningMacro(<< message);
+      }
+    }
+  }
+  in.Pass->SetLattice(this->WholeVolumeLatticeActive);
+}
+
+//------------------------------------------------------------------------------
 void vtkBVHVolumeMapper::GPURender(vtkRenderer* ren, vtkVolume* vol)
 {
+  this->UpdateLattice();
   this->UpdateSkipping(ren, vol);
+  // A locked sample distance is derived from the input's extent (VTK's
+  // SpacingAdjustedSampleDistance); a piece takes the whole volume's.
+  // Set without Modified() for this render only (a modified mapper rebuilds
+  // its shader every frame).
+  const vtkTypeBool lock = this->LockSampleDistanceToInputSpacing;
+  const float sampleDistance = this->SampleDistance;
+  vtkImageData* input = vtkImageData::SafeDownCast(this->GetInput());
+  if (this->WholeVolumeLatticeActive && lock && !this->AutoAdjustSampleDistances && input)
+  {
+    double spacing[3];
+    input->GetSpacing(spacing);
+    int pieceExtent[6], wholeExtent[6];
+    input->GetExtent(pieceExtent);
+    std::copy(this->WholeVolumeExtent, this->WholeVolumeExtent + 6, wholeExtent);
+    const double piece = this->SpacingAdjustedSampleDistance(spacing, pieceExtent);
+    const double whole = this->SpacingAdjustedSampleDistance(spacing, wholeExtent);
+    if (piece != whole)
+    {
+      this->LockSampleDistanceToInputSpacing = 0;
+      this->SampleDistance = static_cast<float>(whole);
+    }
+  }
   this->Superclass::GPURender(ren, vol);
+  this->LockSampleDistanceToInputSpacing = lock;
+  this->SampleDistance = sampleDistance;
   if (this->Internals->NodeTexture)
   {
     this->Internals->NodeTexture->Deactivate();
@@ -615,6 +734,10 @@ void vtkBVHVolumeMapper::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "IntervalsPerQuery: " << this->IntervalsPerQuery << "\n";
   os << indent << "IntervalMergeGap: " << this->IntervalMergeGap << "\n";
   os << indent << "ExactSamplePositions: " << this->ExactSamplePositions << "\n";
+  os << indent << "WholeVolumeExtent: " << this->WholeVolumeExtent[0] << " "
+     << this->WholeVolumeExtent[1] << " " << this->WholeVolumeExtent[2] << " "
+     << this->WholeVolumeExtent[3] << " " << this->WholeVolumeExtent[4] << " "
+     << this->WholeVolumeExtent[5] << (this->WholeVolumeLatticeActive ? " (applied)" : "") << "\n";
   os << indent << "DiagnosticScale: " << this->DiagnosticScale << "\n";
   os << indent << "DiagnosticCounts: " << this->DiagnosticCounts << "\n";
   os << indent << "SkippingActive: " << this->SkippingActive << "\n";

@@ -147,6 +147,27 @@ public:
   ///@}
 
   ///@{
+  /// Distributed rendering (e.g. ParaView with IceT): the extent of the whole
+  /// volume that this mapper's input is a piece of (point indices, same
+  /// origin and spacing). When set and different from the input's extent,
+  /// every ray takes the samples the whole volume's ray takes (first sample
+  /// at the whole volume's entry plus the jitter, then whole steps), and only
+  /// those in its piece, half-open [entry, exit) along the ray on the faces
+  /// shared with other pieces, so the pieces' samples together are those of
+  /// one mapper rendering the whole volume, each taken once; with
+  /// LockSampleDistanceToInputSpacing the sample distance is derived from
+  /// the whole extent. Default empty (0, -1, 0, -1, 0, -1): off, and off
+  /// whenever the input is the whole volume (the stock shader). Works with
+  /// skipping on and off. Not applied (the stock piece rays, with a warning)
+  /// with clipping planes, partitioned textures, several inputs or a
+  /// non-identity direction matrix; WholeVolumeLatticeActive says whether the
+  /// last render applied it. See vtkBVHVolumeLatticeFS.glsl.
+  vtkSetVector6Macro(WholeVolumeExtent, int);
+  vtkGetVector6Macro(WholeVolumeExtent, int);
+  vtkGetMacro(WholeVolumeLatticeActive, bool);
+  ///@}
+
+  ///@{
   /// Statistics of the last render.
   /// Whether the last render skipped empty space, and why not when it did not.
   vtkGetMacro(SkippingActive, bool);
@@ -202,6 +223,8 @@ protected:
   int IntervalsPerQuery = 16;
   double IntervalMergeGap = -1.0;
   bool ExactSamplePositions = true;
+  int WholeVolumeExtent[6] = { 0, -1, 0, -1, 0, -1 };
+  bool WholeVolumeLatticeActive = false;
 
   bool SkippingActive = false;
   std::string SkippingStatus = "not rendered yet";
@@ -230,6 +253,8 @@ private:
   friend class vtkBVHVolumeShaderPass;
   /// Decides whether this frame skips, brings the BVH up to date and uploads it.
   void UpdateSkipping(vtkRenderer* ren, vtkVolume* vol);
+  /// Decides whether this frame uses the whole-volume lattice; sets its uniforms' values.
+  void UpdateLattice();
   /// Why skipping cannot run for this input and property; empty if it can.
   std::string UnsupportedReason(vtkVolume* vol);
   void SetShaderParameters(vtkShaderProgram* program);

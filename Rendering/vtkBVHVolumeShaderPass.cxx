@@ -8,6 +8,7 @@
 #include "vtkBVHVolumeDecFS.h"
 #include "vtkBVHVolumeExitFS.h"
 #include "vtkBVHVolumeInitFS.h"
+#include "vtkBVHVolumeLatticeFS.h"
 #include "vtkBVHVolumeNextFS.h"
 #include "vtkBVHVolumeQueryFS.h"
 #include "vtkBVHVolumeStepFS.h"
@@ -111,7 +112,7 @@ void vtkBVHVolumeShaderPass::Configure(bool skipping, bool isosurface, int diagn
 
 bool vtkBVHVolumeShaderPass::Acts(vtkAbstractMapper* mapper) const
 {
-  return this->Owner && mapper == this->Owner && this->Skipping;
+  return this->Owner && mapper == this->Owner && (this->Skipping || this->Lattice);
 }
 
 bool vtkBVHVolumeShaderPass::PreReplaceShaderValues(std::string&, std::string&,
@@ -121,37 +122,44 @@ bool vtkBVHVolumeShaderPass::PreReplaceShaderValues(std::string&, std::string&,
   {
     return true;
   }
-  const bool tagsPresent = fs.find("//VTK::Termination::Dec") != std::string::npos &&
-    fs.find("//VTK::Shading::Init") != std::string::npos &&
-    fs.find("//VTK::Base::Impl") != std::string::npos &&
+  const bool latticeTags = fs.find("//VTK::Termination::Dec") != std::string::npos &&
+    fs.find("//VTK::Shading::Init") != std::string::npos;
+  this->LastLatticeOk = latticeTags;
+  const bool tagsPresent = latticeTags && fs.find("//VTK::Base::Impl") != std::string::npos &&
     fs.find("//VTK::Picking::Exit") != std::string::npos &&
     fs.find("//VTK::Terminate::Impl") != std::string::npos;
   this->LastInjectionOk = tagsPresent;
-  if (!tagsPresent)
+  if (this->Skipping && tagsPresent)
   {
-    return true; // leave the stock shader as it is; the mapper reports it
+    const std::string dec = "#define BVH_DIAGNOSTIC " + std::to_string(this->DiagnosticMode) +
+      "\n#define BVH_DIAGNOSTIC_COUNT " + (this->DiagnosticCounts ? "1" : "0") +
+      "\n#define BVH_INLOOP_REQUERY " + (this->InLoopRequery ? "1" : "0") +
+      "\n#define BVH_K " + std::to_string(this->IntervalsPerQuery) +
+      "\n#define BVH_TEX_WIDTH_LOG2 12" +
+      "\n#define BVH_ISOSURFACE " + (this->Isosurface ? "1" : "0") +
+      "\n#define BVH_EXACT_POSITIONS " + (this->ExactPositions ? "1" : "0") + "\n" +
+      vtkBVHVolumeQueryFS + "\n" + vtkBVHVolumeDecFS;
+    insertAfter(fs, "//VTK::Termination::Dec", dec);
+    insertAfter(fs, "//VTK::Shading::Init", vtkBVHVolumeInitFS);
+    insertAfter(fs, "//VTK::Base::Impl", vtkBVHVolumeStepFS);
+    insertAfter(fs, "//VTK::Picking::Exit", vtkBVHVolumeExitFS);
+    // Last statement of the sample loop: the first sample after a jump is done.
+    insertAfter(fs, "//VTK::Terminate::Impl", "#if BVH_ISOSURFACE\n    g_bvhJumped = false;\n#endif");
   }
-  const std::string dec = "#define BVH_DIAGNOSTIC " + std::to_string(this->DiagnosticMode) +
-    "\n#define BVH_DIAGNOSTIC_COUNT " + (this->DiagnosticCounts ? "1" : "0") +
-    "\n#define BVH_INLOOP_REQUERY " + (this->InLoopRequery ? "1" : "0") +
-    "\n#define BVH_K " + std::to_string(this->IntervalsPerQuery) +
-    "\n#define BVH_TEX_WIDTH_LOG2 12" +
-    "\n#define BVH_ISOSURFACE " + (this->Isosurface ? "1" : "0") +
-    "\n#define BVH_EXACT_POSITIONS " + (this->ExactPositions ? "1" : "0") + "\n" +
-    vtkBVHVolumeQueryFS + "\n" + vtkBVHVolumeDecFS;
-  insertAfter(fs, "//VTK::Termination::Dec", dec);
-  insertAfter(fs, "//VTK::Shading::Init", vtkBVHVolumeInitFS);
-  insertAfter(fs, "//VTK::Base::Impl", vtkBVHVolumeStepFS);
-  insertAfter(fs, "//VTK::Picking::Exit", vtkBVHVolumeExitFS);
-  // Last statement of the sample loop: the first sample after a jump is done.
-  insertAfter(fs, "//VTK::Terminate::Impl", "#if BVH_ISOSURFACE\n    g_bvhJumped = false;\n#endif");
+  if (this->Lattice && latticeTags)
+  {
+    // Inserted last, so that it lands right after the tags: the lattice moves
+    // the ray start before the skipping code reads it.
+    insertAfter(fs, "//VTK::Termination::Dec", vtkBVHVolumeLatticeFS);
+    insertAfter(fs, "//VTK::Shading::Init", "  bvhLatticeAlign();");
+  }
   return true;
 }
 
 bool vtkBVHVolumeShaderPass::PostReplaceShaderValues(std::string&, std::string&,
   std::string& fs, vtkAbstractMapper* mapper, vtkProp*)
 {
-  if (!this->Acts(mapper) || !this->LastInjectionOk)
+  if (!this->Acts(mapper) || !this->Skipping || !this->LastInjectionOk)
   {
     return true;
   }
@@ -195,7 +203,7 @@ bool vtkBVHVolumeShaderPass::PostReplaceShaderValues(std::string&, std::string&,
 bool vtkBVHVolumeShaderPass::SetShaderParameters(
   vtkShaderProgram* program, vtkAbstractMapper* mapper, vtkProp*, vtkOpenGLVertexArrayObject*)
 {
-  if (this->Acts(mapper) && this->LastInjectionOk)
+  if (this->Acts(mapper) && ((this->Skipping && this->LastInjectionOk) || (this->Lattice && this->LastLatticeOk)))
   {
     this->Owner->SetShaderParameters(program);
   }

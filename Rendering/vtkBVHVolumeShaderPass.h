@@ -18,6 +18,11 @@
  * after //VTK::Base::Impl (first statement of the loop), the diagnostic
  * output after //VTK::Picking::Exit. For the isosurface blend mode the stock
  * crossing test's "first sample" condition also holds after a jump.
+ *
+ * Independently of skipping, SetLattice(true) inserts the whole-volume sample
+ * lattice for a piece of a distributed volume (vtkBVHVolumeLatticeFS.glsl:
+ * declarations after //VTK::Termination::Dec, the call first after
+ * //VTK::Shading::Init, i.e. before the skipping code's ray start).
  */
 #ifndef vtkBVHVolumeShaderPass_h
 #define vtkBVHVolumeShaderPass_h
@@ -42,6 +47,18 @@ public:
     bool inLoopRequery, int intervalsPerQuery = 16);
   bool GetSkipping() const { return this->Skipping; }
 
+  /// Whole-volume sample lattice on a piece (vtkBVHVolumeLatticeFS.glsl),
+  /// independent of skipping; a change makes the mapper rebuild its shader.
+  void SetLattice(bool lattice)
+  {
+    if (lattice != this->Lattice)
+    {
+      this->Lattice = lattice;
+      this->ShaderStage.Modified();
+    }
+  }
+  bool GetLattice() const { return this->Lattice; }
+
   /// Jumps by repeated additions (bit-identical positions) or one multiply-add.
   void SetExactPositions(bool exact)
   {
@@ -55,6 +72,8 @@ public:
   /// True if the last built shader held every insertion point; false means
   /// the stock template changed and skipping had to stay out.
   bool GetLastInjectionOk() const { return this->LastInjectionOk; }
+  /// Same for the lattice's insertion points.
+  bool GetLastLatticeOk() const { return this->LastLatticeOk; }
 
   void Render(const vtkRenderState*) override {}
   bool PreReplaceShaderValues(std::string& vertexShader, std::string& geometryShader,
@@ -77,6 +96,7 @@ private:
 
   vtkBVHVolumeMapper* Owner = nullptr;
   bool Skipping = false;
+  bool Lattice = false;
   bool Isosurface = false;
   int DiagnosticMode = 0;
   bool DiagnosticCounts = false;
@@ -84,6 +104,7 @@ private:
   bool ExactPositions = true;
   int IntervalsPerQuery = 16;
   bool LastInjectionOk = true;
+  bool LastLatticeOk = true;
   vtkTimeStamp ShaderStage;
 };
 
