@@ -148,6 +148,21 @@
           value gives the same image.
         </Documentation>
       </IntVectorProperty>
+      <IntVectorProperty name="WholeVolumeLattice"
+                         label="Whole-Volume Sample Lattice"
+                         command="SetWholeVolumeLattice"
+                         number_of_elements="1"
+                         default_values="1"
+                         panel_visibility="advanced">
+        <BooleanDomain name="bool" />
+        <Documentation>
+          Distributed rendering: every rank samples its piece on the ray
+          lattice of the whole volume, each sample on exactly one rank, so the
+          N-rank image is the 1-rank image (within 8-bit compositing). Off:
+          each piece's rays start on the piece's own box, as ParaView's
+          Volume representation does. No effect on 1 rank.
+        </Documentation>
+      </IntVectorProperty>
       <IntVectorProperty name="PrintStatistics"
                          label="Print Statistics"
                          command="SetPrintStatistics"
@@ -402,6 +417,7 @@
             <Property name="DiagnosticScale" />
             <Property name="InLoopRequery" />
             <Property name="IntervalsPerQuery" />
+            <Property name="WholeVolumeLattice" />
             <Property name="PrintStatistics" />
             <Hints>
               <PropertyWidgetDecorator type="GenericDecorator" mode="visibility"

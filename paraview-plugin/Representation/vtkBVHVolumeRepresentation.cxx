@@ -74,6 +74,20 @@ void vtkBVHVolumeRepresentation::UpdateMapperParameters()
     {
       mapper->SetSampleDistance(distance);
     }
+    if (mapper)
+    {
+      // A piece of a distributed volume: the rays follow the whole volume's
+      // sample lattice, each sample taken by one rank (vtkBVHVolumeMapper's
+      // WholeVolumeExtent), so N ranks composite the 1-rank image. Off when
+      // the piece is the whole volume (1 rank: the stock rays).
+      int extent[6];
+      image->GetExtent(extent);
+      const int* whole = this->WholeExtent;
+      const bool distributed = whole[0] <= whole[1] && whole[2] <= whole[3] &&
+        whole[4] <= whole[5] && !std::equal(extent, extent + 6, whole);
+      const int none[6] = { 0, -1, 0, -1, 0, -1 };
+      mapper->SetWholeVolumeExtent(distributed && this->WholeVolumeLattice ? whole : none);
+    }
   }
 }
 

@@ -70,6 +70,16 @@ public:
   ///@}
 
   ///@{
+  /// On (default): a rank that holds a piece of the volume samples the whole
+  /// volume's ray lattice, each sample on one rank (vtkBVHVolumeMapper's
+  /// WholeVolumeExtent, set from the input's WHOLE_EXTENT), so the
+  /// composited N-rank image is the 1-rank image. Off: ParaView's own
+  /// behaviour (each piece's rays start on the piece's box).
+  vtkSetMacro(WholeVolumeLattice, bool);
+  vtkGetMacro(WholeVolumeLattice, bool);
+  ///@}
+
+  ///@{
   /// When on, every rank prints one line of statistics after each render of
   /// this representation (rank, piece extent, regions, clusters, times).
   vtkSetMacro(PrintStatistics, bool);
@@ -130,6 +140,7 @@ protected:
   std::string StatisticsLine();
 
   bool PrintStatistics = false;
+  bool WholeVolumeLattice = true;
   int EffectiveRegionSize[3] = { 0, 0, 0 };
   std::string AllRanksStatistics;
   vtkIdType NumberOfRenders = 0;
