@@ -4,7 +4,7 @@ Run by pvbatch (1 or N MPI ranks: ParaView splits the image data across the
 ranks, each rank renders its piece, IceT composites), by pvpython connected
 to a pvserver, or alone. Used by TestDistributed.py.
   --volume cthead.mha|frog.mha --representation "BVH Volume"|Volume
-  --image OUT.png [--connect HOST:PORT] [--symmetric-stats]
+  --image OUT.png [--connect HOST:PORT] [--fxaa 0|1] [--lattice 0|1]
 With --print-stats every rank prints its own statistics line after each
 render (PrintStatistics on the representation).
 """
@@ -24,6 +24,10 @@ def extra(p):
     p.add_argument("--print-stats", action="store_true")
     p.add_argument("--plugin-remote", action="store_true",
                    help="load the plugin on the server too (pvserver sessions, pvbatch)")
+    p.add_argument("--fxaa", type=int, default=-1,
+                   help="the view's UseFXAA (default: ParaView's setting, on in 5.11)")
+    p.add_argument("--lattice", type=int, default=-1,
+                   help="'BVH Volume' WholeVolumeLattice (default: the property's default, on)")
 
 
 args = T.parse_args(extra)
@@ -42,6 +46,8 @@ print("data: %s extent %s, %d points, %d process(es) on the server side"
          sm.ActiveConnection.GetNumberOfDataPartitions()), flush=True)
 
 view = T.make_view(args.size)
+if args.fxaa >= 0:
+    view.UseFXAA = args.fxaa
 display = simple.Show(reader, view)
 display.Representation = args.representation
 simple.ColorBy(display, ("POINTS", name))
@@ -50,6 +56,8 @@ if args.volume.startswith("frog"):
     T.set_tf(display, name, 0.02, 0.05, peak=0.6, scalar_range=rng)
 else:
     T.set_tf(display, name, 0.15, 0.25, scalar_range=rng)
+if args.representation == "BVH Volume" and args.lattice >= 0:
+    display.WholeVolumeLattice = args.lattice
 if args.representation == "BVH Volume" and args.print_stats:
     display.PrintStatistics = 1
 view.ResetCamera()

@@ -9,11 +9,16 @@ image reader reads one sub-extent per rank, so ParaView splits the volume
 across the ranks, each rank renders (and builds its skipping BVH for) its own
 piece, and IceT composites the pieces in visibility order.
 
-Checks: with N ranks, 'BVH Volume' equals 'Volume' within 2/255; every rank
-reports its own piece and its own BVH; the N-rank image against the 1-rank
-image is printed (max and mean |diff|) and must not be worse for 'BVH Volume'
-than for ParaView's own 'Volume' (see README: ParaView's distributed volume
-rendering itself does not reproduce the 1-rank image within 2/255).
+Checks: on 1 rank 'BVH Volume' equals 'Volume' within 2/255; with N ranks
+'BVH Volume' with WholeVolumeLattice off equals 'Volume'; every rank reports
+its own piece and its own BVH; the N-rank image against the 1-rank image is
+printed (max and mean |diff|) for both, with ParaView's default FXAA on and
+with FXAA off, and must not be worse for 'BVH Volume' than for 'Volume';
+--strict requires the N-rank 'BVH Volume' image (whole-volume sample lattice,
+WholeVolumeLattice on) to equal the 1-rank image within 2/255 with FXAA off.
+With FXAA on the N-rank image of either representation differs from the
+1-rank image along silhouettes (ParaView applies FXAA to the composited
+N-rank image only); --strict-fxaa requires that bound too.
 """
 import argparse
 import os
@@ -38,7 +43,11 @@ p.add_argument("--pvserver", default="pvserver")
 p.add_argument("--mpirun", default="mpirun")
 p.add_argument("--no-pvserver", action="store_true")
 p.add_argument("--strict", action="store_true",
-               help="also require the N-rank image to equal the 1-rank image within 2/255")
+               help="also require the N-rank 'BVH Volume' image to equal the 1-rank image "
+                    "within 2/255 (FXAA off)")
+p.add_argument("--strict-fxaa", action="store_true",
+               help="also require it with ParaView's default FXAA on (fails: ParaView applies "
+                    "FXAA to the N-rank image only)")
 args = p.parse_args()
 os.makedirs(args.out, exist_ok=True)
 here = os.path.dirname(os.path.abspath(__file__))
@@ -111,39 +120,66 @@ def render_args(representation, image, extra=()):
             "--image", image] + list(extra)
 
 
-# 2. pvbatch with 1 and N ranks, both representations.
+# 2. pvbatch with 1 and N ranks, both representations, with ParaView's
+#    default view (FXAA on in 5.11) and with FXAA off. ParaView applies FXAA
+#    to the N-rank (IceT) image but not to the 1-rank image (measured: on 1
+#    rank FXAA on/off give the same pixels, on 2 ranks they differ by up to
+#    94/255 along silhouettes), so the N-rank = 1-rank bound is a property of
+#    the volume rendering only with FXAA off. "BVH Volume" with
+#    WholeVolumeLattice off (each piece's rays start on its own box) must
+#    render ParaView's own "Volume" exactly.
 images, per_rank = {}, {}
-for n in (1, args.ranks):
-    for rep in ("BVH Volume", "Volume"):
-        tag = "np%d_%s" % (n, rep.replace(" ", ""))
-        path = os.path.join(args.out, tag + ".png")
-        if os.path.exists(path):
-            os.remove(path)
-        text = run(mpi + ["-np", str(n), args.pvbatch] + render_args(rep, path), "pvbatch_" + tag)
-        if os.path.exists(path):
-            images[tag] = T.read_png(path)
-        if rep == "BVH Volume":
-            per_rank[n] = parse_ranks(text)
-
 N = args.ranks
+runs = [(1, "BVH Volume", []), (N, "BVH Volume", []), (1, "Volume", []), (N, "Volume", []),
+        (N, "BVH Volume", ["--lattice", "0"]),
+        (1, "BVH Volume", ["--fxaa", "0"]), (N, "BVH Volume", ["--fxaa", "0"]),
+        (1, "Volume", ["--fxaa", "0"]), (N, "Volume", ["--fxaa", "0"])]
+for n, rep, extra in runs:
+    tag = "np%d_%s%s" % (n, rep.replace(" ", ""), "".join(extra).replace("--", "_"))
+    path = os.path.join(args.out, tag + ".png")
+    if os.path.exists(path):
+        os.remove(path)
+    text = run(mpi + ["-np", str(n), args.pvbatch] + render_args(rep, path, extra), "pvbatch_" + tag)
+    if os.path.exists(path):
+        images[tag] = T.read_png(path)
+    if rep == "BVH Volume" and not extra:
+        per_rank[n] = parse_ranks(text)
+
+
+def rank_diff(tagN, tag1, label):
+    mx, mean, frac = T.diff(images[tagN], images[tag1])
+    print("%d ranks vs 1 rank, %s: max |diff| %d/255, mean %.5f/255, %.3f%% of pixels"
+          % (N, label, mx, mean, 100 * frac), flush=True)
+    return mx, mean
+
+
 bvhN, volN = "np%d_BVHVolume" % N, "np%d_Volume" % N
-if all(k in images for k in ("np1_BVHVolume", "np1_Volume", bvhN, volN)):
+if all(("np%d_%s%s" % (n, r.replace(" ", ""), "".join(e).replace("--", "_"))) in images
+       for n, r, e in runs):
     c.check(T.nonblack(images["np1_Volume"]) > 0.05, "the 1-rank image shows the volume")
     c.image_equal("1 rank: BVH Volume vs Volume", images["np1_BVHVolume"], images["np1_Volume"])
-    c.image_equal("%d ranks: BVH Volume vs Volume" % N, images[bvhN], images[volN])
-    mx_b, mean_b, frac_b = T.diff(images[bvhN], images["np1_BVHVolume"])
-    mx_v, mean_v, frac_v = T.diff(images[volN], images["np1_Volume"])
-    print("%d ranks vs 1 rank, BVH Volume: max |diff| %d/255, mean %.5f/255, %.3f%% of pixels"
-          % (N, mx_b, mean_b, 100 * frac_b), flush=True)
-    print("%d ranks vs 1 rank, Volume (ParaView's own): max |diff| %d/255, mean %.5f/255, "
-          "%.3f%% of pixels" % (N, mx_v, mean_v, 100 * frac_v), flush=True)
+    c.image_equal("1 rank, FXAA off: BVH Volume vs Volume", images["np1_BVHVolume_fxaa0"],
+                  images["np1_Volume_fxaa0"])
+    c.image_equal("%d ranks: BVH Volume with WholeVolumeLattice off vs Volume" % N,
+                  images[bvhN + "_lattice0"], images[volN])
+    mx_b, mean_b = rank_diff(bvhN, "np1_BVHVolume", "BVH Volume (FXAA on, ParaView's default)")
+    mx_v, mean_v = rank_diff(volN, "np1_Volume", "Volume (FXAA on, ParaView's default)")
     c.check(mx_b <= mx_v + T.MAX_ABS_DIFF and mean_b <= mean_v + 0.01,
             "%d-rank vs 1-rank difference of BVH Volume is no larger than ParaView's own Volume's"
             % N)
+    rank_diff(volN + "_fxaa0", "np1_Volume_fxaa0", "Volume (FXAA off)")
+    # The volume rendering itself: every rank samples the whole volume's ray
+    # lattice (WholeVolumeLattice), so the composited image is the 1-rank one.
     if args.strict:
-        c.image_equal("%d ranks vs 1 rank (strict)" % N, images[bvhN], images["np1_BVHVolume"])
+        c.image_equal("%d ranks vs 1 rank, BVH Volume, FXAA off (strict)" % N,
+                      images[bvhN + "_fxaa0"], images["np1_BVHVolume_fxaa0"])
+    else:
+        rank_diff(bvhN + "_fxaa0", "np1_BVHVolume_fxaa0", "BVH Volume (FXAA off)")
+    if args.strict_fxaa:
+        c.image_equal("%d ranks vs 1 rank, BVH Volume, FXAA on (strict; ParaView's FXAA)" % N,
+                      images[bvhN], images["np1_BVHVolume"])
 else:
-    c.check(False, "all four pvbatch images were written")
+    c.check(False, "all pvbatch images were written")
 
 # 3. Every rank builds skipping for its own piece.
 ranks = per_rank.get(N, {})
