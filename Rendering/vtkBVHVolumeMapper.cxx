@@ -472,7 +472,6 @@ void vtkBVHVolumeMapper::SetShaderParameters(vtkShaderProgram* program)
     program->SetUniform3f("in_bvhLatWholeMax", in.LatWholeMax);
     program->SetUniform3f("in_bvhLatPieceMin", in.LatPieceMin);
     program->SetUniform3f("in_bvhLatPieceMax", in.LatPieceMax);
-    program->SetUniformi("in_bvhLatJitter", this->GetUseJittering() ? 1 : 0);
   }
   if (!in.Pass->GetSkipping())
   {

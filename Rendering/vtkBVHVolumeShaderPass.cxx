@@ -150,7 +150,9 @@ bool vtkBVHVolumeShaderPass::PreReplaceShaderValues(std::string&, std::string&,
   {
     // Inserted last, so that it lands right after the tags: the lattice moves
     // the ray start before the skipping code reads it.
-    insertAfter(fs, "//VTK::Termination::Dec", vtkBVHVolumeLatticeFS);
+    insertAfter(fs, "//VTK::Termination::Dec",
+      std::string("#define BVH_LAT_JITTER ") + (this->Owner->GetUseJittering() ? "1" : "0") + "\n" +
+        vtkBVHVolumeLatticeFS);
     insertAfter(fs, "//VTK::Shading::Init", "  bvhLatticeAlign();");
   }
   return true;

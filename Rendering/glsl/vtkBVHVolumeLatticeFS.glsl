@@ -31,8 +31,10 @@ uniform vec3 in_bvhLatWholeMin;
 uniform vec3 in_bvhLatWholeMax;
 uniform vec3 in_bvhLatPieceMin;
 uniform vec3 in_bvhLatPieceMax;
-// 1: the first sample is g_jitterValue steps in (jittering on); 0: one step.
-uniform int in_bvhLatJitter;
+// BVH_LAT_JITTER (defined by the shader pass) 1: the first sample is the
+// stock jitter value steps in (read from the noise texture as the stock code
+// reads it; VTK 9.1 keeps no global of it); 0: one step (the stock offset
+// without jittering).
 
 vec3 bvhLatUnproject(float ndcZ)
 {
@@ -70,7 +72,11 @@ void bvhLatticeAlign()
       rPiece = max(rPiece, (pNear - o[a]) / d[a]);
     }
   }
-  float offset = in_bvhLatJitter != 0 ? g_jitterValue : 1.0;
+#if BVH_LAT_JITTER
+  float offset = texture2D(in_noiseSampler, gl_FragCoord.xy / vec2(textureSize(in_noiseSampler, 0))).x;
+#else
+  float offset = 1.0;
+#endif
   // Lattice indices k of this piece: kLo <= k < kHi.
   float kLo = 0.0;
   float kHi = 3.0e38;
