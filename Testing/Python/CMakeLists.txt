@@ -15,3 +15,8 @@ if(BVHV_VTK_LIBRARY_PATH)
 endif()
 add_test(NAME Python.API COMMAND "${Python3_EXECUTABLE}" "${CMAKE_CURRENT_SOURCE_DIR}/TestBVHVolumeAPI.py")
 set_tests_properties(Python.API PROPERTIES LABELS "python;rendering" TIMEOUT 600 ENVIRONMENT "${env}")
+# WholeVolumeExtent: two pieces rendered apart and composited = the whole volume.
+add_test(NAME Python.WholeVolumeLattice
+  COMMAND "${Python3_EXECUTABLE}" "${CMAKE_CURRENT_SOURCE_DIR}/TestWholeVolumeLattice.py")
+set_tests_properties(Python.WholeVolumeLattice PROPERTIES LABELS "python;rendering" TIMEOUT 600
+  ENVIRONMENT "${env}")
