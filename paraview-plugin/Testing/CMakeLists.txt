@@ -57,12 +57,13 @@ if(BVHV_WRAP_PYTHON)
     --out ${_out}/statistics --bvhvolume-python "${CMAKE_BINARY_DIR}/${BVHV_PYTHON_DESTINATION}")
 endif()
 
-# Distributed: mpirun -np 1|2 pvbatch (IceT), a 2-rank pvserver + pvpython.
+# Distributed: mpirun -np 1|2 pvbatch (IceT), a 2-rank pvserver + pvpython;
+# --strict: 2-rank = 1-rank within 2/255 with FXAA off (see README).
 if(BVHV_MPIRUN AND BVHV_PVSERVER)
   bvhv_pv_test(bvhv_pv_distributed 600
     ${Python3_EXECUTABLE} ${_py}/TestDistributed.py --plugin ${_plugin} ${_common}
     --out ${_out}/distributed --ranks 2 --mpirun ${BVHV_MPIRUN} --pvbatch ${BVHV_PVBATCH}
-    --pvpython ${BVHV_PVPYTHON} --pvserver ${BVHV_PVSERVER})
+    --pvpython ${BVHV_PVPYTHON} --pvserver ${BVHV_PVSERVER} --strict)
   set_property(TEST bvhv_pv_distributed APPEND PROPERTY LABELS "mpi")
 endif()
 
