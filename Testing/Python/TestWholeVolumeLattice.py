@@ -47,6 +47,17 @@ prop.SetScalarOpacity(otf)
 prop.SetInterpolationTypeToLinear()
 CAMERA = (-1.0, -2.0, 1.0)
 failures = []
+# One window for every render: an X server started by xvfb-run resets when its
+# last client disconnects, and a window opened during the reset fails.
+ren = vtkRenderer()
+ren.SetBackground(0.0, 0.0, 0.0)
+ren.SetBackgroundAlpha(0.0)
+window = vtkRenderWindow()
+window.SetSize(300, 300)
+window.SetAlphaBitPlanes(1)
+window.SetMultiSamples(0)
+window.OffScreenRenderingOn()
+window.AddRenderer(ren)
 
 
 def piece(extent):
@@ -70,16 +81,8 @@ def render(data, ess, jitter, whole_extent=None):
     volume = vtkVolume()
     volume.SetMapper(mapper)
     volume.SetProperty(prop)
-    ren = vtkRenderer()
-    ren.SetBackground(0.0, 0.0, 0.0)
-    ren.SetBackgroundAlpha(0.0)
+    ren.RemoveAllViewProps()
     ren.AddVolume(volume)
-    window = vtkRenderWindow()
-    window.SetSize(300, 300)
-    window.SetAlphaBitPlanes(1)
-    window.SetMultiSamples(0)
-    window.OffScreenRenderingOn()
-    window.AddRenderer(ren)
     b = image.GetBounds()
     c = [0.5 * (b[0] + b[1]), 0.5 * (b[2] + b[3]), 0.5 * (b[4] + b[5])]
     cam = ren.GetActiveCamera()
@@ -96,9 +99,8 @@ def render(data, ess, jitter, whole_extent=None):
     out = grab.GetOutput()
     dims = out.GetDimensions()
     rgba = vtk_to_numpy(out.GetPointData().GetScalars()).reshape(dims[1], dims[0], 4)
-    result = rgba.astype(np.float64) / 255.0, mapper
-    window.Finalize()
-    return result
+    ren.RemoveAllViewProps()
+    return rgba.astype(np.float64) / 255.0, mapper
 
 
 def check(ok, message):
