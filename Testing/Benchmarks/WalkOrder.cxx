@@ -1,5 +1,10 @@
-// Offline: BVH nodes visited per ray by the shader's array-order first-K walk
-// vs a near-child-first walk with a stack, same K leaves found.
+// SPDX-License-Identifier: BSD-3-Clause
+// bvhv_walk_order [opacity start, fraction of the range; default 0.15]
+// CPU prediction for the GPU (issue 7): BVH nodes a ray visits in the
+// shader's first-K walk (RayTraversal firstLeaves: stackless, array order)
+// against a near-child-first walk with a stack that finds the same K leaves,
+// on the real volumes, 4^3 and 8^3 regions, 4 orbit views x 128^2
+// perspective rays. Results: Testing/Benchmarks/results/gpu-opt-notes-2026-12-18.md.
 #include "EmptySpaceSkipper.h"
 #include "RayTraversal.h"
 #include "TestVolumes.h"
@@ -68,8 +73,6 @@ static int ordered(const LinearBvh& bvh, const Ray& ray, float t, float tmax, in
 int main(int argc, char** argv)
 {
   const char* names[] = { "cthead", "stent", "frog", "ch2better", "lung1" };
-  double starts[] = { 0.3, 0.25, 0.3, 0.25, 0.3 }; // placeholder; overwritten below
-  (void)starts;
   int K = 16;
   for (const char* name : names)
   {
