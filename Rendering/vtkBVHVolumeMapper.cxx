@@ -194,6 +194,16 @@ std::string vtkBVHVolumeMapper::UnsupportedReason(vtkVolume* vol)
   {
     return "the volume exceeds the GPU's 3D texture limit and is rendered in blocks";
   }
+  if (this->HasPartitionedTexture())
+  {
+    return "partitioned volume textures (SetPartitions) are not covered";
+  }
+  return std::string();
+}
+
+//------------------------------------------------------------------------------
+bool vtkBVHVolumeMapper::HasPartitionedTexture()
+{
   for (auto& input : this->AssembledInputs)
   {
     if (input.second.Texture)
@@ -201,11 +211,11 @@ std::string vtkBVHVolumeMapper::UnsupportedReason(vtkVolume* vol)
       const auto& parts = input.second.Texture->GetPartitions();
       if (parts[0] * parts[1] * parts[2] > 1)
       {
-        return "partitioned volume textures (SetPartitions) are not covered";
+        return true;
       }
     }
   }
-  return std::string();
+  return false;
 }
 
 //------------------------------------------------------------------------------
@@ -483,17 +493,9 @@ void vtkBVHVolumeMapper::SetShaderParameters(vtkShaderProgram* program)
     program->SetUniformf("in_bvhDiagnosticScale", static_cast<float>(this->DiagnosticScale));
     return;
   }
-  bool usable = in.NodeTexture != nullptr;
   // A partitioned texture (set after our check, e.g. on the first frame)
   // has per-block texture coordinates: take every sample this frame.
-  for (auto& input : this->AssembledInputs)
-  {
-    if (input.second.Texture)
-    {
-      const auto& parts = input.second.Texture->GetPartitions();
-      usable = usable && parts[0] * parts[1] * parts[2] == 1;
-    }
-  }
+  const bool usable = in.NodeTexture != nullptr && !this->HasPartitionedTexture();
   program->SetUniformi("in_bvhActive", usable ? 1 : 0);
   if (!usable)
   {
@@ -634,11 +636,7 @@ void vtkBVHVolumeMapper::UpdateLattice()
     {
       reason = "clipping planes (they move the ray start)";
     }
-    else if (this->AutoPartitioned || (this->AssembledInputs.count(0) &&
-               this->AssembledInputs[0].Texture &&
-               this->AssembledInputs[0].Texture->GetPartitions()[0] *
-                   this->AssembledInputs[0].Texture->GetPartitions()[1] *
-                   this->AssembledInputs[0].Texture->GetPartitions()[2] != 1))
+    else if (this->AutoPartitioned || this->HasPartitionedTexture())
     {
       reason = "a partitioned texture";
     }

@@ -255,6 +255,8 @@ private:
   void UpdateSkipping(vtkRenderer* ren, vtkVolume* vol);
   /// Decides whether this frame uses the whole-volume lattice; sets its uniforms' values.
   void UpdateLattice();
+  /// Whether any assembled input's texture is split into blocks (SetPartitions).
+  bool HasPartitionedTexture();
   /// Why skipping cannot run for this input and property; empty if it can.
   std::string UnsupportedReason(vtkVolume* vol);
   void SetShaderParameters(vtkShaderProgram* program);
