@@ -1448,17 +1448,9 @@ int main(int argc, char* argv[])
     }
     std::printf("csv: wrote %s and %s/meta.json\n", csvPath.c_str(), dir.c_str());
   }
-  auto geo = [](const std::vector<double>& s) {
-    double sum = 0.0;
-    for (double x : s)
-    {
-      sum += std::log(x);
-    }
-    return s.empty() ? 0.0 : std::exp(sum / s.size());
-  };
   std::printf("\ngeometric mean speedup over stock (median frame times, every size and volume): "
               "ESS on (exact positions) %.2fx; fast positions %.2fx (%zu cases)\n",
-    geo(speedAuto), geo(speedZero), speedAuto.size());
+    geomean(speedAuto), geomean(speedZero), speedAuto.size());
   std::printf("GL_RENDERER: %s | GL_VERSION: %s\n", glString(GL_RENDERER), glString(GL_VERSION));
 
   renderer->RemoveAllViewProps();
