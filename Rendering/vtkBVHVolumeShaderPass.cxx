@@ -21,7 +21,7 @@ vtkStandardNewMacro(vtkBVHVolumeShaderPass);
 
 namespace
 {
-// Benchmark probe (issue 7), read at each shader build: how an exact jump is coded.
+// Benchmark probe (issue 7), read once per shader build: how an exact jump is coded.
 // 0 = one step per iteration, each position kept alive by a compare;
 // 1 = the same, four steps per iteration; 2 = four steps per iteration on a
 // `precise` position (GL_ARB_gpu_shader5), no compare.
@@ -142,6 +142,7 @@ bool vtkBVHVolumeShaderPass::PreReplaceShaderValues(std::string&, std::string&,
   this->LastInjectionOk = tagsPresent;
   if (this->Skipping && tagsPresent)
   {
+    this->JumpMode = jumpMode();
     const std::string dec = "#define BVH_DIAGNOSTIC " + std::to_string(this->DiagnosticMode) +
       "\n#define BVH_DIAGNOSTIC_COUNT " + (this->DiagnosticCounts ? "1" : "0") +
       "\n#define BVH_INLOOP_REQUERY " + (this->InLoopRequery ? "1" : "0") +
@@ -149,7 +150,7 @@ bool vtkBVHVolumeShaderPass::PreReplaceShaderValues(std::string&, std::string&,
       "\n#define BVH_TEX_WIDTH_LOG2 12" +
       "\n#define BVH_ISOSURFACE " + (this->Isosurface ? "1" : "0") +
       "\n#define BVH_EXACT_POSITIONS " + (this->ExactPositions ? "1" : "0") +
-      "\n#define BVH_JUMP_MODE " + std::to_string(jumpMode()) + "\n" +
+      "\n#define BVH_JUMP_MODE " + std::to_string(this->JumpMode) + "\n" +
       vtkBVHVolumeQueryFS + "\n" + vtkBVHVolumeDecFS;
     insertAfter(fs, "//VTK::Termination::Dec", dec);
     insertAfter(fs, "//VTK::Shading::Init", vtkBVHVolumeInitFS);
@@ -186,7 +187,7 @@ bool vtkBVHVolumeShaderPass::PostReplaceShaderValues(std::string&, std::string&,
     this->LastInjectionOk = false;
     return true;
   }
-  if (jumpMode() == 2 && this->ExactPositions)
+  if (this->JumpMode == 2 && this->ExactPositions)
   {
     // Extension directives go before any other token: right after the
     // version block VTK puts in place of this tag (preprocessor lines only).

@@ -105,6 +105,8 @@ private:
   int IntervalsPerQuery = 16;
   bool LastInjectionOk = true;
   bool LastLatticeOk = true;
+  // BVHV_JUMP_MODE as read for the shader being built (vtkBVHVolumeShaderPass.cxx).
+  int JumpMode = 0;
   vtkTimeStamp ShaderStage;
 };
 
