@@ -12,12 +12,13 @@ target_link_libraries(bvhv_walk_order PRIVATE BVHVolume::Core BVHVolumeTestData)
 # its own (the GPU machine: scripts/gpu/). Only where EGL is found.
 find_package(OpenGL COMPONENTS EGL)
 if(OpenGL_EGL_FOUND)
-  add_executable(bvhv_egl_bench EglBench.cxx)
+  add_executable(bvhv_egl_bench EglBench.cxx EglBenchContext.cxx EglBenchVolumes.cxx
+    EglBenchRun.cxx EglBenchTables.cxx EglBenchVariants.cxx EglBenchCsv.cxx EglBenchCommon.h)
   target_link_libraries(bvhv_egl_bench PRIVATE
     BVHVolume::Rendering BVHVolumeTestData OpenGL::EGL
     VTK::CommonCore VTK::CommonDataModel VTK::IOImage VTK::ImagingCore VTK::RenderingCore VTK::RenderingOpenGL2
     VTK::RenderingVolume VTK::RenderingVolumeOpenGL2 VTK::glew)
-  # Our glewInit must win over libGLEW's (see EglBench.cxx).
+  # Our glewInit must win over libGLEW's (see EglBenchContext.cxx).
   target_link_options(bvhv_egl_bench PRIVATE LINKER:--export-dynamic-symbol=glewInit)
   target_link_libraries(bvhv_egl_bench PRIVATE ${CMAKE_DL_LIBS})
   vtk_module_autoinit(TARGETS bvhv_egl_bench MODULES

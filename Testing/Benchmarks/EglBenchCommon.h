@@ -1,0 +1,224 @@
+// SPDX-License-Identifier: BSD-3-Clause
+/// @file EglBenchCommon.h
+/// @brief What bvhv_egl_bench's files share (internal to the program): the
+/// EGL context, the volumes and their transfer functions, the timed orbit,
+/// image differences, the options, and the three kinds of run (Markdown
+/// tables, --variants, --csv).
+///
+/// EglBench.cxx: main and the options; EglBenchContext.cxx: the GLEW shim,
+/// the EGL context and the window on it; EglBenchVolumes.cxx: the volumes;
+/// EglBenchRun.cxx: the timed orbit and image differences;
+/// EglBenchTables.cxx: the default Markdown tables; EglBenchVariants.cxx:
+/// --variants; EglBenchCsv.cxx: --csv.
+#pragma once
+
+#include <vtkSmartPointer.h>
+#include <vtk_glew.h> // GLenum
+
+#include <EGL/egl.h>
+
+#include <chrono>
+#include <functional>
+#include <map>
+#include <string>
+#include <vector>
+
+class vtkBVHVolumeMapper;
+class vtkGenericOpenGLRenderWindow;
+class vtkImageData;
+class vtkRenderer;
+class vtkVolumeMapper;
+class vtkVolumeProperty;
+
+namespace bvhv::eglbench
+{
+
+// ------------------------------------------------ EglBenchContext.cxx ----
+
+struct Egl
+{
+  EGLDisplay display = EGL_NO_DISPLAY;
+  EGLSurface surface = EGL_NO_SURFACE;
+  EGLContext context = EGL_NO_CONTEXT;
+  std::string how;
+};
+
+/// platform: "device" (EGL_EXT_platform_device, device number `device`),
+/// "surfaceless" (EGL_MESA_platform_surfaceless), "default" (EGL_DEFAULT_DISPLAY).
+bool makeEglContext(Egl& egl, const std::string& platform, int device, int width, int height);
+
+/// Hands egl's context (current on this thread for the whole run) to
+/// `window`, `size` x `size` pixels.
+void attachWindow(vtkGenericOpenGLRenderWindow* window, Egl& egl, int size);
+
+void destroyEglContext(Egl& egl);
+
+/// glGetString, "(null)" for none.
+const char* glString(GLenum name);
+
+// ------------------------------------------------ EglBenchVolumes.cxx ----
+
+struct VolumeSpec
+{
+  const char* file;
+  double start, full, alpha; // bench_mapper.py's transfer function
+};
+
+const std::map<std::string, VolumeSpec>& volumeSpecs();
+
+/// Zero up to `start` (fraction of the scalar range), a ramp to `alpha` at
+/// `full`, flat to the top; bench_mapper.py's colours.
+vtkSmartPointer<vtkVolumeProperty> transfer(
+  double lo, double hi, double start, double full, double alpha);
+
+/// NAME@N: the volume NAME resampled (trilinear, vtkImageResize) to N^3 voxels.
+std::string baseName(const std::string& n);
+/// N of NAME@N, 0 without '@'.
+int resampleTo(const std::string& n);
+
+/// A volume read once, with its transfer function and an all-opaque one.
+struct Loaded
+{
+  std::string name;
+  vtkSmartPointer<vtkImageData> image;
+  vtkSmartPointer<vtkVolumeProperty> prop;
+  vtkSmartPointer<vtkVolumeProperty> opaque;
+};
+
+/// Reads every named volume from `dataDir` (NAME@N resampled), printing a
+/// line per volume; one that cannot be read is skipped with a message.
+std::vector<Loaded> loadVolumes(const std::vector<std::string>& names, const std::string& dataDir);
+
+// ---------------------------------------------------- EglBenchRun.cxx ----
+
+using Clock = std::chrono::steady_clock;
+using Image = std::vector<unsigned char>;
+
+struct Run
+{
+  double first = 0.0;  // ms
+  double median = 0.0; // ms
+  double min = 0.0;    // ms
+  std::vector<double> times;  // ms, every orbit view
+  std::vector<Image> frames; // first view, then every orbit view
+};
+
+struct Bench
+{
+  vtkGenericOpenGLRenderWindow* window;
+  vtkRenderer* renderer;
+  int size;
+  double sampleDistance = 0.5; // voxels (x min spacing)
+  /// Called after the last frame of run(), before the volume leaves the
+  /// renderer (which releases the mapper's GPU resources).
+  std::function<void()> beforeRemove;
+
+  Image pixels();
+
+  double renderTimed();
+
+  /// First frame (the mapper's set-up included), then `views` frames over an
+  /// orbit; keepFrames keeps every frame's pixels (else the first only).
+  Run run(vtkVolumeMapper* mapper, vtkImageData* image, vtkVolumeProperty* prop, int views,
+    bool keepFrames);
+
+  /// Sum over pixels of a diagnostic count (exact 24-bit integer in RGB), first view.
+  long long count(vtkBVHVolumeMapper* m, vtkImageData* image, vtkVolumeProperty* prop, int mode);
+};
+
+/// |RGBA byte difference| over every frame: the largest, and how many pixels
+/// differ at all, by more than 2, and are covered (alpha > 0) in `b`.
+struct Diff
+{
+  int max = 0;
+  long long over0 = 0;
+  long long over2 = 0;
+  long long covered = 0;
+};
+
+Diff diffImages(const std::vector<Image>& a, const std::vector<Image>& b);
+
+/// Writes an RGBA image (bottom-up rows, as read back) as PNG.
+void writePng(const std::string& path, const Image& px, int size);
+
+/// `s` with every character but letters and digits made '_'.
+std::string fileLabel(std::string s);
+
+// ----------------------------------------------- EglBenchVariants.cxx ----
+
+/// One --variants entry (see EglBenchVariants.cxx).
+struct VariantSpec
+{
+  std::string name;
+  bool ess = true;
+  int region = 0;
+  int k = 16;
+  double gap = -1.0;
+  double emptyFraction = 0.0;
+  bool sat = false;
+  bool exact = true;
+  int requery = -1;
+  bool walk = false;
+  bool empty = false;
+  int jump = -1; // BVHV_JUMP_MODE for this variant (-1: unset)
+};
+
+/// false for an unknown setting.
+bool parseVariant(const std::string& text, VariantSpec& v);
+
+double geomean(const std::vector<double>& v);
+
+// ---------------------------------------------------- EglBenchCsv.cxx ----
+
+/// --csv-sd, --csv-regions, --ref-factor, --csv-platform.
+struct CsvSweep
+{
+  std::vector<double> sds = { 1.0, 0.5, 0.25 };
+  std::vector<int> regions = { 8, 16, 32, 64, 128 };
+  double refFactor = 8.0;
+  std::string device;
+  std::string platform = "gpu";
+};
+
+// -------------------------------------------------------- EglBench.cxx ----
+
+/// The command line (EglBench.cxx: usage()).
+struct Options
+{
+  std::vector<int> sizes = { 1024, 2048 };
+  int views = 12;
+  std::vector<std::string> names = { "cthead", "stent", "frog", "ch2better", "lung1" };
+  std::string dataDir;
+  std::string platform = "device";
+  int eglDevice = 0;
+  int intervals = 16;
+  bool dense = true;
+  bool counts = true;
+  std::string dumpDir;
+  std::string csvPath;
+  bool csvOnly = false;
+  CsvSweep sweep;
+  std::vector<VariantSpec> variants;
+};
+
+// ----------------------------------------------------- the three runs ----
+
+/// The default run (EglBenchTables.cxx), unless --csv-only: per window size a
+/// Markdown table, stock against vtkBVHVolumeMapper with skipping off / on /
+/// on with fast positions; appends the ESS-on speedups (exact positions, fast
+/// positions) of the sparse cases.
+void runTables(const Options& o, vtkGenericOpenGLRenderWindow* window, vtkRenderer* renderer,
+  const std::vector<Loaded>& volumes, std::vector<double>& speedAuto,
+  std::vector<double>& speedZero);
+
+/// --variants (EglBenchVariants.cxx): a table per window size, then the
+/// geometric means of the speedups.
+void runVariants(const Options& o, vtkGenericOpenGLRenderWindow* window, vtkRenderer* renderer,
+  const std::vector<Loaded>& volumes);
+
+/// --csv (EglBenchCsv.cxx): the sweep into o.csvPath and meta.json beside it;
+/// 0, or 1 when the CSV cannot be written.
+int runCsv(const Options& o, vtkGenericOpenGLRenderWindow* window, vtkRenderer* renderer,
+  const std::vector<Loaded>& volumes);
+
+} // namespace bvhv::eglbench

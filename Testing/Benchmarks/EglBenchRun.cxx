@@ -1,0 +1,172 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// bvhv_egl_bench's measurement: one mapper over the orbit, each frame timed
+// up to glFinish() and read back; the mapper's diagnostic counts; image
+// differences and PNG dumps.
+#include "EglBenchCommon.h"
+
+#include "vtkBVHVolumeMapper.h"
+
+#include <vtkCamera.h>
+#include <vtkGPUVolumeRayCastMapper.h>
+#include <vtkGenericOpenGLRenderWindow.h>
+#include <vtkImageData.h>
+#include <vtkNew.h>
+#include <vtkPNGWriter.h>
+#include <vtkRenderer.h>
+#include <vtkUnsignedCharArray.h>
+#include <vtkVolume.h>
+#include <vtkVolumeProperty.h>
+
+#include <algorithm>
+#include <cctype>
+#include <cstdlib>
+#include <cstring>
+
+namespace bvhv::eglbench
+{
+
+Image Bench::pixels()
+{
+  vtkNew<vtkUnsignedCharArray> a;
+  window->GetRGBACharPixelData(0, 0, size - 1, size - 1, 0, a);
+  const unsigned char* p = a->GetPointer(0);
+  return Image(p, p + std::size_t(size) * size * 4);
+}
+
+double Bench::renderTimed()
+{
+  const auto t = Clock::now();
+  window->Render();
+  glFinish();
+  return std::chrono::duration<double, std::milli>(Clock::now() - t).count();
+}
+
+Run Bench::run(vtkVolumeMapper* mapper, vtkImageData* image, vtkVolumeProperty* prop, int views,
+  bool keepFrames)
+{
+  Run r;
+  renderer->RemoveAllViewProps();
+  mapper->SetInputData(image);
+  if (auto* gpu = vtkGPUVolumeRayCastMapper::SafeDownCast(mapper))
+  {
+    gpu->SetAutoAdjustSampleDistances(0);
+    const double* spacing = image->GetSpacing();
+    gpu->SetSampleDistance(sampleDistance * std::min({ spacing[0], spacing[1], spacing[2] }));
+  }
+  vtkNew<vtkVolume> vol;
+  vol->SetMapper(mapper);
+  vol->SetProperty(prop);
+  renderer->AddVolume(vol);
+  vtkNew<vtkCamera> cam;
+  renderer->SetActiveCamera(cam);
+  renderer->ResetCamera();
+  cam->Elevation(20);
+  cam->OrthogonalizeViewUp();
+  renderer->ResetCameraClippingRange();
+  r.first = renderTimed();
+  r.frames.push_back(pixels());
+  std::vector<double> times;
+  for (int v = 0; v < views; ++v)
+  {
+    cam->Azimuth(360.0 / views);
+    renderer->ResetCameraClippingRange();
+    times.push_back(renderTimed());
+    if (keepFrames)
+    {
+      r.frames.push_back(pixels());
+    }
+  }
+  if (beforeRemove)
+  {
+    beforeRemove();
+  }
+  renderer->RemoveAllViewProps();
+  if (times.empty())
+  {
+    times.push_back(r.first);
+  }
+  r.times = times;
+  std::vector<double> sorted = times;
+  std::sort(sorted.begin(), sorted.end());
+  const std::size_t n = sorted.size();
+  r.median = n % 2 ? sorted[n / 2] : 0.5 * (sorted[n / 2 - 1] + sorted[n / 2]);
+  r.min = sorted.front();
+  return r;
+}
+
+long long Bench::count(
+  vtkBVHVolumeMapper* m, vtkImageData* image, vtkVolumeProperty* prop, int mode)
+{
+  m->SetDiagnosticMode(mode);
+  m->SetDiagnosticCounts(true);
+  Run r = run(m, image, prop, 0, false);
+  m->SetDiagnosticMode(vtkBVHVolumeMapper::DIAGNOSTIC_OFF);
+  m->SetDiagnosticCounts(false);
+  long long total = 0;
+  const Image& px = r.frames.front();
+  for (std::size_t i = 0; i < px.size(); i += 4)
+  {
+    if (px[i + 3])
+    {
+      total += px[i] + 256LL * px[i + 1] + 65536LL * px[i + 2];
+    }
+  }
+  return total;
+}
+
+Diff diffImages(const std::vector<Image>& a, const std::vector<Image>& b)
+{
+  Diff d;
+  if (a.size() != b.size())
+  {
+    d.max = 256;
+    return d;
+  }
+  for (std::size_t f = 0; f < a.size(); ++f)
+  {
+    if (a[f].size() != b[f].size())
+    {
+      d.max = 256;
+      return d;
+    }
+    for (std::size_t i = 0; i < a[f].size(); i += 4)
+    {
+      int m = 0;
+      for (int c = 0; c < 4; ++c)
+      {
+        m = std::max(m, std::abs(int(a[f][i + c]) - int(b[f][i + c])));
+      }
+      d.max = std::max(d.max, m);
+      d.over0 += m > 0;
+      d.over2 += m > 2;
+      d.covered += b[f][i + 3] > 0;
+    }
+  }
+  return d;
+}
+
+void writePng(const std::string& path, const Image& px, int size)
+{
+  vtkNew<vtkImageData> img;
+  img->SetDimensions(size, size, 1);
+  img->AllocateScalars(VTK_UNSIGNED_CHAR, 4);
+  std::memcpy(img->GetScalarPointer(), px.data(), px.size());
+  vtkNew<vtkPNGWriter> w;
+  w->SetFileName(path.c_str());
+  w->SetInputData(img);
+  w->Write();
+}
+
+std::string fileLabel(std::string s)
+{
+  for (char& c : s)
+  {
+    if (!std::isalnum(static_cast<unsigned char>(c)))
+    {
+      c = '_';
+    }
+  }
+  return s;
+}
+
+} // namespace bvhv::eglbench

@@ -1,0 +1,176 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// --variants LIST: stock, then each mapper variant of LIST, one volume and
+// window at a time, orbit medians side by side (for design decisions, issue 7).
+// A variant is settings joined by '+': base (defaults), off (ESS off), rN
+// (RegionSize N), kN (IntervalsPerQuery N), gN (IntervalMergeGap N steps), eN
+// (MaxEmptyFraction N/100), sat (SAT cubes), fast (ExactSamplePositions off),
+// noreq (InLoopRequery 0), walk (DIAGNOSTIC_WALK_ONLY: walks, then every
+// sample), empty (an all-transparent TF; its speedup is against the stock
+// mapper on the same TF: the fixed cost of a frame), jN (BVHV_JUMP_MODE=N:
+// how exact jumps are coded, see vtkBVHVolumeShaderPass.cxx).
+#include "EglBenchCommon.h"
+
+#include "vtkBVHVolumeMapper.h"
+
+#include <vtkGenericOpenGLRenderWindow.h>
+#include <vtkImageData.h>
+#include <vtkNew.h>
+#include <vtkOpenGLGPUVolumeRayCastMapper.h>
+#include <vtkVolumeProperty.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <sstream>
+
+namespace bvhv::eglbench
+{
+
+bool parseVariant(const std::string& text, VariantSpec& v)
+{
+  v = VariantSpec();
+  v.name = text;
+  std::stringstream in(text);
+  std::string t;
+  while (std::getline(in, t, '+'))
+  {
+    const char* num = t.c_str() + 1;
+    if (t == "base") {}
+    else if (t == "off") { v.ess = false; }
+    else if (t == "sat") { v.sat = true; }
+    else if (t == "fast") { v.exact = false; }
+    else if (t == "noreq") { v.requery = 0; }
+    else if (t == "walk") { v.walk = true; }
+    else if (t == "empty") { v.empty = true; }
+    else if (t.size() > 1 && t[0] == 'j') { v.jump = std::atoi(num); }
+    else if (t.size() > 1 && t[0] == 'r') { v.region = std::atoi(num); }
+    else if (t.size() > 1 && t[0] == 'k') { v.k = std::atoi(num); }
+    else if (t.size() > 1 && t[0] == 'g') { v.gap = std::atof(num); }
+    else if (t.size() > 1 && t[0] == 'e') { v.emptyFraction = std::atof(num) / 100.0; }
+    else { return false; }
+  }
+  return true;
+}
+
+double geomean(const std::vector<double>& v)
+{
+  double s = 0.0;
+  for (double x : v)
+  {
+    s += std::log(x);
+  }
+  return v.empty() ? 0.0 : std::exp(s / v.size());
+}
+
+namespace
+{
+
+void variantSweep(Bench& bench, const std::vector<Loaded>& volumes,
+  const std::vector<VariantSpec>& variants, int views, bool counts,
+  std::map<std::string, std::vector<double>>& sparseSpeed,
+  std::map<std::string, std::vector<double>>& allSpeed)
+{
+  std::printf("\n### variants, window %d^2, %d views (median ms; speedup = stock median / "
+              "variant median; samples and nodes visited: first view, summed)\n\n",
+    bench.size, views);
+  std::printf("| volume | size | variant | first | median | min | speedup | maxdiff | region | "
+              "active | clusters | nodes | samples | nodes visited | rebuild ms |\n");
+  std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+  std::fflush(stdout);
+  for (const auto& l : volumes)
+  {
+    double range[2];
+    l.image->GetScalarRange(range);
+    auto emptyProp = transfer(range[0], range[1], 0.0, 0.0, 0.0);
+    vtkNew<vtkOpenGLGPUVolumeRayCastMapper> stock;
+    Run ref = bench.run(stock, l.image, l.prop, views, true);
+    stock->ReleaseGraphicsResources(bench.window);
+    std::printf("| %s | %d | stock | %.1f | %.2f | %.2f | 1.00 | 0 | | | | | | | |\n",
+      l.name.c_str(), bench.size, ref.first, ref.median, ref.min);
+    Run refEmpty;
+    bool haveEmpty = false;
+    for (const VariantSpec& v : variants)
+    {
+      if (v.empty && !haveEmpty)
+      {
+        vtkNew<vtkOpenGLGPUVolumeRayCastMapper> s2;
+        refEmpty = bench.run(s2, l.image, emptyProp, views, true);
+        s2->ReleaseGraphicsResources(bench.window);
+        std::printf("| %s | %d | stock, empty TF | %.1f | %.2f | %.2f | 1.00 | 0 | | | | | | | |\n",
+          l.name.c_str(), bench.size, refEmpty.first, refEmpty.median, refEmpty.min);
+        haveEmpty = true;
+      }
+      vtkVolumeProperty* prop = v.empty ? emptyProp.Get() : l.prop.Get();
+      const Run& base = v.empty ? refEmpty : ref;
+      if (v.jump >= 0)
+      {
+        setenv("BVHV_JUMP_MODE", std::to_string(v.jump).c_str(), 1);
+      }
+      else
+      {
+        unsetenv("BVHV_JUMP_MODE");
+      }
+      vtkNew<vtkBVHVolumeMapper> m;
+      m->SetEmptySpaceSkipping(v.ess);
+      m->SetRegionSize(v.region);
+      m->SetIntervalsPerQuery(v.k);
+      m->SetIntervalMergeGap(v.gap);
+      m->SetMaxEmptyFraction(v.emptyFraction);
+      m->SetClusteringMethod(v.sat ? vtkBVHVolumeMapper::SAT_CUBES : vtkBVHVolumeMapper::GREEDY_BOXES);
+      m->SetExactSamplePositions(v.exact);
+      m->SetInLoopRequery(v.requery);
+      m->SetDiagnosticMode(v.walk ? vtkBVHVolumeMapper::DIAGNOSTIC_WALK_ONLY : 0);
+      Run r = bench.run(m, l.image, prop, views, true);
+      const Diff diff = diffImages(r.frames, base.frames);
+      const double speed = base.median / r.median;
+      std::string samples, visited;
+      if (counts && v.ess && !v.walk && m->GetSkippingActive())
+      {
+        samples = std::to_string(bench.count(m, l.image, prop, vtkBVHVolumeMapper::DIAGNOSTIC_SAMPLES));
+        visited = std::to_string(bench.count(m, l.image, prop, vtkBVHVolumeMapper::DIAGNOSTIC_BVH_NODES));
+      }
+      std::printf("| %s | %d | %s | %.1f | %.2f | %.2f | %.2f | %d | %d | %.1f%% | %lld | %lld | %s | %s | "
+                  "%.2f |\n",
+        l.name.c_str(), bench.size, v.name.c_str(), r.first, r.median, r.min, speed, diff.max,
+        m->GetEffectiveRegionSize()[0],
+        m->GetNumberOfRegions() ? 100.0 * m->GetNumberOfActiveRegions() / m->GetNumberOfRegions() : 0.0,
+        (long long)m->GetNumberOfClusters(), (long long)m->GetNumberOfBVHNodes(), samples.c_str(),
+        visited.c_str(),
+        m->GetLastActivityTime() + m->GetLastClusteringTime() + m->GetLastBVHBuildTime() +
+          m->GetLastUploadTime());
+      std::fflush(stdout);
+      m->ReleaseGraphicsResources(bench.window);
+      unsetenv("BVHV_JUMP_MODE");
+      const std::string base0 = l.name.substr(0, l.name.find('@'));
+      allSpeed[v.name].push_back(speed);
+      if (base0 != "ch2better")
+      {
+        sparseSpeed[v.name].push_back(speed);
+      }
+    }
+  }
+}
+
+} // namespace
+
+void runVariants(const Options& o, vtkGenericOpenGLRenderWindow* window, vtkRenderer* renderer,
+  const std::vector<Loaded>& volumes)
+{
+  std::map<std::string, std::vector<double>> sparseSpeed, allSpeed;
+  for (int size : o.sizes)
+  {
+    window->SetSize(size, size);
+    Bench bench{ window, renderer, size };
+    variantSweep(bench, volumes, o.variants, o.views, o.counts, sparseSpeed, allSpeed);
+  }
+  std::printf("\n### variants: geometric mean of the speedups over every window\n\n"
+              "| variant | all volumes | without ch2better |\n|---|---|---|\n");
+  for (const VariantSpec& v : o.variants)
+  {
+    std::printf("| %s | %.2fx (%zu) | %.2fx (%zu) |\n", v.name.c_str(), geomean(allSpeed[v.name]),
+      allSpeed[v.name].size(), geomean(sparseSpeed[v.name]), sparseSpeed[v.name].size());
+  }
+  std::fflush(stdout);
+}
+
+} // namespace bvhv::eglbench
