@@ -39,7 +39,11 @@ if(NOT EXISTS "${_bvhv_glsl_dir}/vtkBVHVolumeQueryFS.glsl")
   message(FATAL_ERROR "BVHVolume GLSL tests: ${_bvhv_glsl_dir}/vtkBVHVolumeQueryFS.glsl is missing")
 endif()
 
-add_executable(TestGlslBvhQuery TestGlslBvhQuery.cxx)
+# One program, one fixture (GlslBvhQueryFixture.h), the tests by topic; the
+# sources in this order keep the tests in their order.
+add_executable(TestGlslBvhQuery
+  TestGlslNextInterval.cxx TestGlslFirstLeaves.cxx TestGlslEmptyBvh.cxx
+  GlslBvhQueryFixture.cxx GlslBvhQueryFixture.h GlslRunner.cxx GlslRunner.h)
 target_include_directories(TestGlslBvhQuery PRIVATE
   "${CMAKE_CURRENT_LIST_DIR}/../Core" "${BVHV_GLEXT_INCLUDE_DIR}")
 if(BVHV_OSMESA_INCLUDE_DIR)
