@@ -52,4 +52,10 @@ private:
   std::vector<std::uint64_t> Words;
 };
 
+/// The mask of blocks of `factor`^3 regions of `fine` (the last block on an
+/// axis may be shorter): a block is active when any of its regions is.
+/// Counts: ceil(fine.counts() / factor). factor 1 returns a copy; factor < 1
+/// throws std::invalid_argument.
+ActivityMask reduceActivity(const ActivityMask& fine, int factor);
+
 } // namespace bvhv

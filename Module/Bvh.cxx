@@ -20,6 +20,40 @@ VoxelBox voxelBounds(const RegionBox& box, glm::ivec3 regionSize, glm::ivec3 vol
   return v;
 }
 
+VoxelBox tightVoxelBounds(const RegionBox& box, int factor, const ActivityMask& fine,
+  glm::ivec3 regionSize, glm::ivec3 volumeDims)
+{
+  const glm::ivec3 n = fine.counts();
+  const glm::ivec3 from = box.lo * factor;
+  const glm::ivec3 to = glm::min(box.hi * factor, n);
+  glm::ivec3 rlo(std::numeric_limits<int>::max());
+  glm::ivec3 rhi(-1);
+  for (int z = from.z; z < to.z; ++z)
+  {
+    for (int y = from.y; y < to.y; ++y)
+    {
+      const std::size_t row = fine.index(glm::ivec3(0, y, z));
+      for (int x = from.x; x < to.x; ++x)
+      {
+        if (fine.test(row + x))
+        {
+          rlo = glm::min(rlo, glm::ivec3(x, y, z));
+          rhi = glm::max(rhi, glm::ivec3(x, y, z));
+        }
+      }
+    }
+  }
+  VoxelBox v; // empty: lo 0, hi -1
+  if (rhi.x < 0)
+  {
+    return v;
+  }
+  RegionBox tight;
+  tight.lo = rlo;
+  tight.hi = rhi + 1;
+  return voxelBounds(tight, regionSize, volumeDims);
+}
+
 namespace
 {
 

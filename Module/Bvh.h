@@ -34,6 +34,14 @@ struct VoxelBox
 /// Voxel-space bounds of a region box of `grid`: [lo*S, min(hi*S, dims-1)].
 VoxelBox voxelBounds(const RegionBox& box, glm::ivec3 regionSize, glm::ivec3 volumeDims);
 
+/// `box` is in blocks of `factor`^3 regions of `fine` (regions of
+/// `regionSize` voxels): the union of the closed voxel boxes of the active
+/// regions inside it, an empty box (lo > hi) when none is. Every sample that
+/// an active region bounds lies inside it, so it replaces voxelBounds(box,
+/// factor * regionSize, ...) losslessly.
+VoxelBox tightVoxelBounds(const RegionBox& box, int factor, const ActivityMask& fine,
+  glm::ivec3 regionSize, glm::ivec3 volumeDims);
+
 constexpr int kMedianSplitDepth = 32;
 constexpr int kMaxBvhDepth = 64;
 

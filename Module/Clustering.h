@@ -61,6 +61,12 @@ struct ClusteringConfig
   /// GreedyBoxes: most inactive regions a box may hold, as a fraction of its
   /// regions, in [0, 0.9]. 0 = boxes are 100% active.
   double maxEmptyFraction = 0.0;
+  /// Regions per block edge that boxes are made of (>= 1). 1: the regions
+  /// themselves. F > 1: the mask is reduced to blocks of F^3 regions
+  /// (reduceActivity), the blocks are clustered, and each box's voxel bounds
+  /// shrink to the active regions inside it (tightVoxelBounds): about the
+  /// boxes of regions F times larger, with the bounds of the small ones.
+  int blockFactor = 1;
 };
 
 /// Clusters the active regions of `mask`.

@@ -2,6 +2,7 @@
 #include "EmptySpaceSkipper.h"
 
 #include <chrono>
+#include <stdexcept>
 
 namespace bvhv
 {
@@ -17,7 +18,7 @@ double msSince(std::chrono::steady_clock::time_point t0)
 bool sameClustering(const ClusteringConfig& a, const ClusteringConfig& b)
 {
   return a.method == b.method && a.largestCube == b.largestCube &&
-    a.maxEmptyFraction == b.maxEmptyFraction;
+    a.maxEmptyFraction == b.maxEmptyFraction && a.blockFactor == b.blockFactor;
 }
 
 } // namespace
@@ -47,18 +48,37 @@ bool EmptySpaceSkipper::update(const ActivityParams& params, const ClusteringCon
   this->ActiveCount = this->Activity.activeCount();
   this->LastClustering = clustering;
 
+  const int factor = clustering.blockFactor;
+  if (factor < 1)
+  {
+    throw std::invalid_argument("EmptySpaceSkipper: blockFactor must be >= 1");
+  }
   t0 = std::chrono::steady_clock::now();
-  this->Boxes = clusterRegions(this->Activity, clustering, this->Parallel);
+  this->Boxes = factor == 1
+    ? clusterRegions(this->Activity, clustering, this->Parallel)
+    : clusterRegions(reduceActivity(this->Activity, factor), clustering, this->Parallel);
   this->Timings.clusteringMs = msSince(t0);
   this->Counters.clusterPasses++;
 
   t0 = std::chrono::steady_clock::now();
+  const glm::ivec3 size = this->Grid.regionSize();
+  const glm::ivec3 dims = this->Grid.volumeDims();
   this->VoxelBoxes.resize(this->Boxes.size());
+  std::size_t kept = 0;
   for (std::size_t i = 0; i < this->Boxes.size(); ++i)
   {
-    this->VoxelBoxes[i] =
-      voxelBounds(this->Boxes[i], this->Grid.regionSize(), this->Grid.volumeDims());
+    const VoxelBox v = factor == 1
+      ? voxelBounds(this->Boxes[i], size, dims)
+      : tightVoxelBounds(this->Boxes[i], factor, this->Activity, size, dims);
+    if (v.lo.x > v.hi.x)
+    {
+      continue; // a block box with no active region (cannot happen at f = 0)
+    }
+    this->Boxes[kept] = this->Boxes[i];
+    this->VoxelBoxes[kept++] = v;
   }
+  this->Boxes.resize(kept);
+  this->VoxelBoxes.resize(kept);
   this->Linear = linearize(buildBvh(this->VoxelBoxes, this->Parallel));
   this->Timings.bvhMs = msSince(t0);
   this->Counters.bvhBuilds++;

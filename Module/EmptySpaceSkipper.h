@@ -49,6 +49,9 @@ public:
   bool update(const ActivityParams& params, const ClusteringConfig& clustering);
 
   const ActivityMask& activity() const { return this->Activity; }
+  /// The clusters, in regions (blockFactor 1) or in blocks of blockFactor^3
+  /// regions; voxelBoxes()[i] is box i's voxel bounds (shrunk to its active
+  /// regions when blockFactor > 1), the boxes the BVH holds.
   const std::vector<RegionBox>& boxes() const { return this->Boxes; }
   const std::vector<VoxelBox>& voxelBoxes() const { return this->VoxelBoxes; }
   const LinearBvh& bvh() const { return this->Linear; }

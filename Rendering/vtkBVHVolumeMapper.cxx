@@ -260,6 +260,7 @@ void vtkBVHVolumeMapper::UpdateSkipping(vtkRenderer* ren, vtkVolume* vol)
 
   auto off = [&](const std::string& status) {
     this->SkippingActive = false;
+    this->TightBoxesActive = false;
     this->SkippingStatus = status;
     in.Pass->Configure(false, false, 0, false, true);
   };
@@ -313,16 +314,23 @@ void vtkBVHVolumeMapper::UpdateSkipping(vtkRenderer* ren, vtkVolume* vol)
       size *= 2;
     }
   }
+  // Tight boxes: the grid holds half-edge regions, clustered in 2^3 blocks.
+  const int half = size / 2;
+  const bool tight = this->TightBoxes && size >= 4 && size % 2 == 0 &&
+    std::size_t(bvhv::regionsAlongAxis(view.dims.x, half)) * bvhv::regionsAlongAxis(view.dims.y, half) *
+        bvhv::regionsAlongAxis(view.dims.z, half) <= (std::size_t(1) << 21);
+  const int gridSize = tight ? half : size;
+  this->TightBoxesActive = tight;
   // Keyed on the scalar array itself (not the image): ParaView re-delivers
   // pieces as new image objects around the same array.
   const vtkMTimeType dataTime = scalars->GetMTime();
   if (!in.GridValid || in.GridScalars != scalars || in.GridDataTime != dataTime ||
     in.GridDims[0] != view.dims.x || in.GridDims[1] != view.dims.y || in.GridDims[2] != view.dims.z ||
-    in.GridRegionSize[0] != size || in.GridApron != apron)
+    in.GridRegionSize[0] != gridSize || in.GridApron != apron)
   {
     auto t0 = std::chrono::steady_clock::now();
     bvhv::RegionGridConfig config;
-    config.regionSize = glm::ivec3(size);
+    config.regionSize = glm::ivec3(gridSize);
     config.apron = apron;
     in.Skipper.setRegionGrid(bvhv::RegionGrid::build(view, config, smpParallelFor()));
     this->LastRegionGridTime = msSince(t0);
@@ -333,7 +341,7 @@ void vtkBVHVolumeMapper::UpdateSkipping(vtkRenderer* ren, vtkVolume* vol)
     in.GridDims[0] = view.dims.x;
     in.GridDims[1] = view.dims.y;
     in.GridDims[2] = view.dims.z;
-    in.GridRegionSize[0] = in.GridRegionSize[1] = in.GridRegionSize[2] = size;
+    in.GridRegionSize[0] = in.GridRegionSize[1] = in.GridRegionSize[2] = gridSize;
     in.GridApron = apron;
     in.ActivityKey.clear();
   }
@@ -353,9 +361,11 @@ void vtkBVHVolumeMapper::UpdateSkipping(vtkRenderer* ren, vtkVolume* vol)
   clustering.method = this->ClusteringMethod == SAT_CUBES ? bvhv::ClusteringMethod::SatCubes
                                                           : bvhv::ClusteringMethod::GreedyBoxes;
   clustering.maxEmptyFraction = this->MaxEmptyFraction;
+  clustering.blockFactor = tight ? 2 : 1;
   {
     std::ostringstream k;
-    k << key << "|c" << this->ClusteringMethod << "|e" << this->MaxEmptyFraction;
+    k << key << "|c" << this->ClusteringMethod << "|e" << this->MaxEmptyFraction << "|b"
+      << clustering.blockFactor;
     key = k.str();
   }
   if (key != in.ActivityKey)
@@ -725,6 +735,8 @@ void vtkBVHVolumeMapper::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "ClusteringMethod: "
      << (this->ClusteringMethod == SAT_CUBES ? "SAT_CUBES" : "GREEDY_BOXES") << "\n";
   os << indent << "MaxEmptyFraction: " << this->MaxEmptyFraction << "\n";
+  os << indent << "TightBoxes: " << this->TightBoxes << " (active " << this->TightBoxesActive
+     << ")\n";
   os << indent << "MaxActiveFraction: " << this->MaxActiveFraction << "\n";
   os << indent << "DiagnosticMode: " << this->DiagnosticMode << "\n";
   os << indent << "InLoopRequery: " << this->InLoopRequery << "\n";

@@ -91,6 +91,20 @@ public:
   ///@}
 
   ///@{
+  /// Tight boxes (default off): activity is tested per region of half the
+  /// region edge, the boxes are still made of whole regions (a region is
+  /// active when one of its 8 halves is), and each box then shrinks to the
+  /// bounds of its active halves: about as many boxes, fewer samples. Applies
+  /// when the region edge is even and at least 4 and the half-edge grid has at
+  /// most 2^21 regions; TightBoxesActive says whether the last render applied
+  /// it. The region statistics below then count half-edge regions.
+  vtkSetMacro(TightBoxes, bool);
+  vtkGetMacro(TightBoxes, bool);
+  vtkBooleanMacro(TightBoxes, bool);
+  vtkGetMacro(TightBoxesActive, bool);
+  ///@}
+
+  ///@{
   /// Skipping turns itself off for a transfer function that leaves more than
   /// this fraction of the regions active (default 0.9).
   vtkSetClampMacro(MaxActiveFraction, double, 0.0, 1.0);
@@ -215,6 +229,8 @@ protected:
   int RegionSize = 0;
   int ClusteringMethod = GREEDY_BOXES;
   double MaxEmptyFraction = 0.0;
+  bool TightBoxes = false;
+  bool TightBoxesActive = false;
   double MaxActiveFraction = 0.9;
   int DiagnosticMode = DIAGNOSTIC_OFF;
   double DiagnosticScale = 64.0;

@@ -3,7 +3,7 @@
 // window at a time, orbit medians side by side (for design decisions, issue 7).
 // A variant is settings joined by '+': base (defaults), off (ESS off), rN
 // (RegionSize N), kN (IntervalsPerQuery N), gN (IntervalMergeGap N steps), eN
-// (MaxEmptyFraction N/100), sat (SAT cubes), fast (ExactSamplePositions off),
+// (MaxEmptyFraction N/100), sat (SAT cubes), tight (TightBoxes), fast (ExactSamplePositions off),
 // noreq (InLoopRequery 0), walk (DIAGNOSTIC_WALK_ONLY: walks, then every
 // sample), empty (an all-transparent TF; its speedup is against the stock
 // mapper on the same TF: the fixed cost of a frame), jN (BVHV_JUMP_MODE=N:
@@ -38,6 +38,7 @@ bool parseVariant(const std::string& text, VariantSpec& v)
     if (t == "base") {}
     else if (t == "off") { v.ess = false; }
     else if (t == "sat") { v.sat = true; }
+    else if (t == "tight") { v.tight = true; }
     else if (t == "fast") { v.exact = false; }
     else if (t == "noreq") { v.requery = 0; }
     else if (t == "walk") { v.walk = true; }
@@ -117,6 +118,7 @@ void variantSweep(Bench& bench, const std::vector<Loaded>& volumes,
       m->SetIntervalMergeGap(v.gap);
       m->SetMaxEmptyFraction(v.emptyFraction);
       m->SetClusteringMethod(v.sat ? vtkBVHVolumeMapper::SAT_CUBES : vtkBVHVolumeMapper::GREEDY_BOXES);
+      m->SetTightBoxes(v.tight);
       m->SetExactSamplePositions(v.exact);
       m->SetInLoopRequery(v.requery);
       m->SetDiagnosticMode(v.walk ? vtkBVHVolumeMapper::DIAGNOSTIC_WALK_ONLY : 0);

@@ -9,6 +9,7 @@ set(tests
   TestBvh
   TestFirstLeaves
   TestEmptySpaceSkipper
+  TestTightBoxes
   TestRealVolumes)
 foreach(t IN LISTS tests)
   add_executable(${t} ${t}.cxx TestHelpers.h)
