@@ -97,9 +97,10 @@ if(BVHV_WRAP_PYTHON)
     INSTALL_EXPORT BVHVolumePython
     BUILD_STATIC OFF
     INSTALL_HEADERS OFF)
-  configure_file(Wrapping/Python/bvhvolume/__init__.py
-    "${CMAKE_BINARY_DIR}/${BVHV_PYTHON_DESTINATION}/bvhvolume/__init__.py" COPYONLY)
-  install(FILES Wrapping/Python/bvhvolume/__init__.py
+  # __init__.py refuses (ImportError) a Python whose VTK is not this one.
+  configure_file(Wrapping/Python/bvhvolume/__init__.py.in
+    "${CMAKE_BINARY_DIR}/${BVHV_PYTHON_DESTINATION}/bvhvolume/__init__.py" @ONLY)
+  install(FILES "${CMAKE_BINARY_DIR}/${BVHV_PYTHON_DESTINATION}/bvhvolume/__init__.py"
     DESTINATION "${BVHV_PYTHON_DESTINATION}/bvhvolume")
 endif()
 

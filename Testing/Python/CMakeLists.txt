@@ -20,3 +20,16 @@ add_test(NAME Python.WholeVolumeLattice
   COMMAND "${Python3_EXECUTABLE}" "${CMAKE_CURRENT_SOURCE_DIR}/TestWholeVolumeLattice.py")
 set_tests_properties(Python.WholeVolumeLattice PROPERTIES LABELS "python;rendering" TIMEOUT 600
   ENVIRONMENT "${env}")
+# A Python whose VTK is another version gets an ImportError, not a crash: the
+# build against a private VTK (9.1) is imported with the system's (9.2) VTK.
+if(BVHV_VTK_PYTHONPATH)
+  add_test(NAME Python.VersionMismatch
+    COMMAND "${Python3_EXECUTABLE}" "${CMAKE_CURRENT_SOURCE_DIR}/TestVersionMismatch.py")
+  set(mismatch_env "BVHV_PACKAGE_DIR=${CMAKE_BINARY_DIR}/${BVHV_PYTHON_DESTINATION}"
+    "BVHV_MATCHING_PYTHONPATH=${BVHV_VTK_PYTHONPATH}")
+  if(BVHV_VTK_LIBRARY_PATH)
+    list(APPEND mismatch_env "LD_LIBRARY_PATH=${BVHV_VTK_LIBRARY_PATH}")
+  endif()
+  set_tests_properties(Python.VersionMismatch PROPERTIES LABELS "python" TIMEOUT 600
+    ENVIRONMENT "${mismatch_env}")
+endif()
