@@ -75,6 +75,22 @@
           larger values give fewer boxes and more empty samples.
         </Documentation>
       </DoubleVectorProperty>
+      <IntVectorProperty name="TightBoxes"
+                         label="Tight Boxes"
+                         command="SetTightBoxes"
+                         number_of_elements="1"
+                         default_values="0"
+                         panel_visibility="advanced">
+        <BooleanDomain name="bool" />
+        <Documentation>
+          Activity per region of half the region edge; boxes are still made
+          of whole regions and then shrink to their active halves: about the
+          same boxes, fewer samples, the same image. Costs about twice the
+          per-volume region pass and 7x its memory. Applies when the region
+          edge is even, at least 4, and the half-edge grid has at most 2^21
+          regions (the region statistics then count half-edge regions).
+        </Documentation>
+      </IntVectorProperty>
       <DoubleVectorProperty name="MaxActiveFraction"
                             label="Max Active Fraction"
                             command="SetMaxActiveFraction"
@@ -412,6 +428,7 @@
             <Property name="RegionSize" />
             <Property name="ClusteringMethod" />
             <Property name="MaxEmptyFraction" />
+            <Property name="TightBoxes" />
             <Property name="MaxActiveFraction" />
             <Property name="DiagnosticMode" />
             <Property name="DiagnosticScale" />

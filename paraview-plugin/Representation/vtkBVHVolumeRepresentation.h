@@ -46,6 +46,8 @@ public:
   int GetClusteringMethod();
   void SetMaxEmptyFraction(double value);
   double GetMaxEmptyFraction();
+  void SetTightBoxes(bool value);
+  bool GetTightBoxes();
   void SetMaxActiveFraction(double value);
   double GetMaxActiveFraction();
   void SetDiagnosticMode(int value);
