@@ -124,17 +124,51 @@ CaseStats runCase(const std::uint8_t* data, std::size_t size)
     const ActivityMask mask = computeActivity(grid, s.params, parallel);
     checkActivity(s, truth, grid, mask);
 
-    const std::vector<RegionBox> boxes = clusterRegions(mask, s.clustering, parallel);
-    checkClusters(s, mask, boxes);
+    // Tight boxes (blockFactor F > 1): the clusters are of blocks of F^3
+    // regions, each box's voxel bounds shrink to its active regions.
+    const int factor = s.clustering.blockFactor;
+    const ActivityMask blocks = reduceActivity(mask, factor);
+    const std::vector<RegionBox> boxes = clusterRegions(blocks, s.clustering, parallel);
+    checkClusters(s, blocks, boxes);
 
     std::vector<VoxelBox> voxelBoxes;
     for (const RegionBox& b : boxes)
     {
-      voxelBoxes.push_back(voxelBounds(b, grid.regionSize(), grid.volumeDims()));
+      const VoxelBox block = voxelBounds(b, grid.regionSize() * factor, grid.volumeDims());
+      voxelBoxes.push_back(factor == 1
+          ? block
+          : tightVoxelBounds(b, factor, mask, grid.regionSize(), grid.volumeDims()));
       const VoxelBox& v = voxelBoxes.back();
       FUZZ_CHECK(glm::all(glm::lessThanEqual(v.lo, v.hi)) &&
           glm::all(glm::lessThan(v.hi, s.dims)) && glm::all(glm::greaterThanEqual(v.lo, glm::ivec3(0))),
         "voxel box of region box " << voxelBoxes.size() - 1 << " is empty or outside the volume");
+      FUZZ_CHECK(glm::all(glm::greaterThanEqual(v.lo, block.lo)) && glm::all(glm::lessThanEqual(v.hi, block.hi)),
+        "tight box " << voxelBoxes.size() - 1 << " leaves its block box");
+    }
+    if (factor > 1)
+    {
+      // Every active region's closed voxel box lies in the tight box of its block's cluster.
+      std::vector<int> owner(blocks.size(), -1);
+      for (std::size_t b = 0; b < boxes.size(); ++b)
+        for (int z = boxes[b].lo.z; z < boxes[b].hi.z; ++z)
+          for (int y = boxes[b].lo.y; y < boxes[b].hi.y; ++y)
+            for (int x = boxes[b].lo.x; x < boxes[b].hi.x; ++x)
+              owner[blocks.index(glm::ivec3(x, y, z))] = static_cast<int>(b);
+      const glm::ivec3 n = mask.counts();
+      for (int z = 0; z < n.z; ++z)
+        for (int y = 0; y < n.y; ++y)
+          for (int x = 0; x < n.x; ++x)
+          {
+            if (!mask.test(glm::ivec3(x, y, z)))
+              continue;
+            const int b = owner[blocks.index(glm::ivec3(x, y, z) / factor)];
+            FUZZ_CHECK(b >= 0, "active region " << x << "," << y << "," << z << " in no block box");
+            glm::ivec3 lo, hi;
+            grid.regionBounds(glm::ivec3(x, y, z), lo, hi);
+            const VoxelBox& t = voxelBoxes[b];
+            FUZZ_CHECK(glm::all(glm::greaterThanEqual(lo, t.lo)) && glm::all(glm::lessThanEqual(hi, t.hi)),
+              "active region " << x << "," << y << "," << z << " leaves tight box " << b);
+          }
     }
     const Bvh bvh = buildBvh(voxelBoxes);
     const LinearBvh lin = linearize(bvh);

@@ -555,6 +555,8 @@ FuzzScene decodeScene(ByteSource& src)
   {
     pickTransfer(src, s, s.components - 1, s.mapperTables); // dependent: the last one
   }
+  // Tight boxes: cluster blocks of F^3 regions, shrink each box to its active regions.
+  s.clustering.blockFactor = src.chance(30) ? src.range(2, 3) : 1;
   return s;
 }
 
@@ -669,7 +671,7 @@ std::string FuzzScene::describe() const
   o << ", average [" << this->params.averageLo << ", " << this->params.averageHi << "]; "
     << clusteringMethodName(this->clustering.method) << " largest "
     << this->clustering.largestCube << " maxEmpty " << this->clustering.maxEmptyFraction
-    << "; tables " << (this->mapperTables ? "mapper (conservative + sampled)" : "direct");
+    << " blockFactor " << this->clustering.blockFactor << "; tables " << (this->mapperTables ? "mapper (conservative + sampled)" : "direct");
   for (std::size_t t = 0; t < this->params.transfers.size(); ++t)
   {
     const OpacityTable& a = this->params.transfers[t].opacity;
