@@ -258,6 +258,56 @@ class Api(unittest.TestCase):
         self.assertTrue(m.GetSkippingActive(), m.GetSkippingStatus())
         self.assertEqual(max_diff(im, ref), 0)
 
+    def test_tight_boxes(self):
+        prop = make_property(self.lo, self.hi)
+        ref = render(vtkOpenGLGPUVolumeRayCastMapper(), self.image, prop)
+        dims = self.image.GetDimensions()
+
+        def regions(edge):
+            n = 1
+            for d in dims:
+                n *= max(1, -(-(d - 1) // edge))
+            return n
+
+        def samples(m):
+            m.SetDiagnosticMode(m.DIAGNOSTIC_SAMPLES)
+            m.DiagnosticCountsOn()
+            counts = render(m, self.image, prop)
+            m.SetDiagnosticMode(m.DIAGNOSTIC_OFF)
+            return sum(counts[i] + 256 * counts[i + 1] + 65536 * counts[i + 2]
+                       for i in range(0, len(counts), 4) if counts[i + 3])
+
+        m = bvhvolume.vtkBVHVolumeMapper()
+        self.assertFalse(m.GetTightBoxes())
+        for size, applies in ((8, True), (16, True), (3, False)):
+            plain = bvhvolume.vtkBVHVolumeMapper()
+            plain.SetRegionSize(size)
+            render(plain, self.image, prop)
+            m = bvhvolume.vtkBVHVolumeMapper()
+            m.SetRegionSize(size)
+            m.TightBoxesOn()
+            im = render(m, self.image, prop)
+            self.assertTrue(m.GetSkippingActive(), m.GetSkippingStatus())
+            self.assertEqual(m.GetTightBoxesActive(), applies, "region size %d" % size)
+            self.assertEqual(max_diff(im, ref), 0, "tight boxes, region size %d" % size)
+            self.assertEqual(m.GetEffectiveRegionSize()[0], size)
+            self.assertEqual(m.GetNumberOfRegions(), regions(size // 2 if applies else size))
+            s_plain, s_tight = samples(plain), samples(m)
+            print("region %d: samples %d plain, %d tight; clusters %d / %d"
+                  % (size, s_plain, s_tight, plain.GetNumberOfClusters(), m.GetNumberOfClusters()))
+            if applies:
+                self.assertLess(s_tight, s_plain, "region size %d" % size)
+            else:
+                self.assertEqual(s_tight, s_plain)
+        # Off again: the whole-edge grid and the plain boxes come back.
+        m.SetRegionSize(8)
+        render(m, self.image, prop)
+        self.assertTrue(m.GetTightBoxesActive())
+        m.TightBoxesOff()
+        self.assertEqual(max_diff(render(m, self.image, prop), ref), 0)
+        self.assertFalse(m.GetTightBoxesActive())
+        self.assertEqual(m.GetNumberOfRegions(), regions(8))
+
     def test_toggle_and_auto_off(self):
         prop = make_property(self.lo, self.hi)
         m = bvhvolume.vtkBVHVolumeMapper()
