@@ -25,6 +25,11 @@ bool inside(const VoxelBox& a, const VoxelBox& b)
   return glm::all(glm::greaterThanEqual(a.lo, b.lo)) && glm::all(glm::lessThanEqual(a.hi, b.hi));
 }
 
+long voxels(const VoxelBox& b)
+{
+  return long(b.hi.x - b.lo.x + 1) * (b.hi.y - b.lo.y + 1) * (b.hi.z - b.lo.z + 1);
+}
+
 ActivityParams rampParams(std::mt19937& rng)
 {
   ActivityParams p;
@@ -114,20 +119,28 @@ TEST(TightBoxes, CoverEveryActiveRegionInsideTheBlockBoxes)
       ASSERT_LE(vboxes[b].lo.x, vboxes[b].hi.x);
       EXPECT_TRUE(inside(vboxes[b], voxelBounds(boxes[b], coarseCfg.regionSize, dims))) << "box " << b;
     }
+    // The closed voxel boxes of the active regions, once per trial.
     const glm::ivec3 n = fine.counts();
+    std::vector<VoxelBox> fineBoxes;
+    std::vector<glm::ivec3> fineIds;
     for (int z = 0; z < n.z; ++z)
       for (int y = 0; y < n.y; ++y)
         for (int x = 0; x < n.x; ++x)
-        {
-          if (!fine.test(glm::ivec3(x, y, z)))
-            continue;
-          VoxelBox r;
-          ess.regionGrid().regionBounds(glm::ivec3(x, y, z), r.lo, r.hi);
-          bool covered = false;
-          for (const VoxelBox& t : vboxes)
-            covered = covered || inside(r, t);
-          ASSERT_TRUE(covered) << "active region " << x << "," << y << "," << z << " in no tight box, trial " << trial;
-        }
+          if (fine.test(glm::ivec3(x, y, z)))
+          {
+            VoxelBox r;
+            ess.regionGrid().regionBounds(glm::ivec3(x, y, z), r.lo, r.hi);
+            fineBoxes.push_back(r);
+            fineIds.emplace_back(x, y, z);
+          }
+    for (std::size_t i = 0; i < fineBoxes.size(); ++i)
+    {
+      bool covered = false;
+      for (const VoxelBox& t : vboxes)
+        covered = covered || inside(fineBoxes[i], t);
+      const glm::ivec3 id = fineIds[i];
+      ASSERT_TRUE(covered) << "active region " << id.x << "," << id.y << "," << id.z << " in no tight box, trial " << trial;
+    }
 
     // Rays: the tight BVH's intervals hold every sample the fine BVH's do.
     for (int r = 0; r < 40; ++r)
@@ -136,21 +149,7 @@ TEST(TightBoxes, CoverEveryActiveRegionInsideTheBlockBoxes)
       Ray ray;
       ray.origin = glm::vec3(u(rng), u(rng), u(rng)) * glm::vec3(dims);
       ray.direction = glm::normalize(glm::vec3(dims) * 0.5f - ray.origin + glm::vec3(u(rng), u(rng), u(rng)) * 8.0f);
-      const auto fineIv = bruteForceIntervals(
-        [&] {
-          std::vector<VoxelBox> all;
-          for (int z = 0; z < n.z; ++z)
-            for (int y = 0; y < n.y; ++y)
-              for (int x = 0; x < n.x; ++x)
-                if (fine.test(glm::ivec3(x, y, z)))
-                {
-                  VoxelBox rb;
-                  ess.regionGrid().regionBounds(glm::ivec3(x, y, z), rb.lo, rb.hi);
-                  all.push_back(rb);
-                }
-          return all;
-        }(),
-        ray, 0.0f, 1e4f);
+      const auto fineIv = bruteForceIntervals(fineBoxes, ray, 0.0f, 1e4f);
       const auto tightIv = activeIntervals(ess.bvh(), ray, 0.0f, 1e4f);
       for (const Interval& iv : fineIv)
       {
@@ -166,9 +165,9 @@ TEST(TightBoxes, CoverEveryActiveRegionInsideTheBlockBoxes)
     blockCells += static_cast<long>(blocks.activeCount());
     coarseCells += static_cast<long>(own.activeCount());
     for (const VoxelBox& t : vboxes)
-      tightCells += long(t.hi.x - t.lo.x + 1) * (t.hi.y - t.lo.y + 1) * (t.hi.z - t.lo.z + 1);
+      tightCells += voxels(t);
     for (const VoxelBox& t : coarse.voxelBoxes())
-      coarseBoxCells += long(t.hi.x - t.lo.x + 1) * (t.hi.y - t.lo.y + 1) * (t.hi.z - t.lo.z + 1);
+      coarseBoxCells += voxels(t);
     tightBoxes += boxes.size();
     coarseBoxes += coarse.boxes().size();
   }
