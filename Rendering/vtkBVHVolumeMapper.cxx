@@ -303,13 +303,15 @@ void vtkBVHVolumeMapper::UpdateSkipping(vtkRenderer* ren, vtkVolume* vol)
   // Per volume: region min/max.
   vtkVolumeProperty* prop = vol->GetProperty();
   const int apron = bvhv::rendering::needsGradients(prop, view.components) ? 2 : 1;
+  auto regionsAt = [&view](int edge) {
+    return std::size_t(bvhv::regionsAlongAxis(view.dims.x, edge)) *
+      bvhv::regionsAlongAxis(view.dims.y, edge) * bvhv::regionsAlongAxis(view.dims.z, edge);
+  };
   int size = this->RegionSize;
   if (size == 0)
   {
     size = 8;
-    while (size < 128 &&
-      std::size_t(bvhv::regionsAlongAxis(view.dims.x, size)) * bvhv::regionsAlongAxis(view.dims.y, size) *
-          bvhv::regionsAlongAxis(view.dims.z, size) > (std::size_t(1) << 18))
+    while (size < 128 && regionsAt(size) > (std::size_t(1) << 18))
     {
       size *= 2;
     }
@@ -317,8 +319,7 @@ void vtkBVHVolumeMapper::UpdateSkipping(vtkRenderer* ren, vtkVolume* vol)
   // Tight boxes: the grid holds half-edge regions, clustered in 2^3 blocks.
   const int half = size / 2;
   const bool tight = this->TightBoxes && size >= 4 && size % 2 == 0 &&
-    std::size_t(bvhv::regionsAlongAxis(view.dims.x, half)) * bvhv::regionsAlongAxis(view.dims.y, half) *
-        bvhv::regionsAlongAxis(view.dims.z, half) <= (std::size_t(1) << 21);
+    regionsAt(half) <= (std::size_t(1) << 21);
   const int gridSize = tight ? half : size;
   this->TightBoxesActive = tight;
   // Keyed on the scalar array itself (not the image): ParaView re-delivers
