@@ -63,22 +63,15 @@ bool EmptySpaceSkipper::update(const ActivityParams& params, const ClusteringCon
   t0 = std::chrono::steady_clock::now();
   const glm::ivec3 size = this->Grid.regionSize();
   const glm::ivec3 dims = this->Grid.volumeDims();
+  // Every box holds an active block, every active block an active region,
+  // so no tight box is empty.
   this->VoxelBoxes.resize(this->Boxes.size());
-  std::size_t kept = 0;
   for (std::size_t i = 0; i < this->Boxes.size(); ++i)
   {
-    const VoxelBox v = factor == 1
+    this->VoxelBoxes[i] = factor == 1
       ? voxelBounds(this->Boxes[i], size, dims)
       : tightVoxelBounds(this->Boxes[i], factor, this->Activity, size, dims);
-    if (v.lo.x > v.hi.x)
-    {
-      continue; // a block box with no active region (cannot happen at f = 0)
-    }
-    this->Boxes[kept] = this->Boxes[i];
-    this->VoxelBoxes[kept++] = v;
   }
-  this->Boxes.resize(kept);
-  this->VoxelBoxes.resize(kept);
   this->Linear = linearize(buildBvh(this->VoxelBoxes, this->Parallel));
   this->Timings.bvhMs = msSince(t0);
   this->Counters.bvhBuilds++;
