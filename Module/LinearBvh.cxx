@@ -41,4 +41,92 @@ LinearBvh linearize(const Bvh& bvh)
   return out;
 }
 
+std::string validateLinearBvh(const LinearBvh& bvh, const std::vector<VoxelBox>& boxes)
+{
+  const std::size_t count = bvh.nodes.size();
+  if (count == 0)
+  {
+    return boxes.empty() ? std::string() : "no nodes for a non-empty box list";
+  }
+  if (bvh.leafBox.size() != count)
+  {
+    return "leafBox has " + std::to_string(bvh.leafBox.size()) + " entries for " +
+      std::to_string(count) + " nodes";
+  }
+  if (count != 2 * boxes.size() - 1)
+  {
+    return "node count " + std::to_string(count) + " != 2 * boxes - 1";
+  }
+  if (bvh.depth > kMaxBvhDepth)
+  {
+    return "depth " + std::to_string(bvh.depth) + " exceeds " + std::to_string(kMaxBvhDepth);
+  }
+  if (bvh.nodes[0].payload != count)
+  {
+    return "root skip index " + std::to_string(bvh.nodes[0].payload) + " != node count";
+  }
+  auto inside = [](const GpuBvhNode& c, const GpuBvhNode& p) {
+    for (int a = 0; a < 3; ++a)
+    {
+      if (c.lo[a] < p.lo[a] || c.hi[a] > p.hi[a])
+        return false;
+    }
+    return true;
+  };
+  std::vector<int> seen(boxes.size(), 0);
+  for (std::size_t i = 0; i < count; ++i)
+  {
+    const GpuBvhNode& n = bvh.nodes[i];
+    const std::string at = "node " + std::to_string(i);
+    if (n.payload <= i || n.payload > count)
+    {
+      return at + ": skip index " + std::to_string(n.payload) + " outside (i, count]";
+    }
+    if (n.link == kLeafLink)
+    {
+      const int b = bvh.leafBox[i];
+      if (b < 0 || b >= static_cast<int>(boxes.size()))
+      {
+        return at + ": leaf names box " + std::to_string(b);
+      }
+      for (int a = 0; a < 3; ++a)
+      {
+        if (n.lo[a] != static_cast<std::uint32_t>(boxes[b].lo[a]) ||
+          n.hi[a] != static_cast<std::uint32_t>(boxes[b].hi[a]))
+        {
+          return at + ": leaf bounds differ from box " + std::to_string(b);
+        }
+      }
+      ++seen[b];
+      continue;
+    }
+    if (bvh.leafBox[i] != -1)
+    {
+      return at + ": interior node names box " + std::to_string(bvh.leafBox[i]);
+    }
+    if (n.link <= i + 1 || n.link >= n.payload)
+    {
+      return at + ": right child " + std::to_string(n.link) + " outside its subtree";
+    }
+    const GpuBvhNode& left = bvh.nodes[i + 1];
+    const GpuBvhNode& right = bvh.nodes[n.link];
+    if (left.payload != n.link || right.payload != n.payload)
+    {
+      return at + ": children's skip indices do not chain";
+    }
+    if (!inside(left, n) || !inside(right, n))
+    {
+      return at + ": does not contain its children";
+    }
+  }
+  for (std::size_t b = 0; b < seen.size(); ++b)
+  {
+    if (seen[b] != 1)
+    {
+      return "box " + std::to_string(b) + " is in " + std::to_string(seen[b]) + " leaves";
+    }
+  }
+  return std::string();
+}
+
 } // namespace bvhv

@@ -24,6 +24,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <string>
 #include <vector>
 
 namespace bvhv
@@ -56,5 +57,13 @@ struct LinearBvh
 
 /// Lays out `bvh` for the GPU.
 LinearBvh linearize(const Bvh& bvh);
+
+/// Checks what the shader's stackless walk relies on, on the array itself;
+/// empty string when it holds, else what is wrong: the root's skip index is
+/// the node count; an interior node's right child lies inside its subtree,
+/// its left child's skip index is the right child and the right child's is
+/// its own; children inside parents; every leaf's bounds equal its box
+/// (leafBox), every box in exactly one leaf; 2 * boxes - 1 nodes.
+std::string validateLinearBvh(const LinearBvh& bvh, const std::vector<VoxelBox>& boxes);
 
 } // namespace bvhv

@@ -59,8 +59,47 @@ TEST(Bvh, ValidOnRandomBoxSets)
     EXPECT_EQ(validateBvh(bvh, boxes), "");
     const LinearBvh lin = linearize(bvh);
     EXPECT_EQ(lin.nodes.size(), bvh.nodes.size());
+    EXPECT_EQ(validateLinearBvh(lin, boxes), "");
   }
   EXPECT_TRUE(buildBvh({}).nodes.empty());
+  EXPECT_EQ(validateLinearBvh(LinearBvh{}, {}), "");
+}
+
+TEST(Bvh, LinearValidatorCatchesEachBrokenInvariant)
+{
+  // One valid tree, then one corruption at a time: the check must name each.
+  std::mt19937 rng(3);
+  const glm::ivec3 regions(9, 7, 5), size(4, 4, 4);
+  const auto boxes = randomBoxes(rng, regions, size, regions * size + 1);
+  ASSERT_GE(boxes.size(), 4u);
+  const LinearBvh good = linearize(buildBvh(boxes));
+  ASSERT_EQ(validateLinearBvh(good, boxes), "");
+  std::size_t leaf = 0, interior = 0;
+  while (good.nodes[leaf].link != kLeafLink)
+    ++leaf;
+  interior = 1;
+  while (good.nodes[interior].link == kLeafLink)
+    ++interior;
+
+  auto broken = [&](const char* what, auto&& mutate) {
+    LinearBvh b = good;
+    std::vector<VoxelBox> bx = boxes;
+    mutate(b, bx);
+    EXPECT_NE(validateLinearBvh(b, bx), "") << what;
+  };
+  broken("leaf bound", [&](LinearBvh& b, auto&) { b.nodes[leaf].hi[0] += 1; });
+  broken("root skip", [&](LinearBvh& b, auto&) { b.nodes[0].payload -= 1; });
+  broken("left skip", [&](LinearBvh& b, auto&) { b.nodes[interior + 1].payload += 1; });
+  broken("right link", [&](LinearBvh& b, auto&) { b.nodes[interior].link += 1; });
+  broken("leaf box index", [&](LinearBvh& b, auto&) {
+    b.leafBox[leaf] = b.leafBox[leaf] == 0 ? 1 : 0;
+  });
+  broken("interior box index", [&](LinearBvh& b, auto&) { b.leafBox[interior] = 0; });
+  broken("parent too small", [&](LinearBvh& b, auto&) { b.nodes[0].lo[1] += 1; });
+  broken("missing box", [&](LinearBvh&, std::vector<VoxelBox>& bx) { bx.push_back(bx.front()); });
+  broken("leafBox size", [&](LinearBvh& b, auto&) { b.leafBox.pop_back(); });
+  broken("depth", [&](LinearBvh& b, auto&) { b.depth = kMaxBvhDepth + 1; });
+  EXPECT_NE(validateLinearBvh(LinearBvh{}, boxes), "");
 }
 
 TEST(Bvh, ParallelBuildEqualsSerialBuild)

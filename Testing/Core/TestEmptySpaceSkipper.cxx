@@ -44,7 +44,7 @@ TEST(EmptySpaceSkipper, RebuildsOnlyWhenBitsChange)
   EXPECT_TRUE(ess.update(params(60, 0.9), clustering));
   EXPECT_EQ(ess.counters().clusterPasses, 2u);
   EXPECT_EQ(ess.counters().bvhBuilds, 2u);
-  EXPECT_EQ(validateBvh(Bvh{}, {}), "");
+  EXPECT_EQ(validateLinearBvh(ess.bvh(), ess.voxelBoxes()), "");
 
   // Another clustering method on the same bits rebuilds too.
   ClusteringConfig sat;

@@ -113,7 +113,7 @@ TEST(TightBoxes, CoverEveryActiveRegionInsideTheBlockBoxes)
     const auto& boxes = ess.boxes();
     const auto& vboxes = ess.voxelBoxes();
     ASSERT_EQ(boxes.size(), vboxes.size());
-    ASSERT_EQ(validateBvh(Bvh{}, {}), "");
+    ASSERT_EQ(validateLinearBvh(ess.bvh(), vboxes), "");
     for (std::size_t b = 0; b < boxes.size(); ++b)
     {
       ASSERT_LE(vboxes[b].lo.x, vboxes[b].hi.x);

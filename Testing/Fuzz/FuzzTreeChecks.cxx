@@ -125,6 +125,8 @@ void checkBvh(const Bvh& bvh, const LinearBvh& lin, const std::vector<VoxelBox>&
 {
   const std::string v = validateBvh(bvh, boxes);
   FUZZ_CHECK(v.empty(), "validateBvh: " << v);
+  const std::string lv = validateLinearBvh(lin, boxes);
+  FUZZ_CHECK(lv.empty(), "validateLinearBvh: " << lv);
   FUZZ_CHECK(lin.nodes.size() == bvh.nodes.size() && lin.leafBox.size() == bvh.nodes.size(),
     "GPU layout has " << lin.nodes.size() << " nodes, BVH " << bvh.nodes.size());
   if (boxes.empty())
