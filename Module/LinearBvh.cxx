@@ -41,6 +41,37 @@ LinearBvh linearize(const Bvh& bvh)
   return out;
 }
 
+bool compactRepresentable(const std::vector<GpuBvhNode>& nodes)
+{
+  for (const GpuBvhNode& n : nodes)
+  {
+    for (int a = 0; a < 3; ++a)
+    {
+      if (n.lo[a] > kCompactMaxCoord || n.hi[a] > kCompactMaxCoord)
+        return false;
+    }
+    if (n.payload >= kCompactLeafBit)
+      return false;
+  }
+  return true;
+}
+
+std::vector<CompactBvhNode> packCompactNodes(const std::vector<GpuBvhNode>& nodes)
+{
+  std::vector<CompactBvhNode> out(nodes.size());
+  auto c = [](std::uint32_t x) { return x > kCompactMaxCoord ? kCompactMaxCoord : x; };
+  for (std::size_t i = 0; i < nodes.size(); ++i)
+  {
+    const GpuBvhNode& n = nodes[i];
+    CompactBvhNode& o = out[i];
+    o.v[0] = c(n.lo[0]) | (c(n.lo[1]) << 16);
+    o.v[1] = c(n.lo[2]) | (c(n.hi[0]) << 16);
+    o.v[2] = c(n.hi[1]) | (c(n.hi[2]) << 16);
+    o.v[3] = (n.payload & ~kCompactLeafBit) | (n.link == kLeafLink ? kCompactLeafBit : 0u);
+  }
+  return out;
+}
+
 std::string validateLinearBvh(const LinearBvh& bvh, const std::vector<VoxelBox>& boxes)
 {
   const std::size_t count = bvh.nodes.size();

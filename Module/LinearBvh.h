@@ -58,6 +58,25 @@ struct LinearBvh
 /// Lays out `bvh` for the GPU.
 LinearBvh linearize(const Bvh& bvh);
 
+/// The one-texel node (the shader's BVH_NODE_LAYOUT 1 and 2): 16-bit bounds,
+///     (lo.x | lo.y << 16, lo.z | hi.x << 16, hi.y | hi.z << 16, skip | leaf << 31);
+/// the right child is not stored (it is the left child's skip index).
+struct CompactBvhNode
+{
+  std::uint32_t v[4];
+};
+static_assert(sizeof(CompactBvhNode) == 16, "CompactBvhNode must be one RGBA32UI texel");
+constexpr std::uint32_t kCompactLeafBit = 0x80000000u;
+/// Largest bound a compact node holds exactly: volumes up to 65536 voxels an axis.
+constexpr std::uint32_t kCompactMaxCoord = 0xFFFFu;
+
+/// True when every bound fits kCompactMaxCoord and every skip index 31 bits.
+bool compactRepresentable(const std::vector<GpuBvhNode>& nodes);
+/// Packs `nodes` one texel each; bounds above kCompactMaxCoord saturate to it
+/// (the renderer's empty placeholder, lo > hi, stays empty), so check
+/// compactRepresentable first for a real tree.
+std::vector<CompactBvhNode> packCompactNodes(const std::vector<GpuBvhNode>& nodes);
+
 /// Checks what the shader's stackless walk relies on, on the array itself;
 /// empty string when it holds, else what is wrong: the root's skip index is
 /// the node count; an interior node's right child lies inside its subtree,

@@ -30,6 +30,7 @@
 #include "RegionGrid.h"
 
 #include <algorithm>
+#include <cstdlib>
 #include <chrono>
 #include <map>
 #include <set>
@@ -59,6 +60,17 @@ bvhv::ParallelFor smpParallelFor()
 
 constexpr int kNodeTextureWidthLog2 = 12; // the shader's BVH_TEX_WIDTH_LOG2
 constexpr int kNodeTextureWidth = 1 << kNodeTextureWidthLog2; // texels per row
+
+// Benchmark probe (issue 7), read per render: the node texture's layout, the
+// shader's BVH_NODE_LAYOUT. 0 = two texels per node; 1 = one texel (16-bit
+// bounds, bvhv::packCompactNodes); 2 = one texel, and the walk fetches both
+// successors of a node before testing it. 1 and 2 fall back to 0 when a
+// bound does not fit 16 bits. Every layout walks the same nodes.
+int nodeLayoutProbe()
+{
+  const char* v = std::getenv("BVHV_NODE_LAYOUT");
+  return v ? std::max(0, std::min(2, std::atoi(v))) : 0;
+}
 } // namespace
 
 class vtkBVHVolumeMapper::vtkInternals
@@ -89,6 +101,7 @@ public:
   {
     vtkSmartPointer<vtkTextureObject> Texture;
     unsigned long long Build = ~0ull;
+    int Layout = -1; // BVH_NODE_LAYOUT of the texels it holds
   };
   std::map<vtkWindow*, Upload> Uploads;
   vtkTextureObject* NodeTexture = nullptr;
@@ -406,10 +419,11 @@ void vtkBVHVolumeMapper::UpdateSkipping(vtkRenderer* ren, vtkVolume* vol)
   const unsigned long long build = in.Skipper.counters().bvhBuilds;
   vtkInternals::Upload& slot = in.Uploads[context];
   in.NodeTexture = slot.Texture;
-  if (!slot.Texture || slot.Build != build)
+  const auto& nodes = in.Skipper.bvh().nodes;
+  const int layout = nodeLayoutProbe() != 0 && bvhv::compactRepresentable(nodes) ? nodeLayoutProbe() : 0;
+  if (!slot.Texture || slot.Build != build || slot.Layout != layout)
   {
     auto t0 = std::chrono::steady_clock::now();
-    const auto& nodes = in.Skipper.bvh().nodes;
     std::vector<bvhv::GpuBvhNode> upload(nodes.begin(), nodes.end());
     if (upload.empty())
     {
@@ -420,10 +434,18 @@ void vtkBVHVolumeMapper::UpdateSkipping(vtkRenderer* ren, vtkVolume* vol)
       none.payload = 1; // skip index = node count
       upload.push_back(none);
     }
-    const int texels = static_cast<int>(upload.size() * 2);
+    const int perNode = layout == 0 ? 2 : 1; // texels
+    const int texels = static_cast<int>(upload.size()) * perNode;
     const int width = kNodeTextureWidth; // fixed: the shader indexes with shifts
     const int height = (texels + width - 1) / width;
-    upload.resize(static_cast<std::size_t>(width) * height / 2); // whole rows
+    upload.resize(static_cast<std::size_t>(width) * height / perNode); // whole rows
+    std::vector<bvhv::CompactBvhNode> compact;
+    if (layout != 0)
+    {
+      compact = bvhv::packCompactNodes(upload); // the placeholder saturates, still empty
+    }
+    const void* texelData = layout == 0 ? static_cast<const void*>(upload.data())
+                                        : static_cast<const void*>(compact.data());
     if (!slot.Texture)
     {
       slot.Texture = vtkSmartPointer<vtkTextureObject>::New();
@@ -438,7 +460,7 @@ void vtkBVHVolumeMapper::UpdateSkipping(vtkRenderer* ren, vtkVolume* vol)
     in.NodeTexture->SetWrapS(vtkTextureObject::ClampToEdge);
     in.NodeTexture->SetWrapT(vtkTextureObject::ClampToEdge);
     if (!in.NodeTexture->Create2DFromRaw(static_cast<unsigned int>(width),
-          static_cast<unsigned int>(height), 4, VTK_UNSIGNED_INT, upload.data()))
+          static_cast<unsigned int>(height), 4, VTK_UNSIGNED_INT, const_cast<void*>(texelData)))
     {
       in.Uploads.erase(context);
       in.NodeTexture = nullptr;
@@ -448,6 +470,7 @@ void vtkBVHVolumeMapper::UpdateSkipping(vtkRenderer* ren, vtkVolume* vol)
       return;
     }
     slot.Build = build;
+    slot.Layout = layout;
     this->GPUMemoryBytes = in.uploadedBytes();
     this->LastUploadTime = msSince(t0);
     ++this->BVHUploads;
@@ -475,6 +498,8 @@ void vtkBVHVolumeMapper::UpdateSkipping(vtkRenderer* ren, vtkVolume* vol)
   }
   const bool requery = this->InLoopRequery < 0 ? in.SoftwareGL == 0 : this->InLoopRequery > 0;
   in.Pass->SetExactPositions(this->ExactSamplePositions);
+  in.Pass->SetNodeLayout(layout);
+  this->NodeLayoutActive = layout;
   in.Pass->Configure(true, params.blend == bvhv::BlendMode::Isosurface, this->DiagnosticMode,
     this->DiagnosticCounts, requery, this->IntervalsPerQuery);
   this->SkippingActive = true;

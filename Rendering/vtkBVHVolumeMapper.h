@@ -208,6 +208,12 @@ public:
   /// of the node texture.
   vtkGetMacro(HostMemoryBytes, vtkIdType);
   vtkGetMacro(GPUMemoryBytes, vtkIdType);
+  /// The node texture's layout the last render used: 0 = two texels per
+  /// node; 1, 2 = one texel (16-bit bounds; 2 also fetches a node's
+  /// successors before testing it). A benchmark probe, chosen by the
+  /// BVHV_NODE_LAYOUT environment variable (default 0); 1 and 2 fall back to
+  /// 0 for bounds past 65535. Same samples, same image.
+  vtkGetMacro(NodeLayoutActive, int);
   ///@}
 
   void ReleaseGraphicsResources(vtkWindow* window) override;
@@ -261,6 +267,7 @@ protected:
   vtkIdType BVHUploads = 0;
   vtkIdType HostMemoryBytes = 0;
   vtkIdType GPUMemoryBytes = 0;
+  int NodeLayoutActive = 0;
 
 private:
   vtkBVHVolumeMapper(const vtkBVHVolumeMapper&) = delete;

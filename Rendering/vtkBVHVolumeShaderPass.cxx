@@ -150,7 +150,8 @@ bool vtkBVHVolumeShaderPass::PreReplaceShaderValues(std::string&, std::string&,
       "\n#define BVH_TEX_WIDTH_LOG2 12" +
       "\n#define BVH_ISOSURFACE " + (this->Isosurface ? "1" : "0") +
       "\n#define BVH_EXACT_POSITIONS " + (this->ExactPositions ? "1" : "0") +
-      "\n#define BVH_JUMP_MODE " + std::to_string(this->JumpMode) + "\n" +
+      "\n#define BVH_JUMP_MODE " + std::to_string(this->JumpMode) +
+      "\n#define BVH_NODE_LAYOUT " + std::to_string(this->NodeLayout) + "\n" +
       vtkBVHVolumeQueryFS + "\n" + vtkBVHVolumeDecFS;
     insertAfter(fs, "//VTK::Termination::Dec", dec);
     insertAfter(fs, "//VTK::Shading::Init", vtkBVHVolumeInitFS);

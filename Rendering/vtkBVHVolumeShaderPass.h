@@ -69,6 +69,16 @@ public:
     }
   }
 
+  /// The node texture's layout (BVH_NODE_LAYOUT, vtkBVHVolumeQueryFS.glsl).
+  void SetNodeLayout(int layout)
+  {
+    if (layout != this->NodeLayout)
+    {
+      this->NodeLayout = layout;
+      this->ShaderStage.Modified();
+    }
+  }
+
   /// True if the last built shader held every insertion point; false means
   /// the stock template changed and skipping had to stay out.
   bool GetLastInjectionOk() const { return this->LastInjectionOk; }
@@ -107,6 +117,7 @@ private:
   bool LastLatticeOk = true;
   // BVHV_JUMP_MODE as read for the shader being built (vtkBVHVolumeShaderPass.cxx).
   int JumpMode = 0;
+  int NodeLayout = 0;
   vtkTimeStamp ShaderStage;
 };
 

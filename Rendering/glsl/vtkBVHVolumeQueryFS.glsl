@@ -2,12 +2,20 @@
 // BVHVolume: the BVH query the ray caster runs (GLSL 1.50, no VTK tags).
 //
 // The node array is Module/LinearBvh.h's layout, read from an RGBA32UI 2D
-// texture of width in_bvhTexWidth (or 2^BVH_TEX_WIDTH_LOG2 when defined),
-// two texels per node:
+// texture of width in_bvhTexWidth (or 2^BVH_TEX_WIDTH_LOG2 when defined).
+// BVH_NODE_LAYOUT 0 (default): two texels per node,
 //   texel 2i = (lo.xyz, link), texel 2i+1 = (hi.xyz, skip);
 // link == 0xFFFFFFFF marks a leaf, otherwise it is the right child (the left
 // child is i+1); skip is the first node after the node's subtree. Bounds
 // are closed voxel-index boxes.
+// BVH_NODE_LAYOUT 1 and 2: one texel per node (packCompactNodes), 16-bit
+// bounds, the leaf flag in the skip index's top bit:
+//   texel i = (lo.x | lo.y << 16, lo.z | hi.x << 16, hi.y | hi.z << 16,
+//              skip | leaf << 31);
+// the right child is the left child's skip index. Layout 2 also fetches both
+// possible successors of a node (i + 1 and its skip) before testing it, so
+// their latency overlaps the test. All three walk the same nodes in the same
+// order and return the same leaves.
 //
 // Rays live in voxel index space (voxel i's centre at i). The slab test has
 // Module/RayTraversal.cxx's rule for zero direction components: the ray is
@@ -50,21 +58,59 @@ uvec4 bvhTexel(int t)
 #endif
 }
 
+#ifndef BVH_NODE_LAYOUT
+#define BVH_NODE_LAYOUT 0
+#endif
+#define BVH_COMPACT_LEAF 0x80000000u
+
+// Widens a node's closed voxel bounds (see the top of the file).
+void bvhWiden(uvec3 ilo, uvec3 ihi, out vec3 lo, out vec3 hi)
+{
+  lo = vec3(ilo) - in_bvhMargin;
+  hi = vec3(ihi) + in_bvhMargin;
+  // Faces at 0 widen only on axes that have a grid (in_bvhGridMax < 1e30),
+  // so that in_bvhGridMax = 1e30, in_bvhMargin = 0 is the reference exactly.
+  bvec3 atGridMin =
+    bvec3(uvec3(equal(ilo, uvec3(0u))) & uvec3(lessThan(in_bvhGridMax, vec3(1.0e30))));
+  lo = mix(lo, vec3(-BVH_OUTSIDE), atGridMin);
+  hi = mix(hi, vec3(BVH_OUTSIDE), greaterThanEqual(vec3(ihi), in_bvhGridMax));
+}
+
+// A one-texel node: widened bounds, leaf flag, skip index.
+void bvhDecodeCompact(uvec4 c, out vec3 lo, out vec3 hi, out bool leaf, out uint skip)
+{
+  uvec3 ilo = uvec3(c.x & 0xFFFFu, c.x >> 16, c.y & 0xFFFFu);
+  uvec3 ihi = uvec3(c.y >> 16, c.z & 0xFFFFu, c.z >> 16);
+  bvhWiden(ilo, ihi, lo, hi);
+  leaf = (c.w & BVH_COMPACT_LEAF) != 0u;
+  skip = c.w & ~BVH_COMPACT_LEAF;
+}
+
 void bvhNodeSkip(uint index, out vec3 lo, out vec3 hi, out uint link, out uint skip)
 {
+#if BVH_NODE_LAYOUT == 0
   int t = int(index) * 2;
   uvec4 a = bvhTexel(t);
   uvec4 b = bvhTexel(t + 1);
   link = a.w;
   skip = b.w;
-  lo = vec3(a.xyz) - in_bvhMargin;
-  hi = vec3(b.xyz) + in_bvhMargin;
-  // Faces at 0 widen only on axes that have a grid (in_bvhGridMax < 1e30),
-  // so that in_bvhGridMax = 1e30, in_bvhMargin = 0 is the reference exactly.
-  bvec3 atGridMin =
-    bvec3(uvec3(equal(a.xyz, uvec3(0u))) & uvec3(lessThan(in_bvhGridMax, vec3(1.0e30))));
-  lo = mix(lo, vec3(-BVH_OUTSIDE), atGridMin);
-  hi = mix(hi, vec3(BVH_OUTSIDE), greaterThanEqual(vec3(b.xyz), in_bvhGridMax));
+  bvhWiden(a.xyz, b.xyz, lo, hi);
+#else
+  bool leaf;
+  bvhDecodeCompact(bvhTexel(int(index)), lo, hi, leaf, skip);
+  // The right child, for the stack walk only: the left child's skip index.
+  link = leaf ? BVH_LEAF : (bvhTexel(int(index) + 1).w & ~BVH_COMPACT_LEAF);
+#endif
+}
+
+// The node count: the root's skip index.
+uint bvhNodeCount()
+{
+#if BVH_NODE_LAYOUT == 0
+  return bvhTexel(1).w;
+#else
+  return bvhTexel(0).w & ~BVH_COMPACT_LEAF;
+#endif
 }
 
 void bvhNode(uint index, out vec3 lo, out vec3 hi, out uint link)
@@ -200,22 +246,52 @@ void bvhFirstLeaves(vec3 o, vec3 d, float t, float tmax)
   uint link;
   vec2 hit;
   // Stackless walk in array order: enter an interior node's subtree (i + 1)
-  // or jump over it (its skip index, the texel's w).
-  uint end = bvhTexel(1).w;
+  // or jump over it (its skip index).
+  uint end = bvhNodeCount();
   uint i = 0u;
+#if BVH_NODE_LAYOUT == 2
+  uvec4 cur = bvhTexel(0);
+  while (i != end)
+  {
+    ++g_bvhNodesVisited;
+    bool leaf;
+    uint skip;
+    bvhDecodeCompact(cur, lo, hi, leaf, skip);
+    // Both successors, fetched before the test (indices clamped to the
+    // array; a fetch past the last node is never used).
+    uvec4 down = bvhTexel(int(min(i + 1u, end - 1u)));
+    uvec4 over = bvhTexel(int(min(skip, end - 1u)));
+    bool entered = bvhIntersect(o, d, invD, flatAxis, lo, hi, t, tmax, hit) &&
+      hit.x < bvhKthEnter();
+    if (entered && leaf)
+    {
+      bvhInsertLeaf(hit);
+    }
+    bool descend = entered && !leaf;
+    i = descend ? i + 1u : skip;
+    cur = descend ? down : over;
+  }
+#else
   while (i != end)
   {
     ++g_bvhNodesVisited;
     uint skip;
+    bool leaf;
+#if BVH_NODE_LAYOUT == 0
     bvhNodeSkip(i, lo, hi, link, skip);
+    leaf = link == BVH_LEAF;
+#else
+    bvhDecodeCompact(bvhTexel(int(i)), lo, hi, leaf, skip);
+#endif
     bool entered = bvhIntersect(o, d, invD, flatAxis, lo, hi, t, tmax, hit) &&
       hit.x < bvhKthEnter();
-    if (entered && link == BVH_LEAF)
+    if (entered && leaf)
     {
       bvhInsertLeaf(hit);
     }
-    i = (entered && link != BVH_LEAF) ? i + 1u : skip;
+    i = (entered && !leaf) ? i + 1u : skip;
   }
+#endif
 }
 
 // Merges, in place, sorted leaf intervals whose gap is below `gap` (a gap

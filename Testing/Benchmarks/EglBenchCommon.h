@@ -162,6 +162,7 @@ struct VariantSpec
   bool walk = false;
   bool empty = false;
   int jump = -1; // BVHV_JUMP_MODE for this variant (-1: unset)
+  int layout = -1; // BVHV_NODE_LAYOUT for this variant (-1: unset)
 };
 
 /// false for an unknown setting.

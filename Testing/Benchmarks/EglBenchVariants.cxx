@@ -7,7 +7,9 @@
 // noreq (InLoopRequery 0), walk (DIAGNOSTIC_WALK_ONLY: walks, then every
 // sample), empty (an all-transparent TF; its speedup is against the stock
 // mapper on the same TF: the fixed cost of a frame), jN (BVHV_JUMP_MODE=N:
-// how exact jumps are coded, see vtkBVHVolumeShaderPass.cxx).
+// how exact jumps are coded, see vtkBVHVolumeShaderPass.cxx), nN
+// (BVHV_NODE_LAYOUT=N: 1 = one-texel nodes, 2 = one-texel nodes and the
+// successor prefetch, see vtkBVHVolumeQueryFS.glsl).
 #include "EglBenchCommon.h"
 
 #include "vtkBVHVolumeMapper.h"
@@ -44,6 +46,7 @@ bool parseVariant(const std::string& text, VariantSpec& v)
     else if (t == "walk") { v.walk = true; }
     else if (t == "empty") { v.empty = true; }
     else if (t.size() > 1 && t[0] == 'j') { v.jump = std::atoi(num); }
+    else if (t.size() > 1 && t[0] == 'n') { v.layout = std::atoi(num); }
     else if (t.size() > 1 && t[0] == 'r') { v.region = std::atoi(num); }
     else if (t.size() > 1 && t[0] == 'k') { v.k = std::atoi(num); }
     else if (t.size() > 1 && t[0] == 'g') { v.gap = std::atof(num); }
@@ -111,6 +114,14 @@ void variantSweep(Bench& bench, const std::vector<Loaded>& volumes,
       {
         unsetenv("BVHV_JUMP_MODE");
       }
+      if (v.layout >= 0)
+      {
+        setenv("BVHV_NODE_LAYOUT", std::to_string(v.layout).c_str(), 1);
+      }
+      else
+      {
+        unsetenv("BVHV_NODE_LAYOUT");
+      }
       vtkNew<vtkBVHVolumeMapper> m;
       m->SetEmptySpaceSkipping(v.ess);
       m->SetRegionSize(v.region);
@@ -140,9 +151,15 @@ void variantSweep(Bench& bench, const std::vector<Loaded>& volumes,
         visited.c_str(),
         m->GetLastActivityTime() + m->GetLastClusteringTime() + m->GetLastBVHBuildTime() +
           m->GetLastUploadTime());
+      if (v.layout > 0 && m->GetSkippingActive() && m->GetNodeLayoutActive() != v.layout)
+      {
+        std::printf("(%s: node layout %d asked, %d used)\n", v.name.c_str(), v.layout,
+          m->GetNodeLayoutActive());
+      }
       std::fflush(stdout);
       m->ReleaseGraphicsResources(bench.window);
       unsetenv("BVHV_JUMP_MODE");
+      unsetenv("BVHV_NODE_LAYOUT");
       const std::string base0 = l.name.substr(0, l.name.find('@'));
       allSpeed[v.name].push_back(speed);
       if (base0 != "ch2better")

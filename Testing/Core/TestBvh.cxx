@@ -102,6 +102,59 @@ TEST(Bvh, LinearValidatorCatchesEachBrokenInvariant)
   EXPECT_NE(validateLinearBvh(LinearBvh{}, boxes), "");
 }
 
+TEST(Bvh, CompactNodesHoldTheSameTree)
+{
+  std::mt19937 rng(29);
+  for (int trial = 0; trial < 10; ++trial)
+  {
+    std::uniform_int_distribution<int> d(1, 30);
+    const glm::ivec3 regions(d(rng), d(rng), d(rng));
+    const glm::ivec3 size(8, 4, 16);
+    const auto boxes = randomBoxes(rng, regions, size, regions * size + 1);
+    const LinearBvh lin = linearize(buildBvh(boxes));
+    ASSERT_TRUE(compactRepresentable(lin.nodes));
+    const std::vector<CompactBvhNode> c = packCompactNodes(lin.nodes);
+    ASSERT_EQ(c.size(), lin.nodes.size());
+    for (std::size_t i = 0; i < c.size(); ++i)
+    {
+      const GpuBvhNode& n = lin.nodes[i];
+      const std::uint32_t* v = c[i].v;
+      const std::uint32_t lo[3] = { v[0] & 0xFFFFu, v[0] >> 16, v[1] & 0xFFFFu };
+      const std::uint32_t hi[3] = { v[1] >> 16, v[2] & 0xFFFFu, v[2] >> 16 };
+      for (int a = 0; a < 3; ++a)
+      {
+        EXPECT_EQ(lo[a], n.lo[a]) << "node " << i;
+        EXPECT_EQ(hi[a], n.hi[a]) << "node " << i;
+      }
+      const bool leaf = (v[3] & kCompactLeafBit) != 0;
+      EXPECT_EQ(leaf, n.link == kLeafLink) << "node " << i;
+      EXPECT_EQ(v[3] & ~kCompactLeafBit, n.payload) << "node " << i;
+      if (!leaf) // the right child is the left child's skip index
+        EXPECT_EQ(c[i + 1].v[3] & ~kCompactLeafBit, n.link) << "node " << i;
+    }
+  }
+  // Out of range: a bound past 16 bits, a skip index past 31.
+  GpuBvhNode big{};
+  big.link = kLeafLink;
+  big.payload = 1;
+  EXPECT_TRUE(compactRepresentable({ big }));
+  big.hi[2] = kCompactMaxCoord + 1;
+  EXPECT_FALSE(compactRepresentable({ big }));
+  big.hi[2] = 0;
+  big.payload = kCompactLeafBit;
+  EXPECT_FALSE(compactRepresentable({ big }));
+  // The renderer's empty placeholder (lo > hi) stays empty once saturated.
+  GpuBvhNode none{};
+  none.lo[0] = none.lo[1] = none.lo[2] = 0x7FFFFFFFu;
+  none.link = kLeafLink;
+  none.payload = 1;
+  const CompactBvhNode p = packCompactNodes({ none }).front();
+  EXPECT_EQ(p.v[0], 0xFFFFFFFFu);
+  EXPECT_EQ(p.v[1], 0x0000FFFFu);
+  EXPECT_EQ(p.v[2], 0u);
+  EXPECT_EQ(p.v[3], 1u | kCompactLeafBit);
+}
+
 TEST(Bvh, ParallelBuildEqualsSerialBuild)
 {
   // Enough boxes (about 19 k of a 48x40x20 tiling) that the top levels are

@@ -250,9 +250,13 @@ GlslRunner::GlslRunner()
   }
   // Program 0: modes 0 and 1; program 1: the leaves, the file as the
   // renderer includes it (BVH_K = 16 by default); program 2: the same
-  // with "#define BVH_K 4" before it.
-  const char* prefixes[kPrograms] = { "", "", "#define BVH_K 4\n" };
-  const char* mains[kPrograms] = { kFragmentMain, kLeavesMain, kLeavesMain };
+  // with "#define BVH_K 4" before it. Programs 3-6: the same with the
+  // one-texel node layouts (BVH_NODE_LAYOUT 1, 2), which read Tex[4].
+  const char* prefixes[kPrograms] = { "", "", "#define BVH_K 4\n",
+    "#define BVH_NODE_LAYOUT 1\n", "#define BVH_NODE_LAYOUT 1\n", "#define BVH_NODE_LAYOUT 2\n",
+    "#define BVH_K 4\n#define BVH_NODE_LAYOUT 2\n" };
+  const char* mains[kPrograms] = { kFragmentMain, kLeavesMain, kLeavesMain, kFragmentMain,
+    kLeavesMain, kLeavesMain, kLeavesMain };
   for (int k = 0; k < kPrograms; ++k)
   {
     std::string log;
@@ -285,7 +289,7 @@ GlslRunner::GlslRunner()
     }
   }
   gl.GenVertexArrays(1, &this->Vao);
-  gl.GenTextures(4, this->Tex);
+  gl.GenTextures(5, this->Tex);
   gl.GenFramebuffers(1, &this->Fbo);
   gl.Disable(GL_DEPTH_TEST);
   gl.Disable(GL_BLEND);
@@ -301,7 +305,7 @@ GlslRunner::~GlslRunner()
   if (this->Ctx && this->Vao) // set up completely
   {
     gl.DeleteFramebuffers(1, &this->Fbo);
-    gl.DeleteTextures(4, this->Tex);
+    gl.DeleteTextures(5, this->Tex);
     gl.DeleteVertexArrays(1, &this->Vao);
     for (GLuint program : this->Programs)
       gl.DeleteProgram(program);
@@ -327,13 +331,27 @@ void GlslRunner::setBvh(const LinearBvh& bvh, int width)
   gl.TexImage2D(GL_TEXTURE_2D, 0, GL_RGBA32UI, width, height, 0, GL_RGBA_INTEGER,
     GL_UNSIGNED_INT, data.data());
   nearest();
+  // The one-texel layout, for programs 3-6 (the renderer's placeholder
+  // saturates as it does there).
+  const std::vector<CompactBvhNode> compact = packCompactNodes(bvh.nodes);
+  const int cHeight = std::max(1, static_cast<int>((compact.size() + width - 1) / width));
+  std::vector<std::uint32_t> cdata(static_cast<std::size_t>(width) * cHeight * 4, 0u);
+  std::copy_n(reinterpret_cast<const std::uint32_t*>(compact.data()), compact.size() * 4,
+    cdata.data());
+  gl.BindTexture(GL_TEXTURE_2D, this->Tex[4]);
+  gl.TexImage2D(GL_TEXTURE_2D, 0, GL_RGBA32UI, width, cHeight, 0, GL_RGBA_INTEGER,
+    GL_UNSIGNED_INT, cdata.data());
+  nearest();
   this->TexWidth = width;
 }
 
 std::vector<GlslRunner::Answer> GlslRunner::run(
-  const std::vector<Query>& queries, int mode, glm::vec3 gridMax, float margin)
+  const std::vector<Query>& queries, int mode, glm::vec3 gridMax, float margin, int layout)
 {
-  const std::vector<glm::vec4> px = this->draw(queries, 0, 1, mode, gridMax, margin, 0.0f);
+  if (layout != 0 && layout != 1)
+    throw std::runtime_error("run: layout must be 0 or 1");
+  const std::vector<glm::vec4> px =
+    this->draw(queries, layout == 0 ? 0 : 3, 1, mode, gridMax, margin, 0.0f);
   std::vector<Answer> out(queries.size());
   for (std::size_t i = 0; i < queries.size(); ++i)
     out[i] = { px[i].x, px[i].y, px[i].z, px[i].w };
@@ -341,13 +359,16 @@ std::vector<GlslRunner::Answer> GlslRunner::run(
 }
 
 std::vector<GlslRunner::LeavesAnswer> GlslRunner::runLeaves(
-  const std::vector<Query>& queries, int k, glm::vec3 gridMax, float margin, float gap)
+  const std::vector<Query>& queries, int k, glm::vec3 gridMax, float margin, float gap,
+  int layout)
 {
   if (k != 16 && k != 4)
     throw std::runtime_error("runLeaves: k must be 16 or 4");
+  if (layout < 0 || layout > 2 || (layout == 1 && k != 16))
+    throw std::runtime_error("runLeaves: layouts 0, 1 (K 16) and 2");
+  const int program = layout == 0 ? (k == 16 ? 1 : 2) : (layout == 1 ? 4 : (k == 16 ? 5 : 6));
   const int slots = k + 1;
-  const std::vector<glm::vec4> px =
-    this->draw(queries, k == 16 ? 1 : 2, slots, 2, gridMax, margin, gap);
+  const std::vector<glm::vec4> px = this->draw(queries, program, slots, 2, gridMax, margin, gap);
   std::vector<LeavesAnswer> out(queries.size());
   for (std::size_t i = 0; i < queries.size(); ++i)
   {
@@ -399,13 +420,13 @@ std::vector<glm::vec4> GlslRunner::draw(const std::vector<Query>& queries, int p
     }
     gl.Viewport(0, 0, w, outH);
     gl.UseProgram(prog);
-    bindSampler(prog, "in_bvhNodes", 0, this->Tex[0]);
+    bindSampler(prog, "in_bvhNodes", 0, this->Tex[program >= 3 ? 4 : 0]);
     bindSampler(prog, "in_rayOriginT", 1, this->Tex[1]);
     bindSampler(prog, "in_rayDirTmax", 2, this->Tex[2]);
     gl.Uniform1i(gl.GetUniformLocation(prog, "in_bvhTexWidth"), this->TexWidth);
     gl.Uniform3f(gl.GetUniformLocation(prog, "in_bvhGridMax"), gridMax.x, gridMax.y, gridMax.z);
     gl.Uniform1f(gl.GetUniformLocation(prog, "in_bvhMargin"), margin);
-    if (program == 0)
+    if (program == 0 || program == 3)
       gl.Uniform1i(gl.GetUniformLocation(prog, "in_mode"), mode);
     else
       gl.Uniform1f(gl.GetUniformLocation(prog, "in_mergeGap"), gap);

@@ -40,7 +40,8 @@ public:
   GlslRunner();
   ~GlslRunner();
 
-  /// Uploads the node array, `width` texels per row (two texels per node).
+  /// Uploads the node array, `width` texels per row: two texels per node,
+  /// and the one-texel layout (packCompactNodes) for layouts 1 and 2.
   void setBvh(const LinearBvh& bvh, int width);
 
   struct Query
@@ -58,9 +59,10 @@ public:
     float nodes;
   };
 
-  /// Runs every query; `gridMax`, `margin` are the widening uniforms.
-  std::vector<Answer> run(
-    const std::vector<Query>& queries, int mode, glm::vec3 gridMax, float margin);
+  /// Runs every query; `gridMax`, `margin` are the widening uniforms;
+  /// `layout` is BVH_NODE_LAYOUT (0 or 1; the stack walk has no layout 2).
+  std::vector<Answer> run(const std::vector<Query>& queries, int mode, glm::vec3 gridMax,
+    float margin, int layout = 0);
 
   struct LeavesAnswer
   {
@@ -72,9 +74,10 @@ public:
   };
 
   /// bvhFirstLeaves + bvhMergeLeaves(gap) per query, with BVH_K = `k`
-  /// (16: the file's default, or 4).
+  /// (16: the file's default, or 4) and BVH_NODE_LAYOUT = `layout` (0; 1
+  /// with K 16; 2).
   std::vector<LeavesAnswer> runLeaves(const std::vector<Query>& queries, int k,
-    glm::vec3 gridMax, float margin, float gap);
+    glm::vec3 gridMax, float margin, float gap, int layout = 0);
 
 private:
   /// One draw per batch of queries: query i of a batch is texel (i % w, i / w)
@@ -83,12 +86,12 @@ private:
   std::vector<glm::vec4> draw(const std::vector<Query>& queries, int program, int slots,
     int mode, glm::vec3 gridMax, float margin, float gap);
 
-  static constexpr int kPrograms = 3;
+  static constexpr int kPrograms = 7;
   OSMesaContext Ctx = nullptr;
   std::vector<unsigned char> Buffer;
-  GLuint Programs[kPrograms] = { 0, 0, 0 };
+  GLuint Programs[kPrograms] = {};
   GLuint Vao = 0;
-  GLuint Tex[4] = { 0, 0, 0, 0 }; // nodes, ray a, ray b, result
+  GLuint Tex[5] = { 0, 0, 0, 0, 0 }; // nodes, ray a, ray b, result, one-texel nodes
   GLuint Fbo = 0;
   int TexWidth = 1;
 

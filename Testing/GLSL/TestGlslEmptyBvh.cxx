@@ -14,6 +14,7 @@
 #include <glm/glm.hpp>
 
 #include <cstdio>
+#include <cstdlib>
 #include <random>
 #include <vector>
 
@@ -59,13 +60,14 @@ TEST_F(GlslBvhQuery, EmptyDummyBvhHasNoLeaves)
     for (const Widening w : { Widening{ kNoGridMax, 0.0f }, Widening{ glm::vec3(dims - 1), 0.0f },
            Widening{ glm::vec3(dims - 1), 1.0f / 64.0f }, Widening{ glm::vec3(dims - 1), 0.01f } })
     {
-      for (const int k : { 16, 4 })
+      for (const int k : { 16, 4, -16, -4 }) // negative: BVH_NODE_LAYOUT 2 (one texel, saturated)
       {
-        const auto gpu = Runner->runLeaves(queries, k, w.gridMax, w.margin, 0.0f);
+        const int layout = k < 0 ? 2 : 0;
+        const auto gpu = Runner->runLeaves(queries, std::abs(k), w.gridMax, w.margin, 0.0f, layout);
         for (std::size_t q = 0; q < queries.size(); ++q)
         {
           ++rays;
-          if (gpu[q].found != 0 || gpu[q].merged != 0 || gpu[q].nodes != 1.0f || gpu[q].k != k)
+          if (gpu[q].found != 0 || gpu[q].merged != 0 || gpu[q].nodes != 1.0f || gpu[q].k != std::abs(k))
           {
             if (++bad <= 10)
             {
@@ -73,7 +75,8 @@ TEST_F(GlslBvhQuery, EmptyDummyBvhHasNoLeaves)
                 queries[q].tmax };
               ADD_FAILURE() << "dummy BVH, dims " << dims.x << "x" << dims.y << "x" << dims.z
                             << ", gridMax " << w.gridMax.x << ", margin " << w.margin
-                            << ", K=" << k << ": " << describe(rc, rc.tmin) << "\n  GLSL "
+                            << ", K=" << std::abs(k) << " layout " << layout << ": "
+                            << describe(rc, rc.tmin) << "\n  GLSL "
                             << gpu[q].found << " leaves:" << showIntervals(gpu[q].leaves)
                             << ", nodes " << gpu[q].nodes;
             }

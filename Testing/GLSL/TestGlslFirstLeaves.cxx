@@ -6,10 +6,12 @@
 //   at t = tmin and at every re-collect point (the last merged exit of a
 //   full list), equal firstLeaves + mergeIntervals: same leaf count, full
 //   flag, leaves in the same order (ties in array order), merged intervals,
-//   node count. A separate program writes BVH_K + 1 texels per ray.
+//   node count. A separate program writes BVH_K + 1 texels per ray. Also
+//   with the one-texel node layouts (BVH_NODE_LAYOUT 1, and 2 with its
+//   successor prefetch): the same leaves and node counts.
 // - FirstLeavesWidenedEqualBruteForce: the same with the renderer's
 //   widening (margins 0.01 and 1/64), against the first K widened leaves of
-//   a brute-force loop stable-sorted by enter.
+//   a brute-force loop stable-sorted by enter; layouts 0 and 2.
 #include "GlslBvhQueryFixture.h"
 
 #include "RayTraversal.h"
@@ -131,11 +133,13 @@ TEST_F(GlslBvhQuery, FirstLeavesEqualsCpu)
   {
     int k;
     float gap;
+    int layout; // BVH_NODE_LAYOUT
   };
   LeafStats total;
   long multiCollect = 0;
-  for (const Variant v : { Variant{ 16, 0.0f }, Variant{ 16, 1.5f }, Variant{ 4, 0.0f },
-         Variant{ 4, 0.75f } })
+  for (const Variant v : { Variant{ 16, 0.0f, 0 }, Variant{ 16, 1.5f, 0 }, Variant{ 4, 0.0f, 0 },
+         Variant{ 4, 0.75f, 0 }, Variant{ 16, 0.0f, 1 }, Variant{ 16, 1.5f, 2 },
+         Variant{ 4, 0.75f, 2 } })
   {
     LeafStats all;
     for (const BvhCase& c : Cases)
@@ -171,7 +175,7 @@ TEST_F(GlslBvhQuery, FirstLeavesEqualsCpu)
         }
       }
       const auto t0 = std::chrono::steady_clock::now();
-      const auto gpu = Runner->runLeaves(queries, v.k, kNoGridMax, 0.0f, v.gap);
+      const auto gpu = Runner->runLeaves(queries, v.k, kNoGridMax, 0.0f, v.gap, v.layout);
       LeafStats s;
       s.gpuSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       for (std::size_t q = 0; q < queries.size(); ++q)
@@ -191,7 +195,8 @@ TEST_F(GlslBvhQuery, FirstLeavesEqualsCpu)
         const std::string why = compareLeaves(gpu[q], v.k, cpuLeaves, full, merged,
           static_cast<long long>(counters.nodesVisited), ls, rc, t, s);
         if (!why.empty() && ++s.mismatches <= 10)
-          ADD_FAILURE() << c.name << " K=" << v.k << " gap=" << v.gap << ": " << describe(rc, t)
+          ADD_FAILURE() << c.name << " K=" << v.k << " gap=" << v.gap << " layout " << v.layout
+                        << ": " << describe(rc, t)
                         << "\n  " << why << "\n  CPU  " << cpuLeaves.size() << " leaves"
                         << (full ? " (full)" : "") << ":" << showIntervals(cpuLeaves)
                         << "\n       merged:" << showIntervals(merged) << "\n       nodes "
@@ -204,7 +209,8 @@ TEST_F(GlslBvhQuery, FirstLeavesEqualsCpu)
       all.add(s);
     }
     char what[64];
-    std::snprintf(what, sizeof(what), "first leaves K=%d gap=%g", v.k, double(v.gap));
+    std::snprintf(what, sizeof(what), "first leaves K=%d gap=%g layout %d", v.k, double(v.gap),
+      v.layout);
     all.print(what);
     EXPECT_EQ(all.mismatches, 0) << what;
     // the walk is the CPU's step for step, as in NextIntervalEqualsCpu
@@ -230,8 +236,14 @@ TEST_F(GlslBvhQuery, FirstLeavesWidenedEqualBruteForce)
   // the first K widened leaves of a brute-force loop over the leaves in
   // array order, stable-sorted by enter.
   LeafStats total;
-  for (const int k : { 16, 4 })
+  struct Variant
   {
+    int k;
+    int layout; // BVH_NODE_LAYOUT
+  };
+  for (const Variant v : { Variant{ 16, 0 }, Variant{ 4, 0 }, Variant{ 16, 2 } })
+  {
+    const int k = v.k;
     for (const float margin : { 0.01f, 1.0f / 64.0f })
     {
       LeafStats all;
@@ -287,7 +299,7 @@ TEST_F(GlslBvhQuery, FirstLeavesWidenedEqualBruteForce)
           }
         }
         const auto t0 = std::chrono::steady_clock::now();
-        const auto gpu = Runner->runLeaves(queries, k, gridMax, margin, 0.0f);
+        const auto gpu = Runner->runLeaves(queries, k, gridMax, margin, 0.0f, v.layout);
         LeafStats s;
         s.gpuSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         for (std::size_t q = 0; q < queries.size(); ++q)
@@ -307,7 +319,8 @@ TEST_F(GlslBvhQuery, FirstLeavesWidenedEqualBruteForce)
           s.gpuNodes += static_cast<unsigned long long>(gpu[q].nodes);
           const std::string why = compareLeaves(gpu[q], k, ref, full, merged, -1, ls, rc, t, s);
           if (!why.empty() && ++s.mismatches <= 10)
-            ADD_FAILURE() << c.name << " (widened, margin " << margin << ") K=" << k << ": "
+            ADD_FAILURE() << c.name << " (widened, margin " << margin << ") K=" << k << " layout "
+                          << v.layout << ": "
                           << describe(rc, t) << "\n  " << why << "\n  brute force "
                           << ref.size() << ":" << showIntervals(ref) << "\n  GLSL "
                           << gpu[q].found << ":" << showIntervals(gpu[q].leaves);
@@ -316,7 +329,8 @@ TEST_F(GlslBvhQuery, FirstLeavesWidenedEqualBruteForce)
         all.add(s);
       }
       char what[80];
-      std::snprintf(what, sizeof(what), "first leaves widened K=%d margin=%g", k, double(margin));
+      std::snprintf(what, sizeof(what), "first leaves widened K=%d margin=%g layout %d", k,
+        double(margin), v.layout);
       all.print(what);
       EXPECT_EQ(all.mismatches, 0) << what;
       EXPECT_GT(all.full, all.queries / (k == 16 ? 100 : 20)) << what;
