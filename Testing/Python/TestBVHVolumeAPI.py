@@ -308,6 +308,43 @@ class Api(unittest.TestCase):
         self.assertFalse(m.GetTightBoxesActive())
         self.assertEqual(m.GetNumberOfRegions(), regions(8))
 
+    def test_node_layout_probe(self):
+        # BVHV_NODE_LAYOUT (a benchmark probe, read per render): the one-texel
+        # layouts take effect, give the stock image and the same samples and
+        # node visits; an unset variable restores the two-texel layout.
+        prop = make_property(self.lo, self.hi)
+        ref = render(vtkOpenGLGPUVolumeRayCastMapper(), self.image, prop)
+
+        def counted(m, mode):
+            m.SetDiagnosticMode(mode)
+            m.DiagnosticCountsOn()
+            counts = render(m, self.image, prop)
+            m.SetDiagnosticMode(m.DIAGNOSTIC_OFF)
+            return sum(counts[i] + 256 * counts[i + 1] + 65536 * counts[i + 2]
+                       for i in range(0, len(counts), 4) if counts[i + 3])
+
+        figures = {}
+        try:
+            for layout in ("0", "1", "2", None):
+                if layout is None:
+                    os.environ.pop("BVHV_NODE_LAYOUT", None)
+                else:
+                    os.environ["BVHV_NODE_LAYOUT"] = layout
+                m = bvhvolume.vtkBVHVolumeMapper()
+                im = render(m, self.image, prop)
+                self.assertTrue(m.GetSkippingActive(), m.GetSkippingStatus())
+                self.assertEqual(m.GetNodeLayoutActive(), int(layout or 0))
+                self.assertEqual(max_diff(im, ref), 0, "node layout %s" % layout)
+                figures[layout] = (counted(m, m.DIAGNOSTIC_SAMPLES),
+                                   counted(m, m.DIAGNOSTIC_BVH_NODES),
+                                   m.GetGPUMemoryBytes())
+        finally:
+            os.environ.pop("BVHV_NODE_LAYOUT", None)
+        print("node layouts (samples, nodes visited, GPU bytes):", figures)
+        for layout in ("1", "2", None):
+            self.assertEqual(figures[layout][:2], figures["0"][:2], "node layout %s" % layout)
+        self.assertGreater(figures["0"][1], 0)
+
     def test_toggle_and_auto_off(self):
         prop = make_property(self.lo, self.hi)
         m = bvhvolume.vtkBVHVolumeMapper()
