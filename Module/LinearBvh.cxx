@@ -41,6 +41,70 @@ LinearBvh linearize(const Bvh& bvh)
   return out;
 }
 
+LinearBvh orderForEye(const LinearBvh& bvh, glm::vec3 eye)
+{
+  LinearBvh out;
+  out.depth = bvh.depth;
+  const std::size_t count = bvh.nodes.size();
+  out.nodes.reserve(count);
+  out.leafBox.reserve(count);
+  auto dist2 = [&](std::uint32_t i) {
+    const GpuBvhNode& n = bvh.nodes[i];
+    // In double: an eye far away (a parallel projection's) still orders.
+    double d2 = 0.0;
+    for (int a = 0; a < 3; ++a)
+    {
+      const double d = 0.5 * (double(n.lo[a]) + double(n.hi[a])) - double(eye[a]);
+      d2 += d * d;
+    }
+    return d2;
+  };
+  // Depth first; an entry is (source node, the new parent whose right child
+  // it becomes, or -1).
+  struct Entry
+  {
+    std::uint32_t src;
+    std::int64_t parent;
+  };
+  std::vector<Entry> stack;
+  stack.reserve(2 * static_cast<std::size_t>(bvh.depth) + 2);
+  if (count)
+    stack.push_back({ 0u, -1 });
+  while (!stack.empty())
+  {
+    const Entry e = stack.back();
+    stack.pop_back();
+    const std::uint32_t dst = static_cast<std::uint32_t>(out.nodes.size());
+    if (e.parent >= 0)
+      out.nodes[static_cast<std::size_t>(e.parent)].link = dst;
+    out.nodes.push_back(bvh.nodes[e.src]);
+    out.leafBox.push_back(bvh.leafBox[e.src]);
+    const GpuBvhNode& n = bvh.nodes[e.src];
+    if (n.link == kLeafLink)
+      continue;
+    std::uint32_t first = e.src + 1, second = n.link;
+    if (dist2(second) < dist2(first))
+      std::swap(first, second);
+    stack.push_back({ second, static_cast<std::int64_t>(dst) }); // after first's subtree
+    stack.push_back({ first, -1 });                              // next: dst + 1
+  }
+  // Skip indices as linearize sets them.
+  if (count)
+  {
+    out.nodes[0].payload = static_cast<std::uint32_t>(count);
+    for (std::size_t i = 0; i < count; ++i)
+    {
+      const GpuBvhNode& g = out.nodes[i];
+      if (g.link != kLeafLink)
+      {
+        out.nodes[i + 1].payload = g.link;
+        out.nodes[g.link].payload = g.payload;
+      }
+    }
+  }
+  return out;
+}
+
 bool compactRepresentable(const std::vector<GpuBvhNode>& nodes)
 {
   for (const GpuBvhNode& n : nodes)

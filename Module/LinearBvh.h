@@ -22,6 +22,8 @@
 
 #include "Bvh.h"
 
+#include <glm/glm.hpp>
+
 #include <cstddef>
 #include <cstdint>
 #include <string>
@@ -57,6 +59,13 @@ struct LinearBvh
 
 /// Lays out `bvh` for the GPU.
 LinearBvh linearize(const Bvh& bvh);
+
+/// The same tree laid out again with, at every interior node, the child
+/// whose box centre is nearer `eye` (voxel index space) first (ties keep the
+/// old order), so the stackless array-order walk meets the leaves near the
+/// eye first. Same nodes, same boxes (leafBox), any eye: a traversal finds
+/// the same leaves, only in another array order.
+LinearBvh orderForEye(const LinearBvh& bvh, glm::vec3 eye);
 
 /// The one-texel node (the shader's BVH_NODE_LAYOUT 1 and 2): 16-bit bounds,
 ///     (lo.x | lo.y << 16, lo.z | hi.x << 16, hi.y | hi.z << 16, skip | leaf << 31);

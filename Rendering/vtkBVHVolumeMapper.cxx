@@ -5,12 +5,15 @@
 #include "vtkBVHVolumeShaderPass.h"
 
 #include "vtkAlgorithm.h"
+#include "vtkCamera.h"
 #include "vtkDataArray.h"
 #include "vtkDataObject.h"
 #include "vtkImageData.h"
 #include "vtkInformation.h"
 #include "vtkMatrix3x3.h"
+#include "vtkMatrix4x4.h"
 #include "vtkMultiVolume.h"
+#include "vtkNew.h"
 #include "vtkObjectFactory.h"
 #include "vtkOpenGLRenderWindow.h"
 #include "vtkPointData.h"
@@ -30,6 +33,7 @@
 #include "RegionGrid.h"
 
 #include <algorithm>
+#include <cstdint>
 #include <cstdlib>
 #include <chrono>
 #include <map>
@@ -71,6 +75,42 @@ int nodeLayoutProbe()
   const char* v = std::getenv("BVHV_NODE_LAYOUT");
   return v ? std::max(0, std::min(2, std::atoi(v))) : 0;
 }
+
+// Benchmark probe (issue 7), read per render: BVHV_VIEW_ORDER=1 lays the
+// node array out again whenever the camera moves so that every interior
+// node's child nearer the eye comes first (bvhv::orderForEye), re-uploaded
+// when the order changes. Same leaves, same samples: only the walk's order.
+bool viewOrderProbe()
+{
+  const char* v = std::getenv("BVHV_VIEW_ORDER");
+  return v && std::atoi(v) > 0;
+}
+
+// The camera's eye in the input's voxel index space; for a parallel
+// projection a point far back along the direction of projection.
+glm::vec3 eyeInVoxels(vtkRenderer* ren, vtkVolume* vol, vtkImageData* input)
+{
+  vtkCamera* cam = ren->GetActiveCamera();
+  double eye[3];
+  cam->GetPosition(eye);
+  if (cam->GetParallelProjection())
+  {
+    double dop[3];
+    cam->GetDirectionOfProjection(dop);
+    const double farAway = 1.0e6 * (1.0 + input->GetLength());
+    for (int a = 0; a < 3; ++a)
+      eye[a] -= farAway * dop[a];
+  }
+  vtkNew<vtkMatrix4x4> inverse;
+  vtkMatrix4x4::Invert(vol->GetMatrix(), inverse);
+  const double world[4] = { eye[0], eye[1], eye[2], 1.0 };
+  double local[4];
+  inverse->MultiplyPoint(world, local);
+  double ijk[3];
+  const double p[3] = { local[0] / local[3], local[1] / local[3], local[2] / local[3] };
+  input->TransformPhysicalPointToContinuousIndex(p, ijk);
+  return glm::vec3(float(ijk[0]), float(ijk[1]), float(ijk[2]));
+}
 } // namespace
 
 class vtkBVHVolumeMapper::vtkInternals
@@ -102,6 +142,7 @@ public:
     vtkSmartPointer<vtkTextureObject> Texture;
     unsigned long long Build = ~0ull;
     int Layout = -1; // BVH_NODE_LAYOUT of the texels it holds
+    std::uint64_t OrderKey = 0; // BVHV_VIEW_ORDER: which child order it holds (0: the built one)
   };
   std::map<vtkWindow*, Upload> Uploads;
   vtkTextureObject* NodeTexture = nullptr;
@@ -419,9 +460,22 @@ void vtkBVHVolumeMapper::UpdateSkipping(vtkRenderer* ren, vtkVolume* vol)
   const unsigned long long build = in.Skipper.counters().bvhBuilds;
   vtkInternals::Upload& slot = in.Uploads[context];
   in.NodeTexture = slot.Texture;
-  const auto& nodes = in.Skipper.bvh().nodes;
+  const bvhv::LinearBvh* tree = &in.Skipper.bvh();
+  bvhv::LinearBvh ordered;
+  std::uint64_t orderKey = 0;
+  if (viewOrderProbe() && !tree->empty())
+  {
+    ordered = bvhv::orderForEye(*tree, eyeInVoxels(ren, vol, input));
+    tree = &ordered;
+    orderKey = 1469598103934665603ull; // FNV-1a over the links: the order
+    for (const auto& n : ordered.nodes)
+    {
+      orderKey = (orderKey ^ n.link) * 1099511628211ull;
+    }
+  }
+  const auto& nodes = tree->nodes;
   const int layout = nodeLayoutProbe() != 0 && bvhv::compactRepresentable(nodes) ? nodeLayoutProbe() : 0;
-  if (!slot.Texture || slot.Build != build || slot.Layout != layout)
+  if (!slot.Texture || slot.Build != build || slot.Layout != layout || slot.OrderKey != orderKey)
   {
     auto t0 = std::chrono::steady_clock::now();
     std::vector<bvhv::GpuBvhNode> upload(nodes.begin(), nodes.end());
@@ -471,6 +525,7 @@ void vtkBVHVolumeMapper::UpdateSkipping(vtkRenderer* ren, vtkVolume* vol)
     }
     slot.Build = build;
     slot.Layout = layout;
+    slot.OrderKey = orderKey;
     this->GPUMemoryBytes = in.uploadedBytes();
     this->LastUploadTime = msSince(t0);
     ++this->BVHUploads;

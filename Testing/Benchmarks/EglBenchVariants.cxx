@@ -4,12 +4,14 @@
 // A variant is settings joined by '+': base (defaults), off (ESS off), rN
 // (RegionSize N), kN (IntervalsPerQuery N), gN (IntervalMergeGap N steps), eN
 // (MaxEmptyFraction N/100), sat (SAT cubes), tight (TightBoxes), fast (ExactSamplePositions off),
-// noreq (InLoopRequery 0), walk (DIAGNOSTIC_WALK_ONLY: walks, then every
+// noreq (InLoopRequery 0), req (InLoopRequery 1: the GPU's default on
+// llvmpipe too), walk (DIAGNOSTIC_WALK_ONLY: walks, then every
 // sample), empty (an all-transparent TF; its speedup is against the stock
 // mapper on the same TF: the fixed cost of a frame), jN (BVHV_JUMP_MODE=N:
 // how exact jumps are coded, see vtkBVHVolumeShaderPass.cxx), nN
 // (BVHV_NODE_LAYOUT=N: 1 = one-texel nodes, 2 = one-texel nodes and the
-// successor prefetch, see vtkBVHVolumeQueryFS.glsl).
+// successor prefetch, see vtkBVHVolumeQueryFS.glsl), vo (BVHV_VIEW_ORDER=1:
+// the node array re-laid near child first for each view).
 #include "EglBenchCommon.h"
 
 #include "vtkBVHVolumeMapper.h"
@@ -43,6 +45,8 @@ bool parseVariant(const std::string& text, VariantSpec& v)
     else if (t == "tight") { v.tight = true; }
     else if (t == "fast") { v.exact = false; }
     else if (t == "noreq") { v.requery = 0; }
+    else if (t == "req") { v.requery = 1; }
+    else if (t == "vo") { v.viewOrder = true; }
     else if (t == "walk") { v.walk = true; }
     else if (t == "empty") { v.empty = true; }
     else if (t.size() > 1 && t[0] == 'j') { v.jump = std::atoi(num); }
@@ -114,6 +118,14 @@ void variantSweep(Bench& bench, const std::vector<Loaded>& volumes,
       {
         unsetenv("BVHV_JUMP_MODE");
       }
+      if (v.viewOrder)
+      {
+        setenv("BVHV_VIEW_ORDER", "1", 1);
+      }
+      else
+      {
+        unsetenv("BVHV_VIEW_ORDER");
+      }
       if (v.layout >= 0)
       {
         setenv("BVHV_NODE_LAYOUT", std::to_string(v.layout).c_str(), 1);
@@ -160,6 +172,7 @@ void variantSweep(Bench& bench, const std::vector<Loaded>& volumes,
       m->ReleaseGraphicsResources(bench.window);
       unsetenv("BVHV_JUMP_MODE");
       unsetenv("BVHV_NODE_LAYOUT");
+      unsetenv("BVHV_VIEW_ORDER");
       const std::string base0 = l.name.substr(0, l.name.find('@'));
       allSpeed[v.name].push_back(speed);
       if (base0 != "ch2better")

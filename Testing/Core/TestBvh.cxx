@@ -155,6 +155,58 @@ TEST(Bvh, CompactNodesHoldTheSameTree)
   EXPECT_EQ(p.v[3], 1u | kCompactLeafBit);
 }
 
+TEST(Bvh, OrderForEyeKeepsTheTreeAndPutsTheNearChildFirst)
+{
+  std::mt19937 rng(41);
+  std::uniform_real_distribution<float> u(-40.0f, 200.0f);
+  long swapped = 0, interior = 0;
+  for (int trial = 0; trial < 12; ++trial)
+  {
+    std::uniform_int_distribution<int> d(1, 25);
+    const glm::ivec3 regions(d(rng), d(rng), d(rng));
+    const glm::ivec3 size(4, 8, 4);
+    const auto boxes = randomBoxes(rng, regions, size, regions * size + 1);
+    const LinearBvh lin = linearize(buildBvh(boxes));
+    const glm::vec3 eye(u(rng), u(rng), u(rng));
+    const LinearBvh o = orderForEye(lin, eye);
+    ASSERT_EQ(validateLinearBvh(o, boxes), "") << "trial " << trial;
+    EXPECT_EQ(o.depth, lin.depth);
+    auto d2 = [&](const GpuBvhNode& n) {
+      double s2 = 0.0;
+      for (int a = 0; a < 3; ++a)
+      {
+        const double c = 0.5 * (double(n.lo[a]) + double(n.hi[a])) - double(eye[a]);
+        s2 += c * c;
+      }
+      return s2;
+    };
+    for (std::size_t i = 0; i < o.nodes.size(); ++i)
+    {
+      if (o.nodes[i].link == kLeafLink)
+        continue;
+      ++interior;
+      EXPECT_LE(d2(o.nodes[i + 1]), d2(o.nodes[o.nodes[i].link])) << "node " << i;
+    }
+    for (std::size_t i = 1; i < o.nodes.size(); ++i)
+      swapped += o.leafBox[i] != lin.leafBox[i];
+    // The same leaves for any ray, in entry order (ties aside).
+    std::uniform_real_distribution<float> v(-1.0f, 1.0f);
+    for (int r = 0; r < 200; ++r)
+    {
+      Ray ray{ eye, glm::normalize(glm::vec3(v(rng), v(rng), v(rng)) + 1e-3f) };
+      std::vector<Interval> a, b;
+      firstLeaves(lin, ray, 0.0f, 1e4f, 32, a);
+      firstLeaves(o, ray, 0.0f, 1e4f, 32, b);
+      ASSERT_EQ(a.size(), b.size());
+      for (std::size_t j = 0; j < a.size(); ++j)
+        EXPECT_EQ(a[j].enter, b[j].enter) << "trial " << trial << " ray " << r << " leaf " << j;
+    }
+  }
+  EXPECT_GT(interior, 0);
+  EXPECT_GT(swapped, 0); // some eyes do reorder
+  EXPECT_TRUE(orderForEye(LinearBvh{}, glm::vec3(0.0f)).empty());
+}
+
 TEST(Bvh, ParallelBuildEqualsSerialBuild)
 {
   // Enough boxes (about 19 k of a 48x40x20 tiling) that the top levels are
