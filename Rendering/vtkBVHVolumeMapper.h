@@ -56,7 +56,8 @@ public:
     DIAGNOSTIC_SAMPLES = 2,   ///< per-pixel samples taken, as a heat ramp
     DIAGNOSTIC_USEFUL_SAMPLES = 3, ///< samples that read a positive opacity (composite)
     DIAGNOSTIC_MISSED_SAMPLES = 4, ///< verification: positive-opacity samples skipping would drop
-    DIAGNOSTIC_WALK_ONLY = 5 ///< cost probe: every ray walks the BVH, then takes every sample
+    DIAGNOSTIC_WALK_ONLY = 5, ///< cost probe: every ray walks the BVH, then takes every sample
+    DIAGNOSTIC_NEEDED_NODES = 6 ///< BVH nodes one query over only the marched part of the ray visits
   };
 
   ///@{
@@ -123,8 +124,11 @@ public:
   /// (R = lowest byte) instead of the ramp, for benchmarks.
   /// DIAGNOSTIC_WALK_ONLY renders the normal image (that of skipping off) but
   /// every ray still runs its BVH walks: its frame time minus skipping off's
-  /// is what the walks cost (a benchmark probe).
-  vtkSetClampMacro(DiagnosticMode, int, DIAGNOSTIC_OFF, DIAGNOSTIC_WALK_ONLY);
+  /// is what the walks cost (a benchmark probe). DIAGNOSTIC_NEEDED_NODES
+  /// counts the nodes a single walk over only the part of the ray that was
+  /// marched (to early termination or the last interval) visits: against
+  /// DIAGNOSTIC_BVH_NODES, what walking the whole ray up front costs.
+  vtkSetClampMacro(DiagnosticMode, int, DIAGNOSTIC_OFF, DIAGNOSTIC_NEEDED_NODES);
   vtkGetMacro(DiagnosticMode, int);
   vtkSetClampMacro(DiagnosticScale, double, 1.0, 1.0e9);
   vtkGetMacro(DiagnosticScale, double);

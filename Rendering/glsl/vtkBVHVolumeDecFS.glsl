@@ -45,3 +45,6 @@ void bvhCollect(vec3 pos, float t0)
   }
   g_bvhNext = 0;
 }
+// DIAGNOSTIC 6: where the ray's skipping started (position, step index).
+vec3 g_bvhStartPos = vec3(0.0);
+float g_bvhStartT = 0.0;

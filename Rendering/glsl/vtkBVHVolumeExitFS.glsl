@@ -3,15 +3,27 @@
   // positive opacity (composite blending), 4 = verification: every sample is
   // taken and the count is of samples with positive opacity that skipping
   // would have dropped (0 everywhere = lossless; composite blending), 5 = cost
-  // probe: the normal image, every sample taken after the ray's BVH walk.
+  // probe: the normal image, every sample taken after the ray's BVH walk,
+  // 6 = BVH nodes one query over only the marched part of the ray visits.
   // BVH_DIAGNOSTIC_COUNT 0 draws a
   // heat ramp over in_bvhDiagnosticScale; 1 writes the exact count as a
   // 24-bit integer in RGB (R lowest byte), for benchmarks.
 // The sink is read, so the jump loop's use of each position stays.
   g_fragColor.a += float(g_bvhFold) * 1.0e-30;
+#if BVH_DIAGNOSTIC == 6
+  // The nodes one query over only the part of the ray that was marched (up
+  // to early termination or the last interval) visits: what a walk that
+  // knew where the ray ends would cost.
+  g_bvhNodesVisited = 0;
+  if (in_bvhActive != 0)
+  {
+    bvhFirstLeaves(g_bvhStartPos * in_bvhTexToVoxel - 0.5, g_dirStep * in_bvhTexToVoxel, 0.0,
+      g_currentT - g_bvhStartT + 1.0);
+  }
+#endif
 #if BVH_DIAGNOSTIC && BVH_DIAGNOSTIC != 5
   {
-    int bvhCount = BVH_DIAGNOSTIC == 1 ? g_bvhNodesVisited
+    int bvhCount = (BVH_DIAGNOSTIC == 1 || BVH_DIAGNOSTIC == 6) ? g_bvhNodesVisited
       : (BVH_DIAGNOSTIC == 2 ? g_bvhSamples : (BVH_DIAGNOSTIC == 3 ? g_bvhUseful : g_bvhMissed));
 #if BVH_DIAGNOSTIC_COUNT
     g_fragColor = vec4(float(bvhCount % 256), float((bvhCount / 256) % 256),

@@ -5,6 +5,8 @@
   g_bvhIntervals = 0;
   g_bvhNext = 0;
   g_bvhMore = false;
+  g_bvhStartPos = g_dataPos;
+  g_bvhStartT = g_currentT;
   if (in_bvhActive != 0)
   {
     bvhCollect(g_dataPos, g_currentT);
