@@ -19,8 +19,10 @@ set_tests_properties(LosslessInLoopRequery PROPERTIES LABELS rendering TIMEOUT 9
   ENVIRONMENT "BVHV_TEST_REQUERY=1;BVHV_TEST_INTERVALS=2")
 
 # Stiff and extreme cases, bad input and lifecycle (issue 6): ESS on = ESS off
-# = stock on each, clear errors on bad input.
-add_executable(TestStiffCases TestStiffCases.cxx RenderHelpers.h)
+# = stock on each, clear errors on bad input. One program; the test files are
+# listed in the order their tests run (Stiff, BadInput, Lifecycle).
+add_executable(TestStiffCases TestStiffCases.cxx TestBadInput.cxx TestLifecycle.cxx
+  StiffCaseHelpers.cxx StiffCaseHelpers.h RenderHelpers.h)
 target_link_libraries(TestStiffCases PRIVATE
   BVHVolume::Rendering BVHVolumeTestData GTest::gtest GTest::gtest_main
   VTK::CommonCore VTK::CommonDataModel VTK::CommonTransforms VTK::FiltersSources

@@ -1,0 +1,216 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Lifecycle (issue 6, part of the TestStiffCases program: StiffCaseHelpers.h
+// says what its files share): the lifecycle cases (Lifecycle.*) edit,
+// release, share and toggle. Host and GPU memory stay flat over a thousand
+// transfer function edits; after a release, a remove and re-add, an ESS
+// toggle, and in two windows sharing one mapper, every frame equals the stock
+// vtkOpenGLGPUVolumeRayCastMapper's.
+#include "StiffCaseHelpers.h"
+
+#include "vtkBVHVolumeMapper.h"
+
+#include <vtkOpenGLGPUVolumeRayCastMapper.h>
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <initializer_list>
+#include <string>
+#include <vector>
+
+using namespace bvhv::test;
+using namespace bvhv::stiff;
+
+namespace
+{
+// ---------------------------------------------------------------- lifecycle
+
+long residentKiB()
+{
+  std::ifstream status("/proc/self/status");
+  std::string line;
+  while (std::getline(status, line))
+  {
+    if (line.rfind("VmRSS:", 0) == 0)
+    {
+      return std::atol(line.c_str() + 6);
+    }
+  }
+  return -1;
+}
+
+/// A volume showing `s` through `mapper` (ESS forced on), kept in the
+/// renderers given, which look through the case's camera.
+vtkSmartPointer<vtkVolume> showVolume(
+  vtkBVHVolumeMapper* mapper, const Case& s, std::initializer_list<vtkRenderer*> renderers)
+{
+  mapper->SetMaxActiveFraction(1.0);
+  mapper->SetInputData(s.image);
+  auto volume = vtkSmartPointer<vtkVolume>::New();
+  volume->SetMapper(mapper);
+  volume->SetProperty(s.property);
+  for (vtkRenderer* r : renderers)
+  {
+    r->AddVolume(volume);
+    r->SetActiveCamera(s.camera);
+  }
+  return volume;
+}
+
+TEST(Lifecycle, ThousandTransferFunctionEdits)
+{
+  // 1000 opacity edits that move a band across the range (the bits change on
+  // most of them: activity, clustering, BVH and upload run each time).
+  // Host memory (RSS) and the mapper's GPU bytes must stay flat.
+  Case s = syntheticSetup(48);
+  const double dir[3] = { 0.6, 0.5, 0.6 };
+  lookAt(s.camera, s.image, dir);
+  vtkRenderWindow* window = sharedWindow(48);
+  vtkRenderer* renderer = sharedRenderer(window);
+  renderer->RemoveAllViewProps();
+  vtkNew<vtkBVHVolumeMapper> mapper;
+  const vtkSmartPointer<vtkVolume> volume = showVolume(mapper, s, { renderer });
+  vtkPiecewiseFunction* o = s.property->GetScalarOpacity();
+  long rss100 = 0, gpu100 = 0, maxGpu = 0;
+  const int edits = 1000;
+  for (int i = 0; i < edits; ++i)
+  {
+    const double c = 20.0 + 160.0 * (0.5 + 0.5 * std::sin(0.37 * i));
+    o->RemoveAllPoints();
+    o->AddPoint(0, 0);
+    o->AddPoint(c - 10, 0);
+    o->AddPoint(c, 0.6);
+    o->AddPoint(c + 10, 0);
+    o->AddPoint(255, 0);
+    window->Render();
+    maxGpu = std::max<long>(maxGpu, mapper->GetGPUMemoryBytes());
+    if (i == 99)
+    {
+      rss100 = residentKiB();
+      gpu100 = mapper->GetGPUMemoryBytes();
+    }
+  }
+  const long rssEnd = residentKiB();
+  std::printf("[lifecycle] %d TF edits: activity passes %lld, clusterings %lld, BVH builds %lld, "
+              "uploads %lld\n[lifecycle] host RSS after edit 100: %ld KiB, after %d: %ld KiB "
+              "(%+ld KiB); mapper host bytes %lld; BVH texture bytes after edit 100: %ld, at the "
+              "end: %lld, max %ld\n",
+    edits, (long long)mapper->GetActivityPasses(), (long long)mapper->GetClusteringPasses(),
+    (long long)mapper->GetBVHBuilds(), (long long)mapper->GetBVHUploads(), rss100, edits, rssEnd,
+    rssEnd - rss100, (long long)mapper->GetHostMemoryBytes(), gpu100,
+    (long long)mapper->GetGPUMemoryBytes(), maxGpu);
+  EXPECT_GT(mapper->GetClusteringPasses(), edits / 2) << "the edits should change the bits";
+  // 900 rebuilds leaking even 10 KiB each would add 9 MiB. Under
+  // AddressSanitizer freed blocks sit in its quarantine (RSS grows by design)
+  // and LeakSanitizer checks for leaks at exit instead.
+#if defined(__SANITIZE_ADDRESS__)
+  std::printf("[lifecycle] AddressSanitizer build: RSS not checked (quarantine), LSan checks leaks\n");
+#else
+  EXPECT_LT(rssEnd - rss100, 4 * 1024) << "host memory grows with TF edits";
+#endif
+  EXPECT_LE(maxGpu, 16 * 4096 * 4) << "the node texture should stay a few rows";
+  renderer->RemoveAllViewProps();
+}
+
+TEST(Lifecycle, ReleaseRemoveReAddToggle)
+{
+  Case s = syntheticSetup(48);
+  const double dir[3] = { -0.6, 0.5, 0.4 };
+  lookAt(s.camera, s.image, dir);
+  vtkRenderWindow* window = sharedWindow(kWindow);
+  vtkRenderer* renderer = sharedRenderer(window);
+  vtkNew<vtkOpenGLGPUVolumeRayCastMapper> stock;
+  const std::vector<unsigned char> reference = renderWith(stock, s, window).pixels;
+
+  renderer->RemoveAllViewProps();
+  vtkNew<vtkBVHVolumeMapper> mapper;
+  const vtkSmartPointer<vtkVolume> volume = showVolume(mapper, s, { renderer });
+  auto frame = [&](const char* what, bool expectSkipping) {
+    window->Render();
+    const ImageDiff d = compareImages(grabRGBA(window), reference);
+    std::printf("[lifecycle] %-38s vs stock max %d | %s | uploads %lld\n", what, d.maxAbs,
+      mapper->GetSkippingStatus(), (long long)mapper->GetBVHUploads());
+    EXPECT_EQ(d.maxAbs, 0) << what;
+    EXPECT_GT(d.covered, 0) << what;
+    EXPECT_EQ(mapper->GetSkippingActive(), expectSkipping) << what << ": " << mapper->GetSkippingStatus();
+  };
+  frame("first frame", true);
+  const vtkIdType uploads = mapper->GetBVHUploads();
+  mapper->ReleaseGraphicsResources(window);
+  frame("after ReleaseGraphicsResources", true);
+  EXPECT_EQ(mapper->GetBVHUploads(), uploads + 1) << "the node texture is uploaded again";
+  // (vtkRenderWindow::ReleaseGraphicsResources followed by another render
+  // breaks VTK 9.2's own GL state with the stock mapper alone: not tested.)
+  volume->ReleaseGraphicsResources(window);
+  frame("after the volume released its resources", true);
+  renderer->RemoveVolume(volume);
+  window->Render();
+  renderer->AddVolume(volume);
+  frame("volume removed and re-added", true);
+  mapper->SetEmptySpaceSkipping(false);
+  frame("ESS toggled off", false);
+  mapper->SetEmptySpaceSkipping(true);
+  frame("ESS toggled on again", true);
+  mapper->SetClusteringMethod(vtkBVHVolumeMapper::SAT_CUBES);
+  mapper->SetRegionSize(16);
+  frame("SAT cubes, region size 16", true);
+  renderer->RemoveAllViewProps();
+}
+
+TEST(Lifecycle, TwoWindowsShareOneMapper)
+{
+  // One mapper (one volume) shown in two render windows, i.e. two GL
+  // contexts: the node texture follows the context.
+  Case s = syntheticSetup(48);
+  const double dir[3] = { 0.4, -0.5, -0.7 };
+  lookAt(s.camera, s.image, dir);
+  vtkRenderWindow* first = sharedWindow(kWindow);
+  vtkNew<vtkOpenGLGPUVolumeRayCastMapper> stock;
+  const std::vector<unsigned char> reference = renderWith(stock, s, first).pixels;
+  vtkRenderer* r1 = sharedRenderer(first);
+  r1->RemoveAllViewProps();
+
+  vtkNew<vtkRenderWindow> second;
+  second->SetOffScreenRendering(1);
+  second->SetMultiSamples(0);
+  second->SetSize(kWindow, kWindow);
+  vtkNew<vtkRenderer> r2;
+  second->AddRenderer(r2);
+
+  vtkNew<vtkBVHVolumeMapper> mapper;
+  const vtkSmartPointer<vtkVolume> volume = showVolume(mapper, s, { r1, r2 });
+  vtkIdType uploadsAfterRound0 = 0;
+  for (int round = 0; round < 2; ++round)
+  {
+    if (round == 1)
+    {
+      uploadsAfterRound0 = mapper->GetBVHUploads();
+    }
+    for (vtkRenderWindow* w : { first, static_cast<vtkRenderWindow*>(second) })
+    {
+      w->Render();
+      const ImageDiff d = compareImages(grabRGBA(w), reference);
+      std::printf("[lifecycle] round %d, window %s: vs stock max %d | %s | uploads %lld\n", round,
+        w == first ? "1" : "2", d.maxAbs, mapper->GetSkippingStatus(),
+        (long long)mapper->GetBVHUploads());
+      EXPECT_EQ(d.maxAbs, 0);
+      EXPECT_GT(d.covered, 0);
+      EXPECT_TRUE(mapper->GetSkippingActive()) << mapper->GetSkippingStatus();
+    }
+  }
+  // VTK's GPU mapper keeps one context's resources: switching windows makes
+  // it call ReleaseGraphicsResources(previous window) (and re-upload the
+  // volume), so the node texture is uploaded once per switch, never more.
+  EXPECT_LE(mapper->GetBVHUploads(), 4);
+  r2->RemoveAllViewProps();
+  second->Finalize();
+  std::printf("[lifecycle] uploads over 4 frames in 2 windows: %lld\n",
+    (long long)mapper->GetBVHUploads());
+  r1->RemoveAllViewProps();
+}
+
+} // namespace
