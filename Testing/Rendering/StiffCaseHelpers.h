@@ -103,7 +103,7 @@ vtkSmartPointer<vtkImageData> blobs(int nx, int ny, int nz, double bg = 0.0, dou
 /// two bumps.
 void bumpsTF(vtkVolumeProperty* property, double lo, double hi);
 
-/// What one case sets up before the three renders.
+/// What one case sets up before the four renders.
 struct Case
 {
   vtkSmartPointer<vtkImageData> image;
@@ -132,7 +132,7 @@ struct Rendered
 
 Rendered renderWith(vtkGPUVolumeRayCastMapper* mapper, const Case& s, vtkRenderWindow* window);
 
-/// Renders stock, ESS off, ESS on; prints and checks.
+/// Renders stock, ESS off, ESS on, tight boxes; prints and checks.
 void checkCase(const std::string& name, const Case& s);
 
 /// The blob volume, n^3 unsigned char, with bumpsTF over 0..200.
