@@ -7,9 +7,11 @@ set(private_classes
   vtkBVHVolumeShaderPass)
 
 set(private_sources
-  vtkBVHVolumeActivity.cxx)
+  vtkBVHVolumeActivity.cxx
+  vtkBVHVolumeNodeTextures.cxx)
 set(private_headers
-  vtkBVHVolumeActivity.h)
+  vtkBVHVolumeActivity.h
+  vtkBVHVolumeNodeTextures.h)
 
 # GLSL snippets become C strings (vtkBVHVolumeQueryFS etc.).
 set(shader_files

@@ -2,16 +2,15 @@
 #include "vtkBVHVolumeMapper.h"
 
 #include "vtkBVHVolumeActivity.h"
+#include "vtkBVHVolumeNodeTextures.h"
 #include "vtkBVHVolumeShaderPass.h"
 
 #include "vtkAlgorithm.h"
-#include "vtkCamera.h"
 #include "vtkDataArray.h"
 #include "vtkDataObject.h"
 #include "vtkImageData.h"
 #include "vtkInformation.h"
 #include "vtkMatrix3x3.h"
-#include "vtkMatrix4x4.h"
 #include "vtkMultiVolume.h"
 #include "vtkNew.h"
 #include "vtkObjectFactory.h"
@@ -33,8 +32,6 @@
 #include "RegionGrid.h"
 
 #include <algorithm>
-#include <cstdint>
-#include <cstdlib>
 #include <chrono>
 #include <map>
 #include <set>
@@ -62,55 +59,6 @@ bvhv::ParallelFor smpParallelFor()
   };
 }
 
-constexpr int kNodeTextureWidthLog2 = 12; // the shader's BVH_TEX_WIDTH_LOG2
-constexpr int kNodeTextureWidth = 1 << kNodeTextureWidthLog2; // texels per row
-
-// Benchmark probe (issue 7), read per render: the node texture's layout, the
-// shader's BVH_NODE_LAYOUT. 0 = two texels per node; 1 = one texel (16-bit
-// bounds, bvhv::packCompactNodes); 2 = one texel, and the walk fetches both
-// successors of a node before testing it. 1 and 2 fall back to 0 when a
-// bound does not fit 16 bits. Every layout walks the same nodes.
-int nodeLayoutProbe()
-{
-  const char* v = std::getenv("BVHV_NODE_LAYOUT");
-  return v ? std::max(0, std::min(2, std::atoi(v))) : 0;
-}
-
-// Benchmark probe (issue 7), read per render: BVHV_VIEW_ORDER=1 lays the
-// node array out again whenever the camera moves so that every interior
-// node's child nearer the eye comes first (bvhv::orderForEye), re-uploaded
-// when the order changes. Same leaves, same samples: only the walk's order.
-bool viewOrderProbe()
-{
-  const char* v = std::getenv("BVHV_VIEW_ORDER");
-  return v && std::atoi(v) > 0;
-}
-
-// The camera's eye in the input's voxel index space; for a parallel
-// projection a point far back along the direction of projection.
-glm::vec3 eyeInVoxels(vtkRenderer* ren, vtkVolume* vol, vtkImageData* input)
-{
-  vtkCamera* cam = ren->GetActiveCamera();
-  double eye[3];
-  cam->GetPosition(eye);
-  if (cam->GetParallelProjection())
-  {
-    double dop[3];
-    cam->GetDirectionOfProjection(dop);
-    const double farAway = 1.0e6 * (1.0 + input->GetLength());
-    for (int a = 0; a < 3; ++a)
-      eye[a] -= farAway * dop[a];
-  }
-  vtkNew<vtkMatrix4x4> inverse;
-  vtkMatrix4x4::Invert(vol->GetMatrix(), inverse);
-  const double world[4] = { eye[0], eye[1], eye[2], 1.0 };
-  double local[4];
-  inverse->MultiplyPoint(world, local);
-  double ijk[3];
-  const double p[3] = { local[0] / local[3], local[1] / local[3], local[2] / local[3] };
-  input->TransformPhysicalPointToContinuousIndex(p, ijk);
-  return glm::vec3(float(ijk[0]), float(ijk[1]), float(ijk[2]));
-}
 } // namespace
 
 class vtkBVHVolumeMapper::vtkInternals
@@ -135,28 +83,10 @@ public:
   // What the activity bits were computed from.
   std::string ActivityKey;
 
-  // Node textures, one per GL context (a mapper shown in several windows),
-  // each with the BVH build it holds; NodeTexture is this frame's.
-  struct Upload
-  {
-    vtkSmartPointer<vtkTextureObject> Texture;
-    unsigned long long Build = ~0ull;
-    int Layout = -1; // BVH_NODE_LAYOUT of the texels it holds
-    std::uint64_t OrderKey = 0; // BVHV_VIEW_ORDER: which child order it holds (0: the built one)
-  };
-  std::map<vtkWindow*, Upload> Uploads;
+  // The node texture of each GL context (a mapper shown in several
+  // windows); NodeTexture is this frame's.
+  bvhv::rendering::NodeTextures Textures;
   vtkTextureObject* NodeTexture = nullptr;
-
-  /// Bytes of every context's node texture (RGBA32UI: 16 per texel).
-  vtkIdType uploadedBytes() const
-  {
-    vtkIdType bytes = 0;
-    for (const auto& u : this->Uploads)
-    {
-      bytes += static_cast<vtkIdType>(u.second.Texture->GetWidth()) * u.second.Texture->GetHeight() * 16;
-    }
-    return bytes;
-  }
 
   // GL_MAX_3D_TEXTURE_SIZE of the window it was queried in.
   vtkWindow* LimitWindow = nullptr;
@@ -198,18 +128,10 @@ void vtkBVHVolumeMapper::ReleaseGraphicsResources(vtkWindow* window)
 {
   // VTK calls this per window (also when one is finalized): release that
   // window's node texture only.
-  auto& uploads = this->Internals->Uploads;
-  auto it = uploads.find(window);
-  if (it != uploads.end())
-  {
-    if (this->Internals->NodeTexture == it->second.Texture.GetPointer())
-    {
-      this->Internals->NodeTexture = nullptr;
-    }
-    it->second.Texture->ReleaseGraphicsResources(window);
-    uploads.erase(it);
-  }
-  this->GPUMemoryBytes = this->Internals->uploadedBytes();
+  this->Internals->Textures.release(window);
+  // This frame's texture may have been that window's.
+  this->Internals->NodeTexture = nullptr;
+  this->GPUMemoryBytes = this->Internals->Textures.bytes();
   this->Superclass::ReleaseGraphicsResources(window);
 }
 
@@ -457,79 +379,31 @@ void vtkBVHVolumeMapper::UpdateSkipping(vtkRenderer* ren, vtkVolume* vol)
 
   // Upload the node array when it changed (or the context did).
   vtkOpenGLRenderWindow* context = vtkOpenGLRenderWindow::SafeDownCast(ren->GetRenderWindow());
-  const unsigned long long build = in.Skipper.counters().bvhBuilds;
-  vtkInternals::Upload& slot = in.Uploads[context];
-  in.NodeTexture = slot.Texture;
-  const bvhv::LinearBvh* tree = &in.Skipper.bvh();
-  bvhv::LinearBvh ordered;
-  std::uint64_t orderKey = 0;
-  if (viewOrderProbe() && !tree->empty())
+  const auto t0 = std::chrono::steady_clock::now();
+  glm::vec3 eye(0.0f);
+  const bool viewOrder = bvhv::rendering::viewOrderProbe();
+  if (viewOrder)
   {
-    ordered = bvhv::orderForEye(*tree, eyeInVoxels(ren, vol, input));
-    tree = &ordered;
-    orderKey = 1469598103934665603ull; // FNV-1a over the links: the order
-    for (const auto& n : ordered.nodes)
-    {
-      orderKey = (orderKey ^ n.link) * 1099511628211ull;
-    }
+    eye = bvhv::rendering::eyeInVoxels(ren, vol, input);
   }
-  const auto& nodes = tree->nodes;
-  const int layout = nodeLayoutProbe() != 0 && bvhv::compactRepresentable(nodes) ? nodeLayoutProbe() : 0;
-  if (!slot.Texture || slot.Build != build || slot.Layout != layout || slot.OrderKey != orderKey)
+  const bvhv::rendering::NodeTextures::Result nodes = in.Textures.update(context,
+    in.Skipper.bvh(), in.Skipper.counters().bvhBuilds, bvhv::rendering::nodeLayoutProbe(),
+    viewOrder ? &eye : nullptr);
+  in.NodeTexture = nodes.texture;
+  if (!nodes.texture)
   {
-    auto t0 = std::chrono::steady_clock::now();
-    std::vector<bvhv::GpuBvhNode> upload(nodes.begin(), nodes.end());
-    if (upload.empty())
-    {
-      // Nothing active: one leaf no ray can enter (lo > hi on every axis).
-      bvhv::GpuBvhNode none{};
-      none.lo[0] = none.lo[1] = none.lo[2] = 0x7FFFFFFFu;
-      none.link = bvhv::kLeafLink;
-      none.payload = 1; // skip index = node count
-      upload.push_back(none);
-    }
-    const int perNode = layout == 0 ? 2 : 1; // texels
-    const int texels = static_cast<int>(upload.size()) * perNode;
-    const int width = kNodeTextureWidth; // fixed: the shader indexes with shifts
-    const int height = (texels + width - 1) / width;
-    upload.resize(static_cast<std::size_t>(width) * height / perNode); // whole rows
-    std::vector<bvhv::CompactBvhNode> compact;
-    if (layout != 0)
-    {
-      compact = bvhv::packCompactNodes(upload); // the placeholder saturates, still empty
-    }
-    const void* texelData = layout == 0 ? static_cast<const void*>(upload.data())
-                                        : static_cast<const void*>(compact.data());
-    if (!slot.Texture)
-    {
-      slot.Texture = vtkSmartPointer<vtkTextureObject>::New();
-      slot.Texture->SetContext(context);
-      in.NodeTexture = slot.Texture;
-    }
-    in.NodeTexture->SetInternalFormat(GL_RGBA32UI);
-    in.NodeTexture->SetFormat(GL_RGBA_INTEGER);
-    in.NodeTexture->SetDataType(GL_UNSIGNED_INT);
-    in.NodeTexture->SetMinificationFilter(vtkTextureObject::Nearest);
-    in.NodeTexture->SetMagnificationFilter(vtkTextureObject::Nearest);
-    in.NodeTexture->SetWrapS(vtkTextureObject::ClampToEdge);
-    in.NodeTexture->SetWrapT(vtkTextureObject::ClampToEdge);
-    if (!in.NodeTexture->Create2DFromRaw(static_cast<unsigned int>(width),
-          static_cast<unsigned int>(height), 4, VTK_UNSIGNED_INT, const_cast<void*>(texelData)))
-    {
-      in.Uploads.erase(context);
-      in.NodeTexture = nullptr;
-      vtkErrorMacro(<< "Could not upload the BVH node texture (" << width << " x " << height
-                    << " RGBA32UI).");
-      off("off: the BVH node texture could not be created");
-      return;
-    }
-    slot.Build = build;
-    slot.Layout = layout;
-    slot.OrderKey = orderKey;
-    this->GPUMemoryBytes = in.uploadedBytes();
+    vtkErrorMacro(<< nodes.error);
+    this->GPUMemoryBytes = in.Textures.bytes();
+    off("off: the BVH node texture could not be created");
+    return;
+  }
+  if (nodes.uploaded)
+  {
+    this->GPUMemoryBytes = in.Textures.bytes();
     this->LastUploadTime = msSince(t0);
     ++this->BVHUploads;
   }
+  const int layout = nodes.layout;
 
   for (int a = 0; a < 3; ++a)
   {

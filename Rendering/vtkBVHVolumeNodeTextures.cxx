@@ -1,0 +1,163 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "vtkBVHVolumeNodeTextures.h"
+
+#include "vtkCamera.h"
+#include "vtkImageData.h"
+#include "vtkMatrix4x4.h"
+#include "vtkNew.h"
+#include "vtkOpenGLRenderWindow.h"
+#include "vtkRenderer.h"
+#include "vtkTextureObject.h"
+#include "vtkVolume.h"
+#include "vtk_glew.h"
+
+#include <algorithm>
+#include <cstdlib>
+#include <vector>
+
+namespace bvhv
+{
+namespace rendering
+{
+
+namespace
+{
+constexpr int kNodeTextureWidthLog2 = 12; // the shader's BVH_TEX_WIDTH_LOG2
+constexpr int kNodeTextureWidth = 1 << kNodeTextureWidthLog2; // texels per row
+} // namespace
+
+int nodeLayoutProbe()
+{
+  const char* v = std::getenv("BVHV_NODE_LAYOUT");
+  return v ? std::max(0, std::min(2, std::atoi(v))) : 0;
+}
+
+bool viewOrderProbe()
+{
+  const char* v = std::getenv("BVHV_VIEW_ORDER");
+  return v && std::atoi(v) > 0;
+}
+
+glm::vec3 eyeInVoxels(vtkRenderer* ren, vtkVolume* vol, vtkImageData* input)
+{
+  vtkCamera* cam = ren->GetActiveCamera();
+  double eye[3];
+  cam->GetPosition(eye);
+  if (cam->GetParallelProjection())
+  {
+    double dop[3];
+    cam->GetDirectionOfProjection(dop);
+    const double farAway = 1.0e6 * (1.0 + input->GetLength());
+    for (int a = 0; a < 3; ++a)
+      eye[a] -= farAway * dop[a];
+  }
+  vtkNew<vtkMatrix4x4> inverse;
+  vtkMatrix4x4::Invert(vol->GetMatrix(), inverse);
+  const double world[4] = { eye[0], eye[1], eye[2], 1.0 };
+  double local[4];
+  inverse->MultiplyPoint(world, local);
+  double ijk[3];
+  const double p[3] = { local[0] / local[3], local[1] / local[3], local[2] / local[3] };
+  input->TransformPhysicalPointToContinuousIndex(p, ijk);
+  return glm::vec3(float(ijk[0]), float(ijk[1]), float(ijk[2]));
+}
+
+NodeTextures::Result NodeTextures::update(vtkOpenGLRenderWindow* context, const LinearBvh& built,
+  unsigned long long build, int layoutWanted, const glm::vec3* eye)
+{
+  Slot& slot = this->Slots[context];
+  const LinearBvh* tree = &built;
+  LinearBvh ordered;
+  std::uint64_t orderKey = 0;
+  if (eye && !built.empty())
+  {
+    ordered = orderForEye(built, *eye);
+    tree = &ordered;
+    orderKey = 1469598103934665603ull; // FNV-1a over the links: the order
+    for (const auto& n : ordered.nodes)
+    {
+      orderKey = (orderKey ^ n.link) * 1099511628211ull;
+    }
+  }
+  const auto& nodes = tree->nodes;
+  Result r;
+  r.layout = layoutWanted != 0 && compactRepresentable(nodes) ? layoutWanted : 0;
+  r.texture = slot.Texture;
+  if (slot.Texture && slot.Build == build && slot.Layout == r.layout && slot.OrderKey == orderKey)
+  {
+    return r;
+  }
+  std::vector<GpuBvhNode> upload(nodes.begin(), nodes.end());
+  if (upload.empty())
+  {
+    // Nothing active: one leaf no ray can enter (lo > hi on every axis).
+    GpuBvhNode none{};
+    none.lo[0] = none.lo[1] = none.lo[2] = 0x7FFFFFFFu;
+    none.link = kLeafLink;
+    none.payload = 1; // skip index = node count
+    upload.push_back(none);
+  }
+  const int perNode = r.layout == 0 ? 2 : 1; // texels
+  const int texels = static_cast<int>(upload.size()) * perNode;
+  const int width = kNodeTextureWidth; // fixed: the shader indexes with shifts
+  const int height = (texels + width - 1) / width;
+  upload.resize(static_cast<std::size_t>(width) * height / perNode); // whole rows
+  std::vector<CompactBvhNode> compact;
+  if (r.layout != 0)
+  {
+    compact = packCompactNodes(upload); // the placeholder saturates, still empty
+  }
+  void* texelData = r.layout == 0 ? static_cast<void*>(upload.data())
+                                  : static_cast<void*>(compact.data());
+  if (!slot.Texture)
+  {
+    slot.Texture = vtkSmartPointer<vtkTextureObject>::New();
+    slot.Texture->SetContext(context);
+  }
+  vtkTextureObject* t = slot.Texture;
+  t->SetInternalFormat(GL_RGBA32UI);
+  t->SetFormat(GL_RGBA_INTEGER);
+  t->SetDataType(GL_UNSIGNED_INT);
+  t->SetMinificationFilter(vtkTextureObject::Nearest);
+  t->SetMagnificationFilter(vtkTextureObject::Nearest);
+  t->SetWrapS(vtkTextureObject::ClampToEdge);
+  t->SetWrapT(vtkTextureObject::ClampToEdge);
+  if (!t->Create2DFromRaw(static_cast<unsigned int>(width), static_cast<unsigned int>(height), 4,
+        VTK_UNSIGNED_INT, texelData))
+  {
+    this->Slots.erase(context);
+    r.texture = nullptr;
+    r.error = "Could not upload the BVH node texture (" + std::to_string(width) + " x " +
+      std::to_string(height) + " RGBA32UI).";
+    return r;
+  }
+  slot.Build = build;
+  slot.Layout = r.layout;
+  slot.OrderKey = orderKey;
+  r.texture = t;
+  r.uploaded = true;
+  return r;
+}
+
+void NodeTextures::release(vtkWindow* window)
+{
+  auto it = this->Slots.find(window);
+  if (it != this->Slots.end())
+  {
+    it->second.Texture->ReleaseGraphicsResources(window);
+    this->Slots.erase(it);
+  }
+}
+
+vtkIdType NodeTextures::bytes() const
+{
+  vtkIdType bytes = 0;
+  for (const auto& s : this->Slots)
+  {
+    bytes += static_cast<vtkIdType>(s.second.Texture->GetWidth()) * s.second.Texture->GetHeight() * 16;
+  }
+  return bytes;
+}
+
+} // namespace rendering
+} // namespace bvhv

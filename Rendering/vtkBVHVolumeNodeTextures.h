@@ -1,0 +1,92 @@
+// SPDX-License-Identifier: BSD-3-Clause
+/**
+ * @file vtkBVHVolumeNodeTextures.h
+ * @brief The BVH node array on the GPU (internal): one RGBA32UI texture per
+ * GL context, kept until the tree, its layout or its order changes.
+ *
+ * The texture is 4096 texels wide (the shader indexes with shifts,
+ * BVH_TEX_WIDTH_LOG2 12) and whole rows high. An empty tree uploads one leaf
+ * no ray can enter (lo > hi), so the shader never reads an empty texture.
+ *
+ * Two benchmark probes (issue 7) are read here, per render:
+ * - BVHV_NODE_LAYOUT (0 default, 1, 2): the shader's BVH_NODE_LAYOUT. 0 = two
+ *   texels per node (bvhv::GpuBvhNode); 1 = one texel (bvhv::packCompactNodes,
+ *   16-bit bounds); 2 = one texel, and the walk fetches both successors of a
+ *   node before testing it. 1 and 2 fall back to 0 when a bound does not fit
+ *   16 bits.
+ * - BVHV_VIEW_ORDER=1: the array re-laid near child first for the camera's
+ *   eye (bvhv::orderForEye), re-uploaded when the order changes.
+ * Every layout and order walks to the same leaves and samples.
+ */
+#ifndef vtkBVHVolumeNodeTextures_h
+#define vtkBVHVolumeNodeTextures_h
+
+#include "LinearBvh.h"
+
+#include "vtkSmartPointer.h"
+#include "vtkType.h"
+
+#include <glm/glm.hpp>
+
+#include <cstdint>
+#include <map>
+#include <string>
+
+class vtkImageData;
+class vtkOpenGLRenderWindow;
+class vtkRenderer;
+class vtkTextureObject;
+class vtkVolume;
+class vtkWindow;
+
+namespace bvhv
+{
+namespace rendering
+{
+
+/// BVHV_NODE_LAYOUT (0..2; 0 when unset).
+int nodeLayoutProbe();
+/// BVHV_VIEW_ORDER > 0.
+bool viewOrderProbe();
+/// The camera's eye in the input's voxel index space; for a parallel
+/// projection a point far back along the direction of projection.
+glm::vec3 eyeInVoxels(vtkRenderer* ren, vtkVolume* vol, vtkImageData* input);
+
+class NodeTextures
+{
+public:
+  struct Result
+  {
+    vtkTextureObject* texture = nullptr; // null: the upload failed (see error)
+    int layout = 0;                      // the layout the texture holds
+    bool uploaded = false;               // this call uploaded
+    std::string error;
+  };
+
+  /// Makes `context`'s texture hold `tree` (build number `build`, the
+  /// skipper's counter) in `layout` (falls back to 0 when the bounds do not
+  /// fit), near child first for `eye` when it is given.
+  Result update(vtkOpenGLRenderWindow* context, const LinearBvh& tree, unsigned long long build,
+    int layout, const glm::vec3* eye);
+
+  /// Releases `window`'s texture (VTK calls ReleaseGraphicsResources per window).
+  void release(vtkWindow* window);
+
+  /// Bytes of every context's texture (16 per texel).
+  vtkIdType bytes() const;
+
+private:
+  struct Slot
+  {
+    vtkSmartPointer<vtkTextureObject> Texture;
+    unsigned long long Build = ~0ull;
+    int Layout = -1;            // BVH_NODE_LAYOUT of the texels it holds
+    std::uint64_t OrderKey = 0; // which child order it holds (0: the built one)
+  };
+  std::map<vtkWindow*, Slot> Slots;
+};
+
+} // namespace rendering
+} // namespace bvhv
+
+#endif
