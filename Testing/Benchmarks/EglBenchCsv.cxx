@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// --csv FILE: the bvhv_bench.py schema (Testing/Benchmarks/bvhv_bench.py,
-// FIELDS), so that `bvhv_bench.py --report DIR` turns a GPU run into the same
+// --csv FILE: the bvhv_bench.py schema (Testing/Benchmarks/bvhv_bench_lib/
+// results.py, FIELDS), so that `bvhv_bench.py --report DIR` turns a GPU run into the same
 // tables and plots. Per volume and window: a reference at the finest sample
 // distance / refFactor (stock mapper, every view), then the stock mapper at
 // each sample distance, vtkBVHVolumeMapper with skipping off (0.5 voxel) and
@@ -311,7 +311,7 @@ void csvSweep(FILE* f, Bench& bench, const CsvCase& c, int views, const CsvSweep
     }
     if (cf.ess && c.tf == "hide" && m->GetSkippingActive())
     {
-      // TF edit: the opacity points move up by 3% of the range (bvhv_bench.py's EDIT_SHIFT)
+      // TF edit: the opacity points move up by 3% of the range (bvhv_bench_lib/common.py's EDIT_SHIFT)
       vtkPiecewiseFunction* o = c.prop->GetScalarOpacity();
       const double span = c.hi - c.lo;
       const long long passes = m->GetClusteringPasses();
