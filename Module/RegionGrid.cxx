@@ -67,49 +67,34 @@ namespace
 {
 
 template <typename T>
-struct Accumulator
+constexpr T lowestStart()
 {
-  // Integer accumulators in T itself keep the inner loop vectorizable.
-  T lo = std::numeric_limits<T>::has_infinity ? std::numeric_limits<T>::infinity()
+  return std::numeric_limits<T>::has_infinity ? std::numeric_limits<T>::infinity()
                                               : std::numeric_limits<T>::max();
-  T hi = std::numeric_limits<T>::has_infinity ? -std::numeric_limits<T>::infinity()
-                                              : std::numeric_limits<T>::lowest();
-  bool sawNaN = false;
-  bool sawAny = false;
-};
-
-/// Min/max over voxels [lo, hi] (inclusive, coordinates local to the view).
+}
 template <typename T>
-void scanBox(const T* data, glm::ivec3 dims, int comps, glm::ivec3 lo, glm::ivec3 hi,
-  Accumulator<T>* acc)
+constexpr T highestStart()
 {
-  const std::size_t rowLen = static_cast<std::size_t>(hi.x - lo.x + 1);
-  for (int k = lo.z; k <= hi.z; ++k)
+  return std::numeric_limits<T>::has_infinity ? -std::numeric_limits<T>::infinity()
+                                              : std::numeric_limits<T>::lowest();
+}
+
+/// Elementwise min/max (and NaN flags) of `row` into the accumulator rows.
+/// With v NaN both comparisons fail and the accumulators stay.
+template <typename T>
+void foldRow(const T* row, std::size_t n, T* mn, T* mx, std::uint8_t* nan)
+{
+  for (std::size_t i = 0; i < n; ++i)
   {
-    for (int j = lo.y; j <= hi.y; ++j)
+    const T v = row[i];
+    mn[i] = v < mn[i] ? v : mn[i];
+    mx[i] = mx[i] < v ? v : mx[i];
+  }
+  if constexpr (std::numeric_limits<T>::has_quiet_NaN)
+  {
+    for (std::size_t i = 0; i < n; ++i)
     {
-      const T* row = data + ((static_cast<std::size_t>(k) * dims.y + j) * dims.x + lo.x) * comps;
-      for (int c = 0; c < comps; ++c)
-      {
-        T mn = acc[c].lo;
-        T mx = acc[c].hi;
-        bool nan = false;
-        for (std::size_t i = 0; i < rowLen; ++i)
-        {
-          const T v = row[i * comps + c];
-          if constexpr (std::numeric_limits<T>::has_quiet_NaN)
-          {
-            nan |= (v != v);
-          }
-          // With v NaN both comparisons fail and the accumulator stays.
-          mn = v < mn ? v : mn;
-          mx = mx < v ? v : mx;
-        }
-        acc[c].lo = mn;
-        acc[c].hi = mx;
-        acc[c].sawNaN |= nan;
-        acc[c].sawAny = true;
-      }
+      nan[i] |= static_cast<std::uint8_t>(row[i] != row[i]);
     }
   }
 }
@@ -136,44 +121,75 @@ void accumulateTyped(const VolumeView& part, const RegionGridConfig& config, glm
   {
     return;
   }
+  // Region r's apron window along an axis, local to the part; empty when lo > hi.
+  auto window = [&](int ax, int r, int& lo, int& hi) {
+    const int regionLast = std::min((r + 1) * S[ax], volumeDims[ax] - 1);
+    lo = std::max({ r * S[ax] - a, 0, first[ax] }) - first[ax];
+    hi = std::min({ regionLast + a, volumeDims[ax] - 1, last[ax] }) - first[ax];
+  };
   const int comps = part.components;
-  const std::size_t total = static_cast<std::size_t>(span.x) * span.y * span.z;
-  parallel(total, 64, [&](std::size_t begin, std::size_t end) {
-    for (std::size_t n = begin; n < end; ++n)
+  const std::size_t rowLen = static_cast<std::size_t>(part.dims.x) * comps;
+  // One task per (region y, region z): the elementwise min/max of the whole
+  // rows in its y and z windows (long contiguous loops), then each region's
+  // x window of that one row. Same ranges as scanning every region's box.
+  const std::size_t tasks = static_cast<std::size_t>(span.y) * span.z;
+  parallel(tasks, 1, [&](std::size_t begin, std::size_t end) {
+    std::vector<T> mn(rowLen), mx(rowLen);
+    std::vector<std::uint8_t> nan(rowLen);
+    for (std::size_t t = begin; t < end; ++t)
     {
-      const glm::ivec3 r(r0.x + static_cast<int>(n % span.x),
-        r0.y + static_cast<int>((n / span.x) % span.y),
-        r0.z + static_cast<int>(n / (static_cast<std::size_t>(span.x) * span.y)));
-      glm::ivec3 lo, hi;
-      bool emptyBox = false;
-      for (int ax = 0; ax < 3; ++ax)
-      {
-        const int regionLast = std::min((r[ax] + 1) * S[ax], volumeDims[ax] - 1);
-        lo[ax] = std::max({ r[ax] * S[ax] - a, 0, first[ax] }) - first[ax];
-        hi[ax] = std::min({ regionLast + a, volumeDims[ax] - 1, last[ax] }) - first[ax];
-        emptyBox |= lo[ax] > hi[ax];
-      }
-      if (emptyBox)
+      const int ry = r0.y + static_cast<int>(t % span.y);
+      const int rz = r0.z + static_cast<int>(t / span.y);
+      int ylo, yhi, zlo, zhi;
+      window(1, ry, ylo, yhi);
+      window(2, rz, zlo, zhi);
+      if (ylo > yhi || zlo > zhi)
       {
         continue;
       }
-      Accumulator<T> acc[kMaxComponents];
-      scanBox(data, part.dims, comps, lo, hi, acc);
-      const std::size_t region = (static_cast<std::size_t>(r.z) * counts.y + r.y) * counts.x + r.x;
-      bool nan = false;
-      for (int c = 0; c < comps; ++c)
+      std::fill(mn.begin(), mn.end(), lowestStart<T>());
+      std::fill(mx.begin(), mx.end(), highestStart<T>());
+      std::fill(nan.begin(), nan.end(), std::uint8_t(0));
+      for (int k = zlo; k <= zhi; ++k)
       {
-        float* out = &ranges[(region * comps + c) * 2];
-        nan |= acc[c].sawNaN;
-        if (acc[c].lo <= acc[c].hi)
+        for (int j = ylo; j <= yhi; ++j)
         {
-          out[0] = std::min(out[0], floatDown(acc[c].lo));
-          out[1] = std::max(out[1], floatUp(acc[c].hi));
+          foldRow(data + (static_cast<std::size_t>(k) * part.dims.y + j) * rowLen, rowLen,
+            mn.data(), mx.data(), nan.data());
         }
       }
-      if (nan && config.nanPolicy == NonFinitePolicy::MarkActive)
+      for (int rx = r0.x; rx <= r1.x; ++rx)
       {
-        forced[region] = 1;
+        int xlo, xhi;
+        window(0, rx, xlo, xhi);
+        if (xlo > xhi)
+        {
+          continue;
+        }
+        const std::size_t region =
+          (static_cast<std::size_t>(rz) * counts.y + ry) * counts.x + rx;
+        bool sawNaN = false;
+        for (int c = 0; c < comps; ++c)
+        {
+          T lo = lowestStart<T>(), hi = highestStart<T>();
+          for (int i = xlo; i <= xhi; ++i)
+          {
+            const std::size_t e = static_cast<std::size_t>(i) * comps + c;
+            lo = mn[e] < lo ? mn[e] : lo;
+            hi = hi < mx[e] ? mx[e] : hi;
+            sawNaN |= nan[e] != 0;
+          }
+          if (lo <= hi)
+          {
+            float* out = &ranges[(region * comps + c) * 2];
+            out[0] = std::min(out[0], floatDown(lo));
+            out[1] = std::max(out[1], floatUp(hi));
+          }
+        }
+        if (sawNaN && config.nanPolicy == NonFinitePolicy::MarkActive)
+        {
+          forced[region] = 1;
+        }
       }
     }
   });
