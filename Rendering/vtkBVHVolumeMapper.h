@@ -57,7 +57,8 @@ public:
     DIAGNOSTIC_USEFUL_SAMPLES = 3, ///< samples that read a positive opacity (composite)
     DIAGNOSTIC_MISSED_SAMPLES = 4, ///< verification: positive-opacity samples skipping would drop
     DIAGNOSTIC_WALK_ONLY = 5, ///< cost probe: every ray walks the BVH, then takes every sample
-    DIAGNOSTIC_NEEDED_NODES = 6 ///< BVH nodes one query over only the marched part of the ray visits
+    DIAGNOSTIC_NEEDED_NODES = 6, ///< BVH nodes one query over only the marched part of the ray visits
+    DIAGNOSTIC_INTERVALS = 7 ///< intervals entered (each a jump and a re-entry into the sample loop)
   };
 
   ///@{
@@ -128,7 +129,8 @@ public:
   /// counts the nodes a single walk over only the part of the ray that was
   /// marched (to early termination or the last interval) visits: against
   /// DIAGNOSTIC_BVH_NODES, what walking the whole ray up front costs.
-  vtkSetClampMacro(DiagnosticMode, int, DIAGNOSTIC_OFF, DIAGNOSTIC_NEEDED_NODES);
+  /// DIAGNOSTIC_INTERVALS counts the intervals each ray entered.
+  vtkSetClampMacro(DiagnosticMode, int, DIAGNOSTIC_OFF, DIAGNOSTIC_INTERVALS);
   vtkGetMacro(DiagnosticMode, int);
   vtkSetClampMacro(DiagnosticScale, double, 1.0, 1.0e9);
   vtkGetMacro(DiagnosticScale, double);

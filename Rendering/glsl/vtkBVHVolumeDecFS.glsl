@@ -48,3 +48,6 @@ void bvhCollect(vec3 pos, float t0)
 // DIAGNOSTIC 6: where the ray's skipping started (position, step index).
 vec3 g_bvhStartPos = vec3(0.0);
 float g_bvhStartT = 0.0;
+// DIAGNOSTIC 7: intervals the ray entered (each one a jump and a re-entry
+// into the sample loop).
+int g_bvhIntervalsEntered = 0;

@@ -79,12 +79,13 @@ void variantSweep(Bench& bench, const std::vector<Loaded>& volumes,
   std::map<std::string, std::vector<double>>& allSpeed)
 {
   std::printf("\n### variants, window %d^2, %d views (median ms; speedup = stock median / "
-              "variant median; samples, nodes visited and nodes needed (one walk over only the "
-              "marched part of each ray): first view, summed)\n\n",
+              "variant median; samples, nodes visited, nodes needed (one walk over only the "
+              "marched part of each ray) and intervals entered: first view, summed)\n\n",
     bench.size, views);
   std::printf("| volume | size | variant | first | median | min | speedup | maxdiff | region | "
-              "active | clusters | nodes | samples | nodes visited | nodes needed | rebuild ms |\n");
-  std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+              "active | clusters | nodes | samples | nodes visited | nodes needed | intervals | "
+              "rebuild ms |\n");
+  std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
   std::fflush(stdout);
   for (const auto& l : volumes)
   {
@@ -94,7 +95,7 @@ void variantSweep(Bench& bench, const std::vector<Loaded>& volumes,
     vtkNew<vtkOpenGLGPUVolumeRayCastMapper> stock;
     Run ref = bench.run(stock, l.image, l.prop, views, true);
     stock->ReleaseGraphicsResources(bench.window);
-    std::printf("| %s | %d | stock | %.1f | %.2f | %.2f | 1.00 | 0 | | | | | | | |\n",
+    std::printf("| %s | %d | stock | %.1f | %.2f | %.2f | 1.00 | 0 | | | | | | | | | |\n",
       l.name.c_str(), bench.size, ref.first, ref.median, ref.min);
     Run refEmpty;
     bool haveEmpty = false;
@@ -105,7 +106,7 @@ void variantSweep(Bench& bench, const std::vector<Loaded>& volumes,
         vtkNew<vtkOpenGLGPUVolumeRayCastMapper> s2;
         refEmpty = bench.run(s2, l.image, emptyProp, views, true);
         s2->ReleaseGraphicsResources(bench.window);
-        std::printf("| %s | %d | stock, empty TF | %.1f | %.2f | %.2f | 1.00 | 0 | | | | | | | | |\n",
+        std::printf("| %s | %d | stock, empty TF | %.1f | %.2f | %.2f | 1.00 | 0 | | | | | | | | | |\n",
           l.name.c_str(), bench.size, refEmpty.first, refEmpty.median, refEmpty.min);
         haveEmpty = true;
       }
@@ -149,20 +150,21 @@ void variantSweep(Bench& bench, const std::vector<Loaded>& volumes,
       Run r = bench.run(m, l.image, prop, views, true);
       const Diff diff = diffImages(r.frames, base.frames);
       const double speed = base.median / r.median;
-      std::string samples, visited, needed;
+      std::string samples, visited, needed, intervals;
       if (counts && v.ess && !v.walk && m->GetSkippingActive())
       {
         samples = std::to_string(bench.count(m, l.image, prop, vtkBVHVolumeMapper::DIAGNOSTIC_SAMPLES));
         visited = std::to_string(bench.count(m, l.image, prop, vtkBVHVolumeMapper::DIAGNOSTIC_BVH_NODES));
         needed = std::to_string(bench.count(m, l.image, prop, vtkBVHVolumeMapper::DIAGNOSTIC_NEEDED_NODES));
+        intervals = std::to_string(bench.count(m, l.image, prop, vtkBVHVolumeMapper::DIAGNOSTIC_INTERVALS));
       }
       std::printf("| %s | %d | %s | %.1f | %.2f | %.2f | %.2f | %d | %d | %.1f%% | %lld | %lld | %s | %s | "
-                  "%s | %.2f |\n",
+                  "%s | %s | %.2f |\n",
         l.name.c_str(), bench.size, v.name.c_str(), r.first, r.median, r.min, speed, diff.max,
         m->GetEffectiveRegionSize()[0],
         m->GetNumberOfRegions() ? 100.0 * m->GetNumberOfActiveRegions() / m->GetNumberOfRegions() : 0.0,
         (long long)m->GetNumberOfClusters(), (long long)m->GetNumberOfBVHNodes(), samples.c_str(),
-        visited.c_str(), needed.c_str(),
+        visited.c_str(), needed.c_str(), intervals.c_str(),
         m->GetLastActivityTime() + m->GetLastClusteringTime() + m->GetLastBVHBuildTime() +
           m->GetLastUploadTime());
       if (v.layout > 0 && m->GetSkippingActive() && m->GetNodeLayoutActive() != v.layout)
