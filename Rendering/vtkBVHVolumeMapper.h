@@ -93,7 +93,7 @@ public:
   ///@}
 
   ///@{
-  /// Tight boxes (default off): activity is tested per region of half the
+  /// Tight boxes (default on): activity is tested per region of half the
   /// region edge, the boxes are still made of whole regions (a region is
   /// active when one of its 8 halves is), and each box then shrinks to the
   /// bounds of its active halves: about as many boxes, fewer samples. Applies
@@ -241,7 +241,7 @@ protected:
   int RegionSize = 0;
   int ClusteringMethod = GREEDY_BOXES;
   double MaxEmptyFraction = 0.0;
-  bool TightBoxes = false;
+  bool TightBoxes = true;
   bool TightBoxesActive = false;
   double MaxActiveFraction = 0.9;
   int DiagnosticMode = DIAGNOSTIC_OFF;

@@ -156,7 +156,7 @@ struct VariantSpec
   double gap = -1.0;
   double emptyFraction = 0.0;
   bool sat = false;
-  bool tight = false;
+  bool tight = true; // TightBoxes (the mapper's default)
   bool exact = true;
   int requery = -1;
   bool walk = false;

@@ -3,7 +3,8 @@
 // window at a time, orbit medians side by side (for design decisions, issue 7).
 // A variant is settings joined by '+': base (defaults), off (ESS off), rN
 // (RegionSize N), kN (IntervalsPerQuery N), gN (IntervalMergeGap N steps), eN
-// (MaxEmptyFraction N/100), sat (SAT cubes), tight (TightBoxes), fast (ExactSamplePositions off),
+// (MaxEmptyFraction N/100), sat (SAT cubes), tight (TightBoxes on: the default), plain
+// (TightBoxes off: whole-region boxes), fast (ExactSamplePositions off),
 // noreq (InLoopRequery 0), req (InLoopRequery 1: the GPU's default on
 // llvmpipe too), walk (DIAGNOSTIC_WALK_ONLY: walks, then every
 // sample), empty (an all-transparent TF; its speedup is against the stock
@@ -43,6 +44,7 @@ bool parseVariant(const std::string& text, VariantSpec& v)
     else if (t == "off") { v.ess = false; }
     else if (t == "sat") { v.sat = true; }
     else if (t == "tight") { v.tight = true; }
+    else if (t == "plain") { v.tight = false; }
     else if (t == "fast") { v.exact = false; }
     else if (t == "noreq") { v.requery = 0; }
     else if (t == "req") { v.requery = 1; }

@@ -145,9 +145,11 @@ class Api(unittest.TestCase):
         self.assertGreater(sum(on[3::4]), 0)
         dims = self.image.GetDimensions()
         s = m.GetEffectiveRegionSize()[0]
+        # Tight boxes (the default) test activity at half the edge.
+        self.assertTrue(m.GetTightBoxesActive())
         expect = 1
         for d in dims:
-            expect *= max(1, -(-(d - 1) // s))
+            expect *= max(1, -(-(d - 1) // (s // 2)))
         self.assertEqual(m.GetNumberOfRegions(), expect)
         self.assertLess(m.GetNumberOfActiveRegions(), m.GetNumberOfRegions())
         self.assertGreater(m.GetNumberOfClusters(), 0)
@@ -278,14 +280,17 @@ class Api(unittest.TestCase):
                        for i in range(0, len(counts), 4) if counts[i + 3])
 
         m = bvhvolume.vtkBVHVolumeMapper()
-        self.assertFalse(m.GetTightBoxes())
+        self.assertTrue(m.GetTightBoxes())  # the default
         for size, applies in ((8, True), (16, True), (3, False)):
             plain = bvhvolume.vtkBVHVolumeMapper()
             plain.SetRegionSize(size)
-            render(plain, self.image, prop)
+            plain.TightBoxesOff()
+            self.assertEqual(max_diff(render(plain, self.image, prop), ref), 0,
+                             "plain boxes, region size %d" % size)
+            self.assertFalse(plain.GetTightBoxesActive())
+            self.assertEqual(plain.GetNumberOfRegions(), regions(size))
             m = bvhvolume.vtkBVHVolumeMapper()
             m.SetRegionSize(size)
-            m.TightBoxesOn()
             im = render(m, self.image, prop)
             self.assertTrue(m.GetSkippingActive(), m.GetSkippingStatus())
             self.assertEqual(m.GetTightBoxesActive(), applies, "region size %d" % size)

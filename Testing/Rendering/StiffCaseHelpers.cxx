@@ -124,29 +124,30 @@ void checkCase(const std::string& name, const Case& s)
   vtkNew<vtkBVHVolumeMapper> on;
   on->SetMaxActiveFraction(1.0);
   on->SetRegionSize(s.regionSize);
-  // Tight boxes (half-edge activity, boxes shrunk to it) on every case too.
-  vtkNew<vtkBVHVolumeMapper> tight;
-  tight->SetMaxActiveFraction(1.0);
-  tight->SetRegionSize(s.regionSize);
-  tight->SetTightBoxes(true);
+  // Plain boxes (whole-region activity: TightBoxes off) on every case too;
+  // `on` has the default, tight boxes.
+  vtkNew<vtkBVHVolumeMapper> plain;
+  plain->SetMaxActiveFraction(1.0);
+  plain->SetRegionSize(s.regionSize);
+  plain->SetTightBoxes(false);
   const Rendered a = renderWith(stock, s, window);
   const Rendered b = renderWith(off, s, window);
   const Rendered c = renderWith(on, s, window);
-  const Rendered t = renderWith(tight, s, window);
-  const ImageDiff tightStock = compareImages(t.pixels, a.pixels);
+  const Rendered t = renderWith(plain, s, window);
+  const ImageDiff plainStock = compareImages(t.pixels, a.pixels);
   const ImageDiff onOff = compareImages(c.pixels, b.pixels);
   const ImageDiff onStock = compareImages(c.pixels, a.pixels);
   const ImageDiff offStock = compareImages(b.pixels, a.pixels);
   std::printf("[stiff] %-34s active %lld/%lld | on-off max %d mean %.4f | on-stock max %d | "
-              "off-stock max %d | tight-stock max %d | covered px %ld | %s\n",
+              "off-stock max %d | plain-stock max %d | covered px %ld | %s\n",
     name.c_str(), c.active, c.regions, onOff.maxAbs, onOff.meanAbs, onStock.maxAbs,
-    offStock.maxAbs, tightStock.maxAbs,
+    offStock.maxAbs, plainStock.maxAbs,
     a.pixels.empty() ? 0L : compareImages(a.pixels, a.pixels).covered, c.status.c_str());
   std::fflush(stdout);
   EXPECT_EQ(onOff.maxAbs, 0) << name;
   EXPECT_EQ(onStock.maxAbs, 0) << name;
   EXPECT_EQ(offStock.maxAbs, 0) << name;
-  EXPECT_EQ(tightStock.maxAbs, 0) << name << " (tight boxes)";
+  EXPECT_EQ(plainStock.maxAbs, 0) << name << " (plain boxes)";
   if (s.expectShows)
   {
     EXPECT_GT(onStock.covered, 0) << name << ": the scene shows nothing";

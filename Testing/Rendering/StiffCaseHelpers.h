@@ -3,7 +3,7 @@
 /// @brief What the TestStiffCases program's files share: the captured VTK
 /// output, the synthetic blob volumes and their transfer function, the case a
 /// test sets up, the camera, one render with one mapper, and the stock / ESS
-/// off / ESS on / tight boxes comparison of a case.
+/// off / ESS on / plain boxes comparison of a case.
 ///
 /// One program, TestStiffCases (issue 6): TestStiffCases.cxx (Stiff.*, the
 /// stiff and extreme cases), TestBadInput.cxx (BadInput.*), TestLifecycle.cxx
@@ -132,7 +132,8 @@ struct Rendered
 
 Rendered renderWith(vtkGPUVolumeRayCastMapper* mapper, const Case& s, vtkRenderWindow* window);
 
-/// Renders stock, ESS off, ESS on, tight boxes; prints and checks.
+/// Renders stock, ESS off, ESS on (tight boxes, the default), plain boxes;
+/// prints and checks.
 void checkCase(const std::string& name, const Case& s);
 
 /// The blob volume, n^3 unsigned char, with bumpsTF over 0..200.

@@ -264,14 +264,15 @@ TEST_P(Lossless, EssOnEqualsEssOffAndStock)
     {
       on->SetIntervalsPerQuery(std::atoi(k));
     }
-    // Tight boxes (half-edge activity, boxes shrunk to it) on the same scene.
-    vtkNew<vtkBVHVolumeMapper> tight;
-    tight->SetMaxActiveFraction(1.0);
-    tight->SetTightBoxes(true);
+    // Plain boxes (whole-region activity: TightBoxes off) on the same scene;
+    // `on` has the default, tight boxes.
+    vtkNew<vtkBVHVolumeMapper> plain;
+    plain->SetMaxActiveFraction(1.0);
+    plain->SetTightBoxes(false);
     for (vtkGPUVolumeRayCastMapper* m : { static_cast<vtkGPUVolumeRayCastMapper*>(stock.Get()),
            static_cast<vtkGPUVolumeRayCastMapper*>(off.Get()),
            static_cast<vtkGPUVolumeRayCastMapper*>(on.Get()),
-           static_cast<vtkGPUVolumeRayCastMapper*>(tight.Get()) })
+           static_cast<vtkGPUVolumeRayCastMapper*>(plain.Get()) })
     {
       const double lo = range[0] + 0.3 * (range[1] - range[0]);
       m->SetAverageIPScalarRange(lo, range[1]);
@@ -279,19 +280,19 @@ TEST_P(Lossless, EssOnEqualsEssOffAndStock)
     const auto imStock = render(stock, image, property, scene, camera);
     const auto imOff = render(off, image, property, scene, camera);
     const auto imOn = render(on, image, property, scene, camera);
-    const auto imTight = render(tight, image, property, scene, camera);
-    const ImageDiff tightStock = compareImages(imTight, imStock);
+    const auto imPlain = render(plain, image, property, scene, camera);
+    const ImageDiff plainStock = compareImages(imPlain, imStock);
     const ImageDiff onOff = compareImages(imOn, imOff);
     const ImageDiff onStock = compareImages(imOn, imStock);
     const ImageDiff offStock = compareImages(imOff, imStock);
     std::printf("[lossless] %-10s %-45s active %5.1f%% clusters %5lld | on-off max %d mean %.4f"
-                " | on-stock max %d mean %.4f | off-stock max %d | tight-stock max %d (%lld boxes)"
+                " | on-stock max %d mean %.4f | off-stock max %d | plain-stock max %d (%lld boxes)"
                 " | covered px %ld\n",
       name.c_str(), describe(scene).c_str(),
       100.0 * double(on->GetNumberOfActiveRegions()) / double(std::max<vtkIdType>(1, on->GetNumberOfRegions())),
       static_cast<long long>(on->GetNumberOfClusters()), onOff.maxAbs, onOff.meanAbs,
-      onStock.maxAbs, onStock.meanAbs, offStock.maxAbs, tightStock.maxAbs,
-      static_cast<long long>(tight->GetNumberOfClusters()), onStock.covered);
+      onStock.maxAbs, onStock.meanAbs, offStock.maxAbs, plainStock.maxAbs,
+      static_cast<long long>(plain->GetNumberOfClusters()), onStock.covered);
     std::fflush(stdout);
     if (onOff.maxAbs > kBound)
     {
@@ -326,9 +327,10 @@ TEST_P(Lossless, EssOnEqualsEssOffAndStock)
     EXPECT_LE(onOff.maxAbs, kBound) << describe(scene);
     EXPECT_LE(onStock.maxAbs, kBound) << describe(scene);
     EXPECT_LE(offStock.maxAbs, kBound) << describe(scene);
-    EXPECT_TRUE(tight->GetTightBoxesActive()) << describe(scene) << ": " << tight->GetSkippingStatus();
-    EXPECT_LE(tightStock.maxAbs, kBound) << describe(scene) << " (tight boxes)";
-    worst = std::max({ worst, onOff.maxAbs, onStock.maxAbs, tightStock.maxAbs });
+    EXPECT_TRUE(on->GetTightBoxesActive()) << describe(scene) << ": " << on->GetSkippingStatus();
+    EXPECT_FALSE(plain->GetTightBoxesActive()) << describe(scene);
+    EXPECT_LE(plainStock.maxAbs, kBound) << describe(scene) << " (plain boxes)";
+    worst = std::max({ worst, onOff.maxAbs, onStock.maxAbs, plainStock.maxAbs });
   }
   std::printf("[lossless] %s: worst max |diff| over %zu scenes = %d (bound %d)\n", name.c_str(),
     scenes().size(), worst, kBound);

@@ -79,7 +79,7 @@
                          label="Tight Boxes"
                          command="SetTightBoxes"
                          number_of_elements="1"
-                         default_values="0"
+                         default_values="1"
                          panel_visibility="advanced">
         <BooleanDomain name="bool" />
         <Documentation>

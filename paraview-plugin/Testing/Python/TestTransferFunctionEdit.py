@@ -97,14 +97,15 @@ c.check(s6["NumberOfClusters"] != s5["NumberOfClusters"],
         "ClusteringMethod=SAT Cubes takes effect: clusters %d (greedy) vs %d (SAT)"
         % (s5["NumberOfClusters"], s6["NumberOfClusters"]))
 c.image_equal("SAT cubes vs Volume", img6, ref4)
-display.TightBoxes = 1
-imgT, sT = render()
-print("TightBoxes:", T.format_stats(sT))
-c.check(sT["NumberOfRegions"] > s6["NumberOfRegions"] and sT["NumberOfClusters"] > 0,
-        "TightBoxes takes effect: regions %d -> %d (half-edge activity grid), clusters %d"
-        % (s6["NumberOfRegions"], sT["NumberOfRegions"], sT["NumberOfClusters"]))
-c.image_equal("TightBoxes vs Volume", imgT, ref4)
+c.check(display.TightBoxes == 1, "TightBoxes is on by default (%s)" % display.TightBoxes)
 display.TightBoxes = 0
+imgT, sT = render()
+print("TightBoxes off:", T.format_stats(sT))
+c.check(sT["NumberOfRegions"] < s6["NumberOfRegions"] and sT["NumberOfClusters"] > 0,
+        "TightBoxes = 0 takes effect: regions %d -> %d (whole-edge activity grid), clusters %d"
+        % (s6["NumberOfRegions"], sT["NumberOfRegions"], sT["NumberOfClusters"]))
+c.image_equal("TightBoxes off vs Volume", imgT, ref4)
+display.TightBoxes = 1
 display.IntervalsPerQuery = 4
 img8, _ = render()
 c.image_equal("IntervalsPerQuery 4 vs Volume", img8, ref4)
