@@ -128,9 +128,11 @@ void vtkBVHVolumeMapper::ReleaseGraphicsResources(vtkWindow* window)
 {
   // VTK calls this per window (also when one is finalized): release that
   // window's node texture only.
-  this->Internals->Textures.release(window);
-  // This frame's texture may have been that window's.
-  this->Internals->NodeTexture = nullptr;
+  vtkTextureObject* released = this->Internals->Textures.release(window);
+  if (released && this->Internals->NodeTexture == released)
+  {
+    this->Internals->NodeTexture = nullptr; // it was this frame's
+  }
   this->GPUMemoryBytes = this->Internals->Textures.bytes();
   this->Superclass::ReleaseGraphicsResources(window);
 }

@@ -139,14 +139,17 @@ NodeTextures::Result NodeTextures::update(vtkOpenGLRenderWindow* context, const 
   return r;
 }
 
-void NodeTextures::release(vtkWindow* window)
+vtkTextureObject* NodeTextures::release(vtkWindow* window)
 {
   auto it = this->Slots.find(window);
-  if (it != this->Slots.end())
+  if (it == this->Slots.end())
   {
-    it->second.Texture->ReleaseGraphicsResources(window);
-    this->Slots.erase(it);
+    return nullptr;
   }
+  vtkTextureObject* released = it->second.Texture;
+  it->second.Texture->ReleaseGraphicsResources(window);
+  this->Slots.erase(it); // the pointer is only compared from here on
+  return released;
 }
 
 vtkIdType NodeTextures::bytes() const

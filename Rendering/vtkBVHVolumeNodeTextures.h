@@ -69,8 +69,10 @@ public:
   Result update(vtkOpenGLRenderWindow* context, const LinearBvh& tree, unsigned long long build,
     int layout, const glm::vec3* eye);
 
-  /// Releases `window`'s texture (VTK calls ReleaseGraphicsResources per window).
-  void release(vtkWindow* window);
+  /// Releases `window`'s texture (VTK calls ReleaseGraphicsResources per
+  /// window); returns the texture object it held (null if none), so the
+  /// caller can drop its own pointer to it.
+  vtkTextureObject* release(vtkWindow* window);
 
   /// Bytes of every context's texture (16 per texel).
   vtkIdType bytes() const;

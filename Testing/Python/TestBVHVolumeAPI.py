@@ -350,6 +350,43 @@ class Api(unittest.TestCase):
             self.assertEqual(figures[layout][:2], figures["0"][:2], "node layout %s" % layout)
         self.assertGreater(figures["0"][1], 0)
 
+    def test_count_diagnostics(self):
+        # The exact per-pixel counts the benchmarks read: samples, nodes
+        # visited, the nodes one walk over only the marched part of each ray
+        # visits (fewer in total than the real walks, which cover the whole
+        # ray) and intervals entered (far fewer than samples).
+        prop = make_property(self.lo, self.hi)
+        m = bvhvolume.vtkBVHVolumeMapper()
+        m.SetInLoopRequery(1)  # the GPU path: re-queries count as visits
+        render(m, self.image, prop)
+
+        def counted(mode):
+            m.SetDiagnosticMode(mode)
+            m.DiagnosticCountsOn()
+            counts = render(m, self.image, prop)
+            m.SetDiagnosticMode(m.DIAGNOSTIC_OFF)
+            m.DiagnosticCountsOff()
+            px = [counts[i] + 256 * counts[i + 1] + 65536 * counts[i + 2]
+                  for i in range(0, len(counts), 4) if counts[i + 3]]
+            return sum(px), px
+
+        samples, ps = counted(m.DIAGNOSTIC_SAMPLES)
+        visited, _ = counted(m.DIAGNOSTIC_BVH_NODES)
+        needed, _ = counted(m.DIAGNOSTIC_NEEDED_NODES)
+        intervals, pi = counted(m.DIAGNOSTIC_INTERVALS)
+        print("samples %d, nodes visited %d, needed %d, intervals %d"
+              % (samples, visited, needed, intervals))
+        self.assertTrue(m.GetSkippingActive(), m.GetSkippingStatus())
+        self.assertGreater(needed, 0)
+        self.assertLess(needed, visited)
+        self.assertGreater(intervals, 0)
+        self.assertLessEqual(intervals, samples)
+        # Rays that enter no box take no interval and no sample.
+        self.assertTrue(all(s == 0 for i, s in zip(pi, ps) if i == 0))
+        self.assertEqual(m.DIAGNOSTIC_INTERVALS, 7)
+        m.SetDiagnosticMode(99)  # clamped to the last mode
+        self.assertEqual(m.GetDiagnosticMode(), m.DIAGNOSTIC_INTERVALS)
+
     def test_toggle_and_auto_off(self):
         prop = make_property(self.lo, self.hi)
         m = bvhvolume.vtkBVHVolumeMapper()
