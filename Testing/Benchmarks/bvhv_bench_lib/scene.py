@@ -136,6 +136,11 @@ class Scene:
             return images_cache[name]
         base = name[:-2] if name.endswith("x2") else name
         path = os.path.join(DATA, VOLUMES[base][0])
+        if not os.path.isfile(path):
+            # A reader given a missing file yields an empty image: stop instead
+            # of benchmarking a 1x1x1 volume.
+            raise SystemExit("bvhv_bench: volume %s not found at %s (BVHV_DATA_DIR=%s; "
+                             "bash scripts/setup.sh installs the volumes)" % (name, path, DATA))
         r = vtkMetaImageReader() if path.endswith(".mha") else (
             vtkNrrdReader() if path.endswith(".nrrd") else vtkNIFTIImageReader())
         r.SetFileName(path)
