@@ -32,21 +32,10 @@ import vtkmodules.vtkRenderingOpenGL2  # noqa: F401
 
 import bvhvolume
 
-HERE = os.path.dirname(os.path.abspath(__file__))
-DATA = os.environ.get("BVHV_DATA_DIR", os.path.join(HERE, "..", "..", "data"))
-
-# Volume file, and the transfer function: zero up to `start` (fraction of the
-# scalar range), a ramp to `alpha` at `full`, flat to the top. Chosen by eye
-# to hide air/background and show the structure each dataset is about.
-VOLUMES = {
-    "ch2better": ("ch2better.nii.gz", 0.35, 0.60, 0.10),
-    "mni152": ("mni152_2009a.nii.gz", 0.30, 0.60, 0.10),
-    "inia19": ("inia19-t1-brain.nii.gz", 0.30, 0.60, 0.10),
-    "cthead": ("cthead.mha", 0.45, 0.60, 0.15),
-    "frog": ("frog.mha", 0.10, 0.30, 0.10),
-    "lung1": ("lung1_image.nrrd", 0.42, 0.55, 0.10),
-    "stent": ("stent.mha", 0.40, 0.60, 0.15),
-}
+# The data path and the volumes with their "hide the background" TFs are
+# bvhv_bench's (one table for both benchmarks).
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from bvhv_bench_lib.common import DATA, VOLUMES  # noqa: E402
 
 
 def read(path):

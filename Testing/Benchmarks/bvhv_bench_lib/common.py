@@ -16,7 +16,7 @@ DATA = os.environ.get("BVHV_DATA_DIR", os.path.join(REPO, "data"))
 
 # Volume file and its "hide the background" TF: zero up to `start` (fraction
 # of the scalar range), ramp to `alpha` at `full`, flat to the top
-# (bench_mapper.py's, chosen by eye). "band": a tent of half-width BAND_HALF
+# (chosen by eye; bench_mapper.py reads this table too). "band": a tent of half-width BAND_HALF
 # around `full` (one tissue / material). "opaque": 0.5 everywhere above the
 # minimum (every region active: skipping turns itself off).
 VOLUMES = {
