@@ -5,8 +5,10 @@
   g_bvhIntervals = 0;
   g_bvhNext = 0;
   g_bvhMore = false;
+#if BVH_DIAGNOSTIC == 6
   g_bvhStartPos = g_dataPos;
   g_bvhStartT = g_currentT;
+#endif
   if (in_bvhActive != 0)
   {
     bvhCollect(g_dataPos, g_currentT);

@@ -26,7 +26,9 @@
       {
         vec2 bvhIv = g_bvhLeaves[g_bvhNext];
         ++g_bvhNext;
+#if BVH_DIAGNOSTIC == 7
         ++g_bvhIntervalsEntered;
+#endif
         float bvhJump = max(ceil(bvhIv.x) - in_bvhPadSteps - g_currentT, 0.0);
 #if BVH_DIAGNOSTIC == 4
         // Verification: take every sample, remember where skipping would resume.
