@@ -4,6 +4,30 @@
 namespace bvhv
 {
 
+namespace
+{
+/// Skip indices of a depth-first array whose links are set: the root's is
+/// the node count; a left child's is its sibling (the parent's right child);
+/// a right child's is its parent's.
+void setSkipIndices(LinearBvh& bvh)
+{
+  if (bvh.nodes.empty())
+  {
+    return;
+  }
+  bvh.nodes[0].payload = static_cast<std::uint32_t>(bvh.nodes.size());
+  for (std::size_t i = 0; i < bvh.nodes.size(); ++i)
+  {
+    const GpuBvhNode& g = bvh.nodes[i];
+    if (g.link != kLeafLink)
+    {
+      bvh.nodes[i + 1].payload = g.link;
+      bvh.nodes[g.link].payload = g.payload;
+    }
+  }
+}
+} // namespace
+
 LinearBvh linearize(const Bvh& bvh)
 {
   LinearBvh out;
@@ -23,21 +47,7 @@ LinearBvh linearize(const Bvh& bvh)
     g.link = n.box >= 0 ? kLeafLink : static_cast<std::uint32_t>(n.right);
     out.leafBox[i] = n.box >= 0 ? n.box : -1;
   }
-  // Skip indices: the root's is the node count; a left child's is its
-  // sibling (the parent's right child); a right child's is its parent's.
-  if (!out.nodes.empty())
-  {
-    out.nodes[0].payload = static_cast<std::uint32_t>(out.nodes.size());
-    for (std::size_t i = 0; i < out.nodes.size(); ++i)
-    {
-      const GpuBvhNode& g = out.nodes[i];
-      if (g.link != kLeafLink)
-      {
-        out.nodes[i + 1].payload = g.link;
-        out.nodes[g.link].payload = g.payload;
-      }
-    }
-  }
+  setSkipIndices(out);
   return out;
 }
 
@@ -88,20 +98,7 @@ LinearBvh orderForEye(const LinearBvh& bvh, glm::vec3 eye)
     stack.push_back({ second, static_cast<std::int64_t>(dst) }); // after first's subtree
     stack.push_back({ first, -1 });                              // next: dst + 1
   }
-  // Skip indices as linearize sets them.
-  if (count)
-  {
-    out.nodes[0].payload = static_cast<std::uint32_t>(count);
-    for (std::size_t i = 0; i < count; ++i)
-    {
-      const GpuBvhNode& g = out.nodes[i];
-      if (g.link != kLeafLink)
-      {
-        out.nodes[i + 1].payload = g.link;
-        out.nodes[g.link].payload = g.payload;
-      }
-    }
-  }
+  setSkipIndices(out);
   return out;
 }
 
