@@ -75,6 +75,19 @@ double geomean(const std::vector<double>& v)
 namespace
 {
 
+/// A probe's environment variable for the next variant: `value`, or unset when negative.
+void setProbe(const char* name, int value)
+{
+  if (value >= 0)
+  {
+    setenv(name, std::to_string(value).c_str(), 1);
+  }
+  else
+  {
+    unsetenv(name);
+  }
+}
+
 void variantSweep(Bench& bench, const std::vector<Loaded>& volumes,
   const std::vector<VariantSpec>& variants, int views, bool counts,
   std::map<std::string, std::vector<double>>& sparseSpeed,
@@ -114,30 +127,9 @@ void variantSweep(Bench& bench, const std::vector<Loaded>& volumes,
       }
       vtkVolumeProperty* prop = v.empty ? emptyProp.Get() : l.prop.Get();
       const Run& base = v.empty ? refEmpty : ref;
-      if (v.jump >= 0)
-      {
-        setenv("BVHV_JUMP_MODE", std::to_string(v.jump).c_str(), 1);
-      }
-      else
-      {
-        unsetenv("BVHV_JUMP_MODE");
-      }
-      if (v.viewOrder)
-      {
-        setenv("BVHV_VIEW_ORDER", "1", 1);
-      }
-      else
-      {
-        unsetenv("BVHV_VIEW_ORDER");
-      }
-      if (v.layout >= 0)
-      {
-        setenv("BVHV_NODE_LAYOUT", std::to_string(v.layout).c_str(), 1);
-      }
-      else
-      {
-        unsetenv("BVHV_NODE_LAYOUT");
-      }
+      setProbe("BVHV_JUMP_MODE", v.jump);
+      setProbe("BVHV_VIEW_ORDER", v.viewOrder ? 1 : -1);
+      setProbe("BVHV_NODE_LAYOUT", v.layout);
       vtkNew<vtkBVHVolumeMapper> m;
       m->SetEmptySpaceSkipping(v.ess);
       m->SetRegionSize(v.region);
@@ -176,9 +168,10 @@ void variantSweep(Bench& bench, const std::vector<Loaded>& volumes,
       }
       std::fflush(stdout);
       m->ReleaseGraphicsResources(bench.window);
-      unsetenv("BVHV_JUMP_MODE");
-      unsetenv("BVHV_NODE_LAYOUT");
-      unsetenv("BVHV_VIEW_ORDER");
+      for (const char* probe : { "BVHV_JUMP_MODE", "BVHV_VIEW_ORDER", "BVHV_NODE_LAYOUT" })
+      {
+        unsetenv(probe);
+      }
       const std::string base0 = l.name.substr(0, l.name.find('@'));
       allSpeed[v.name].push_back(speed);
       if (base0 != "ch2better")
