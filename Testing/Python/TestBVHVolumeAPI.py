@@ -98,6 +98,18 @@ def render(mapper, image, prop):
     return Scene(mapper, image, prop).render()
 
 
+def pixel_counts(m, image, prop, mode):
+    """The exact per-pixel counts of diagnostic `mode` (DiagnosticCounts: a
+    24-bit integer in RGB), for the pixels a ray ran in; the mode is off after."""
+    m.SetDiagnosticMode(mode)
+    m.DiagnosticCountsOn()
+    counts = render(m, image, prop)
+    m.SetDiagnosticMode(m.DIAGNOSTIC_OFF)
+    m.DiagnosticCountsOff()
+    return [counts[i] + 256 * counts[i + 1] + 65536 * counts[i + 2]
+            for i in range(0, len(counts), 4) if counts[i + 3]]
+
+
 def max_diff(a, b):
     return max(abs(x - y) for x, y in zip(a, b))
 
@@ -244,11 +256,7 @@ class Api(unittest.TestCase):
             im = render(m, self.image, prop)
             self.assertTrue(m.GetSkippingActive(), m.GetSkippingStatus())
             self.assertEqual(max_diff(im, ref), 0, "merge gap %g" % gap)
-            m.SetDiagnosticMode(m.DIAGNOSTIC_SAMPLES)
-            m.DiagnosticCountsOn()
-            counts = render(m, self.image, prop)
-            samples[gap] = sum(counts[i] + 256 * counts[i + 1] + 65536 * counts[i + 2]
-                               for i in range(0, len(counts), 4) if counts[i + 3])
+            samples[gap] = sum(pixel_counts(m, self.image, prop, m.DIAGNOSTIC_SAMPLES))
         print("samples by merge gap: %s" % samples)
         # A wider gap takes the samples in the gaps too.
         self.assertLessEqual(samples[0], samples[-1])
@@ -272,12 +280,7 @@ class Api(unittest.TestCase):
             return n
 
         def samples(m):
-            m.SetDiagnosticMode(m.DIAGNOSTIC_SAMPLES)
-            m.DiagnosticCountsOn()
-            counts = render(m, self.image, prop)
-            m.SetDiagnosticMode(m.DIAGNOSTIC_OFF)
-            return sum(counts[i] + 256 * counts[i + 1] + 65536 * counts[i + 2]
-                       for i in range(0, len(counts), 4) if counts[i + 3])
+            return sum(pixel_counts(m, self.image, prop, m.DIAGNOSTIC_SAMPLES))
 
         m = bvhvolume.vtkBVHVolumeMapper()
         self.assertTrue(m.GetTightBoxes())  # the default
@@ -321,12 +324,7 @@ class Api(unittest.TestCase):
         ref = render(vtkOpenGLGPUVolumeRayCastMapper(), self.image, prop)
 
         def counted(m, mode):
-            m.SetDiagnosticMode(mode)
-            m.DiagnosticCountsOn()
-            counts = render(m, self.image, prop)
-            m.SetDiagnosticMode(m.DIAGNOSTIC_OFF)
-            return sum(counts[i] + 256 * counts[i + 1] + 65536 * counts[i + 2]
-                       for i in range(0, len(counts), 4) if counts[i + 3])
+            return sum(pixel_counts(m, self.image, prop, mode))
 
         figures = {}
         try:
@@ -361,13 +359,7 @@ class Api(unittest.TestCase):
         render(m, self.image, prop)
 
         def counted(mode):
-            m.SetDiagnosticMode(mode)
-            m.DiagnosticCountsOn()
-            counts = render(m, self.image, prop)
-            m.SetDiagnosticMode(m.DIAGNOSTIC_OFF)
-            m.DiagnosticCountsOff()
-            px = [counts[i] + 256 * counts[i + 1] + 65536 * counts[i + 2]
-                  for i in range(0, len(counts), 4) if counts[i + 3]]
+            px = pixel_counts(m, self.image, prop, mode)
             return sum(px), px
 
         samples, ps = counted(m.DIAGNOSTIC_SAMPLES)
