@@ -37,3 +37,5 @@ vtk_module_add_module(BVHVolume::Rendering
   SOURCES ${private_sources}
   PRIVATE_HEADERS ${private_headers})
 vtk_module_link(BVHVolume::Rendering PRIVATE BVHVolume::Core)
+vtk_module_compile_options(BVHVolume::Rendering PRIVATE
+  $<$<CXX_COMPILER_ID:GNU,Clang>:-Wall -Wextra>)

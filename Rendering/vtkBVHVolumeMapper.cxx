@@ -150,8 +150,8 @@ void vtkBVHVolumeMapper::WarnOnce(const std::string& reason)
 //------------------------------------------------------------------------------
 std::string vtkBVHVolumeMapper::UnsupportedReason(vtkVolume* vol)
 {
-  if (vol->IsA("vtkMultiVolume") || this->GetNumberOfInputPorts() > 0 &&
-      this->GetNumberOfInputConnections(0) > 1)
+  if (vol->IsA("vtkMultiVolume") || (this->GetNumberOfInputPorts() > 0 &&
+      this->GetNumberOfInputConnections(0) > 1))
   {
     return "vtkMultiVolume and several inputs are not covered";
   }

@@ -111,7 +111,7 @@ struct Bench
   double sampleDistance = 0.5; // voxels (x min spacing)
   /// Called after the last frame of run(), before the volume leaves the
   /// renderer (which releases the mapper's GPU resources).
-  std::function<void()> beforeRemove;
+  std::function<void()> beforeRemove = {};
 
   Image pixels();
 

@@ -302,7 +302,9 @@ TEST(Activity, ConservativeForEveryPositiveVoxel)
                 if (glm::all(glm::greaterThanEqual(v3, lo)) && glm::all(glm::lessThanEqual(v3, hi)))
                   occ[s.grid.index(glm::ivec3(x, y, z))] = true;
                 if (glm::all(glm::greaterThanEqual(v3, lo - apron)) && glm::all(glm::lessThanEqual(v3, hi + apron)))
+                {
                   ASSERT_TRUE(m.test(glm::ivec3(x, y, z))) << "voxel " << i << "," << j << "," << k;
+                }
               }
         }
     occupied += std::count(occ.begin(), occ.end(), true);

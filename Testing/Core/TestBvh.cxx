@@ -40,7 +40,9 @@ void expectSame(const std::vector<Interval>& a, const std::vector<Interval>& b, 
     EXPECT_EQ(a[i].enter, b[i].enter);
     EXPECT_EQ(a[i].exit, b[i].exit);
     if (i)
+    {
       EXPECT_LT(a[i - 1].exit, a[i].enter); // sorted and disjoint
+    }
   }
 }
 
@@ -130,7 +132,9 @@ TEST(Bvh, CompactNodesHoldTheSameTree)
       EXPECT_EQ(leaf, n.link == kLeafLink) << "node " << i;
       EXPECT_EQ(v[3] & ~kCompactLeafBit, n.payload) << "node " << i;
       if (!leaf) // the right child is the left child's skip index
+      {
         EXPECT_EQ(c[i + 1].v[3] & ~kCompactLeafBit, n.link) << "node " << i;
+      }
     }
   }
   // Out of range: a bound past 16 bits, a skip index past 31.

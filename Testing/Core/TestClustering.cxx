@@ -57,13 +57,17 @@ std::size_t checkCover(const ActivityMask& m, const std::vector<RegionBox>& boxe
         }
     EXPECT_EQ(act, b.activeRegions);
     if (exact)
+    {
       EXPECT_EQ(act, b.volume());
+    }
   }
   for (std::size_t i = 0; i < m.size(); ++i)
   {
     EXPECT_LE(owner[i], 1) << "boxes overlap at region " << i;
     if (m.test(i))
+    {
       EXPECT_EQ(owner[i], 1) << "active region " << i << " not covered";
+    }
   }
   return extra;
 }

@@ -676,7 +676,9 @@ TEST_F(FirstLeaves, RecollectEqualsActiveIntervals)
           ASSERT_GE(iv.enter, t) << describe(c, rc, t);
           ASSERT_LT(iv.enter, iv.exit) << describe(c, rc, t);
           if (!pieces.empty())
+          {
             ASSERT_GE(iv.enter, pieces.back().exit) << describe(c, rc, t); // front to back
+          }
           pieces.push_back(iv);
         }
         ASSERT_GT(got.back().exit, t) << describe(c, rc, t);

@@ -96,7 +96,9 @@ TEST_P(RealVolume, CoreInvariantsHold)
                 glm::ivec3 blo, bhi;
                 g.regionBounds(glm::ivec3(x, y, z), blo, bhi);
                 if (glm::all(glm::greaterThanEqual(p, blo - 1)) && glm::all(glm::lessThanEqual(p, bhi + 1)))
+                {
                   ASSERT_TRUE(m.test(glm::ivec3(x, y, z))) << GetParam() << " voxel " << i << "," << j << "," << k;
+                }
               }
         }
     const std::size_t holding = static_cast<std::size_t>(std::count(holds.begin(), holds.end(), 1));

@@ -183,13 +183,8 @@ TEST(Lifecycle, TwoWindowsShareOneMapper)
 
   vtkNew<vtkBVHVolumeMapper> mapper;
   const vtkSmartPointer<vtkVolume> volume = showVolume(mapper, s, { r1, r2 });
-  vtkIdType uploadsAfterRound0 = 0;
   for (int round = 0; round < 2; ++round)
   {
-    if (round == 1)
-    {
-      uploadsAfterRound0 = mapper->GetBVHUploads();
-    }
     for (vtkRenderWindow* w : { first, static_cast<vtkRenderWindow*>(second) })
     {
       w->Render();
