@@ -6,6 +6,7 @@ set(classes
   Bvh
   Clustering
   EmptySpaceSkipper
+  ExactSteps
   LinearBvh
   OpacityTable
   Parallel

@@ -24,11 +24,12 @@ namespace
 // Benchmark probe (issue 7), read once per shader build: how an exact jump is coded.
 // 0 = one step per iteration, each position kept alive by a compare;
 // 1 = the same, four steps per iteration; 2 = four steps per iteration on a
-// `precise` position (GL_ARB_gpu_shader5), no compare.
+// `precise` position (GL_ARB_gpu_shader5), no compare; 3 = long jumps in
+// whole-binade runs (GL_ARB_shader_bit_encoding, Module/ExactSteps.h).
 int jumpMode()
 {
   const char* v = std::getenv("BVHV_JUMP_MODE");
-  return v ? std::max(0, std::min(2, std::atoi(v))) : 0;
+  return v ? std::max(0, std::min(3, std::atoi(v))) : 0;
 }
 // Inserts `code` after the first occurrence of `tag`, keeping the tag.
 bool insertAfter(std::string& source, const std::string& tag, const std::string& code)
@@ -188,12 +189,15 @@ bool vtkBVHVolumeShaderPass::PostReplaceShaderValues(std::string&, std::string&,
     this->LastInjectionOk = false;
     return true;
   }
-  if (this->JumpMode == 2 && this->ExactPositions)
+  if ((this->JumpMode == 2 || this->JumpMode == 3) && this->ExactPositions)
   {
     // Extension directives go before any other token: right after the
     // version block VTK puts in place of this tag (preprocessor lines only).
     vtkShaderProgram::Substitute(fs, "//VTK::System::Dec",
-      "//VTK::System::Dec\n#extension GL_ARB_gpu_shader5 : enable\n", false);
+      std::string("//VTK::System::Dec\n#extension ") +
+        (this->JumpMode == 2 ? "GL_ARB_gpu_shader5" : "GL_ARB_shader_bit_encoding") +
+        " : enable\n",
+      false);
   }
   if (this->DiagnosticMode == 3 || this->DiagnosticMode == 4)
   {

@@ -43,6 +43,15 @@
           // rounds differently, and a MIP maximum, an isosurface crossing or
           // a steep opacity ramp near a sample can move by that rounding).
           int bvhSteps = int(bvhJump);
+#if BVH_JUMP_MODE == 3
+          // Long jumps in runs of whole binades (vtkBVHVolumeQueryFS
+          // bvhAdvanceExact); short ones by the additions themselves.
+          if (bvhSteps >= BVH_RUN_MIN_STEPS)
+          {
+            bvhAdvanceExact(g_dataPos, g_dirStep, bvhSteps);
+            bvhSteps = 0;
+          }
+#endif
 #if BVH_JUMP_MODE == 2
           // `precise`: the additions happen as written, one by one.
           precise vec3 bvhPos = g_dataPos;

@@ -318,3 +318,79 @@ int bvhMergeLeaves(float gap)
   }
   return n + 1;
 }
+
+#if BVH_JUMP_MODE == 3 && BVH_EXACT_POSITIONS
+// n additions p += d in O(binades crossed), bit for bit (GL_ARB_shader_bit_encoding):
+// Module/ExactSteps.cxx binadeRun and advanceExact, step for step (see the
+// comment there). While p stays inside one binade every addition adds the
+// same integer to p's mantissa, so a run of them is one integer addition on
+// p's bits; at a binade edge, a tie, zero or a denormal, one ordinary float
+// addition is taken, as the stock loop takes it.
+#ifndef BVH_RUN_MIN_STEPS
+#define BVH_RUN_MIN_STEPS 32 // shorter jumps: the additions cost less than a run
+#endif
+
+// Component-wise select for integer vectors (GLSL 1.50's mix takes floats only).
+uvec3 bvhSelU(uvec3 a, uvec3 b, bvec3 c)
+{
+  return uvec3(c.x ? b.x : a.x, c.y ? b.y : a.y, c.z ? b.z : a.z);
+}
+ivec3 bvhSelI(ivec3 a, ivec3 b, bvec3 c)
+{
+  return ivec3(c.x ? b.x : a.x, c.y ? b.y : a.y, c.z ? b.z : a.z);
+}
+
+// The three components' runs at once, without branches (a lane that takes
+// another path would wait for it): the next steps[i] additions each add
+// mstep[i] to p[i]'s bits; steps[i] == 0: take one ordinary addition.
+void bvhBinadeRuns(vec3 p, vec3 d, out uvec3 steps, out ivec3 mstep)
+{
+  uvec3 b = floatBitsToUint(p);
+  uvec3 ex = (b >> 23) & 0xFFu;
+  // The change of |p| per addition in ulps of p: a power-of-two scale.
+  vec3 e = mix(d, -d, notEqual(b >> 31, uvec3(0u)));
+  vec3 delta = e * uintBitsToFloat((277u - clamp(ex, 24u, 254u)) << 23);
+  vec3 r = roundEven(clamp(delta, -4194304.0, 4194304.0));
+  ivec3 s = ivec3(r);
+  uvec3 m = (b & 0x7FFFFFu) | 0x800000u;
+  // Room to the binade's edge, in mantissa units, that the exact sums may
+  // use (half an ulp inside), and the quotient of it by |s|, rounded down
+  // with a margin (a GPU's float division need not be correctly rounded)
+  // and checked with an integer product.
+  uvec3 room = bvhSelU(bvhSelU(uvec3(0u), m - 0x800001u, greaterThan(m, uvec3(0x800000u))),
+    0xFFFFFFu - m, greaterThan(s, ivec3(0)));
+  uvec3 den = uvec3(max(abs(s), ivec3(1)));
+  uvec3 q = uvec3(max(vec3(room) / vec3(den) * 0.999999, vec3(0.0)));
+  q = bvhSelU(uvec3(0u), q, lessThanEqual(q * den, room));
+  // r == 0 and still p moves: going down from a binade's bottom edge onto
+  // the finer grid below; one ordinary addition.
+  steps = bvhSelU(q, uvec3(0u), equal(s, ivec3(0)));
+  // Zero, denormal, tiny, inf or NaN p; a ratio beyond 2^22; a tie: one
+  // ordinary addition.
+  bvec3 ordinary = bvec3(uvec3(lessThan(ex, uvec3(24u))) | uvec3(equal(ex, uvec3(255u))) |
+    uvec3(not(lessThan(abs(delta), vec3(4194304.0)))) | uvec3(equal(abs(delta - r), vec3(0.5))));
+  steps = bvhSelU(steps, uvec3(0u), ordinary);
+  // An addition that leaves p as it is (on this GL) leaves it so for ever:
+  // d = 0 (but -0 + +0 = +0), |d| below half an ulp, p infinite, a denormal
+  // d where denormals are flushed.
+  bvec3 stays = equal(floatBitsToUint(p + d), b);
+  steps = bvhSelU(steps, uvec3(0xFFFFFFFFu), stays);
+  mstep = bvhSelI(s, ivec3(0), bvec3(uvec3(ordinary) | uvec3(stays)));
+}
+
+void bvhAdvanceExact(inout vec3 p, vec3 d, int n)
+{
+  while (n > 0)
+  {
+    uvec3 steps;
+    ivec3 ms;
+    bvhBinadeRuns(p, d, steps, ms);
+    uint k = min(uint(n), min(steps.x, min(steps.y, steps.z)));
+    // k == 0: one ordinary addition; else one integer addition per
+    // component (|k * ms| < 2^24: the mantissa field absorbs it).
+    vec3 runEnd = uintBitsToFloat(floatBitsToUint(p) + uvec3(ivec3(int(k)) * ms));
+    p = k == 0u ? p + d : runEnd;
+    n -= max(int(k), 1);
+  }
+}
+#endif

@@ -9,6 +9,7 @@ set(tests
   TestBvh
   TestFirstLeaves
   TestEmptySpaceSkipper
+  TestExactSteps
   TestTightBoxes
   TestRealVolumes)
 foreach(t IN LISTS tests)
@@ -17,3 +18,5 @@ foreach(t IN LISTS tests)
   # Real volumes take a while on 2 cores; the others run in seconds.
   gtest_discover_tests(${t} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 LABELS core)
 endforeach()
+# The reference is n plain float additions: no fused multiply-adds.
+target_compile_options(TestExactSteps PRIVATE $<$<CXX_COMPILER_ID:GNU,Clang>:-ffp-contract=off>)

@@ -42,7 +42,7 @@ endif()
 # One program, one fixture (GlslBvhQueryFixture.h), the tests by topic; the
 # sources in this order keep the tests in their order.
 add_executable(TestGlslBvhQuery
-  TestGlslNextInterval.cxx TestGlslFirstLeaves.cxx TestGlslEmptyBvh.cxx
+  TestGlslNextInterval.cxx TestGlslFirstLeaves.cxx TestGlslEmptyBvh.cxx TestGlslExactSteps.cxx
   GlslBvhQueryFixture.cxx GlslBvhQueryFixture.h GlslRunner.cxx GlslRunner.h)
 target_include_directories(TestGlslBvhQuery PRIVATE
   "${CMAKE_CURRENT_LIST_DIR}/../Core" "${BVHV_GLEXT_INCLUDE_DIR}")
@@ -56,5 +56,8 @@ target_link_libraries(TestGlslBvhQuery PRIVATE
   BVHVolume::Core ${_bvhv_osmesa} GTest::gtest GTest::gtest_main)
 target_compile_options(TestGlslBvhQuery PRIVATE
   $<$<CXX_COMPILER_ID:GNU,Clang>:-Wall -Wextra>)
+# Its CPU reference is n plain float additions: no fused multiply-adds.
+set_source_files_properties(TestGlslExactSteps.cxx PROPERTIES COMPILE_OPTIONS
+  "$<$<CXX_COMPILER_ID:GNU,Clang>:-ffp-contract=off>")
 gtest_discover_tests(TestGlslBvhQuery DISCOVERY_TIMEOUT 60
   PROPERTIES TIMEOUT 300 LABELS glsl)

@@ -176,6 +176,43 @@ void main()
 }
 )";
 
+// bvhAdvanceExact (BVH_JUMP_MODE 3): (p.xyz, n) and (d.xyz, -) in; two
+// texels per jump out: row 2y = p after bvhAdvanceExact, row 2y + 1 = p
+// after n additions in this shader (the stock loop's arithmetic on this
+// GL, denormals flushed or not), for n <= 4096 only (llvmpipe ends long
+// loops early: gallivm's LP_MAX_TGSI_LOOP_ITERATIONS), else NaN. Compiled
+// as the renderer compiles it: GLSL 1.50 with GL_ARB_shader_bit_encoding.
+const char* kJumpMain = R"(
+uniform sampler2D in_rayOriginT; // p.xyz, n
+uniform sampler2D in_rayDirTmax; // d.xyz
+out vec4 fragOut;
+void main()
+{
+  ivec2 px = ivec2(gl_FragCoord.xy);
+  ivec2 q = ivec2(px.x, px.y / 2);
+  vec4 a = texelFetch(in_rayOriginT, q, 0);
+  vec3 d = texelFetch(in_rayDirTmax, q, 0).xyz;
+  vec3 p = a.xyz;
+  int n = int(a.w);
+  if (px.y % 2 == 0)
+  {
+    bvhAdvanceExact(p, d, n);
+  }
+  else if (n <= 4096)
+  {
+    for (int i = 0; i < n; ++i)
+    {
+      p += d;
+    }
+  }
+  else
+  {
+    p = vec3(uintBitsToFloat(0x7FC00000u));
+  }
+  fragOut = vec4(p, 0.0);
+}
+)";
+
 GLuint compile(GLenum type, const std::string& src, std::string& log)
 {
   const GLuint s = gl.CreateShader(type);
@@ -254,15 +291,20 @@ GlslRunner::GlslRunner()
   // one-texel node layouts (BVH_NODE_LAYOUT 1, 2), which read Tex[4].
   const char* prefixes[kPrograms] = { "", "", "#define BVH_K 4\n",
     "#define BVH_NODE_LAYOUT 1\n", "#define BVH_NODE_LAYOUT 1\n", "#define BVH_NODE_LAYOUT 2\n",
-    "#define BVH_K 4\n#define BVH_NODE_LAYOUT 2\n" };
+    "#define BVH_K 4\n#define BVH_NODE_LAYOUT 2\n",
+    "#define BVH_JUMP_MODE 3\n#define BVH_EXACT_POSITIONS 1\n" };
   const char* mains[kPrograms] = { kFragmentMain, kLeavesMain, kLeavesMain, kFragmentMain,
-    kLeavesMain, kLeavesMain, kLeavesMain };
+    kLeavesMain, kLeavesMain, kLeavesMain, kJumpMain };
   for (int k = 0; k < kPrograms; ++k)
   {
     std::string log;
     const GLuint vs = compile(GL_VERTEX_SHADER, kVertexShader, log);
     const GLuint fs = compile(GL_FRAGMENT_SHADER,
-      std::string("#version 330 core\n") + prefixes[k] + src + mains[k], log);
+      std::string(k == kJumpProgram
+                    ? "#version 150\n#extension GL_ARB_shader_bit_encoding : enable\n"
+                    : "#version 330 core\n") +
+        prefixes[k] + src + mains[k],
+      log);
     if (!vs || !fs)
     {
       this->error = "shader compile failed (" + queryShaderPath() + ", prefix '" +
@@ -383,6 +425,22 @@ std::vector<GlslRunner::LeavesAnswer> GlslRunner::runLeaves(
     for (int j = 0; j < std::min(a.merged, k); ++j)
       a.intervals.push_back({ col[1 + j].z, col[1 + j].w });
   }
+  return out;
+}
+
+std::vector<GlslRunner::JumpAnswer> GlslRunner::runJumps(const std::vector<Jump>& jumps)
+{
+  std::vector<Query> q(jumps.size());
+  for (std::size_t i = 0; i < jumps.size(); ++i)
+  {
+    if (jumps[i].n > (1u << 24))
+      throw std::runtime_error("runJumps: n must be exact in a float");
+    q[i] = { jumps[i].p, float(jumps[i].n), jumps[i].d, 0.0f };
+  }
+  const std::vector<glm::vec4> px = this->draw(q, kJumpProgram, 2, 0, glm::vec3(1e30f), 0.0f, 0.0f);
+  std::vector<JumpAnswer> out(jumps.size());
+  for (std::size_t i = 0; i < jumps.size(); ++i)
+    out[i] = { glm::vec3(px[2 * i]), glm::vec3(px[2 * i + 1]) };
   return out;
 }
 

@@ -19,6 +19,7 @@
 
 #include <glm/glm.hpp>
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -79,6 +80,24 @@ public:
   std::vector<LeavesAnswer> runLeaves(const std::vector<Query>& queries, int k,
     glm::vec3 gridMax, float margin, float gap, int layout = 0);
 
+  struct Jump
+  {
+    glm::vec3 p;
+    glm::vec3 d;
+    std::uint32_t n; // at most 2^24
+  };
+
+  struct JumpAnswer
+  {
+    glm::vec3 runs;      // bvhAdvanceExact(p, d, n)
+    glm::vec3 additions; // n additions p += d in the same shader (n <= 4096; else NaN)
+  };
+
+  /// Per jump: bvhAdvanceExact (BVH_JUMP_MODE 3, GLSL 1.50 with
+  /// GL_ARB_shader_bit_encoding, as the renderer builds it) and the plain
+  /// additions, both on this GL.
+  std::vector<JumpAnswer> runJumps(const std::vector<Jump>& jumps);
+
 private:
   /// One draw per batch of queries: query i of a batch is texel (i % w, i / w)
   /// of the ray textures and writes `slots` texels (rows) of the RGBA32F
@@ -86,7 +105,8 @@ private:
   std::vector<glm::vec4> draw(const std::vector<Query>& queries, int program, int slots,
     int mode, glm::vec3 gridMax, float margin, float gap);
 
-  static constexpr int kPrograms = 7;
+  static constexpr int kPrograms = 8;
+  static constexpr int kJumpProgram = 7;
   OSMesaContext Ctx = nullptr;
   std::vector<unsigned char> Buffer;
   GLuint Programs[kPrograms] = {};
