@@ -34,7 +34,14 @@ using namespace bvhv::test;
 namespace
 {
 constexpr int kWindow = 160;
-constexpr int kBound = 2; // max |diff| allowed, out of 255
+/// Max |diff| allowed, out of 255: 2, or BVHV_LOSSLESS_BOUND (0 where a
+/// run must be bit-identical, e.g. the binade-run jumps).
+int bound()
+{
+  const char* env = std::getenv("BVHV_LOSSLESS_BOUND");
+  return env ? std::atoi(env) : 2;
+}
+const int kBound = bound();
 
 struct Scene
 {
