@@ -36,6 +36,9 @@ add_library(BVHVolumeFuzzCore OBJECT
 target_include_directories(BVHVolumeFuzzCore PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}/../Core")
 target_link_libraries(BVHVolumeFuzzCore PUBLIC BVHVolume::Core)
 target_compile_options(BVHVolumeFuzzCore PRIVATE $<$<CXX_COMPILER_ID:GNU,Clang>:-Wall -Wextra>)
+# checkJumps' reference is n plain float additions: no fused multiply-adds.
+set_source_files_properties(FuzzCore.cxx PROPERTIES COMPILE_OPTIONS
+  "$<$<CXX_COMPILER_ID:GNU,Clang>:-ffp-contract=off>")
 
 if(_bvhv_libfuzzer)
   add_executable(FuzzCoreLibFuzzer)

@@ -10,8 +10,10 @@
 #include "FuzzInvariants.h"
 
 #include "EmptySpaceSkipper.h"
+#include "ExactSteps.h"
 #include "Parallel.h"
 
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -99,6 +101,51 @@ void checkSkipper(const FuzzScene& s, const RegionGrid& grid, const ActivityMask
     "counters " << c.activityPasses << "/" << c.clusterPasses << "/" << c.bvhBuilds);
 }
 
+/// advanceExact against the n float additions it replaces, bit for bit, on
+/// jumps the bytes choose: texture-space positions and 2^-1..2^-30 steps,
+/// or any bit patterns (zero, denormals, infinities, NaN). This file is
+/// built with -ffp-contract=off: the reference is n plain additions.
+void checkJumps(ByteSource& src)
+{
+  const int jumps = src.range(0, 6);
+  for (int j = 0; j < jumps; ++j)
+  {
+    const bool raw = src.chance(20);
+    glm::vec3 p, d;
+    for (int a = 0; a < 3; ++a)
+    {
+      if (raw)
+      {
+        std::uint32_t pb = src.u32(), db = src.u32();
+        std::memcpy(&p[a], &pb, sizeof pb);
+        std::memcpy(&d[a], &db, sizeof db);
+        continue;
+      }
+      p[a] = float(src.unit() * 1.2 - 0.1);
+      d[a] = src.chance(10) ? 0.0f
+                            : std::ldexp(float(1.0 + src.unit()), -src.range(1, 30)) *
+          (src.chance(50) ? 1.0f : -1.0f);
+    }
+    const std::uint32_t n = static_cast<std::uint32_t>(src.range(0, 3000));
+    glm::vec3 want = p;
+    for (std::uint32_t i = 0; i < n; ++i)
+    {
+      want += d;
+    }
+    const glm::vec3 got = advanceExact(p, d, n);
+    for (int a = 0; a < 3; ++a)
+    {
+      std::uint32_t gb, wb;
+      std::memcpy(&gb, &got[a], sizeof gb);
+      std::memcpy(&wb, &want[a], sizeof wb);
+      FUZZ_CHECK(gb == wb, "advanceExact axis " << a << ": p " << std::hexfloat << p[a] << " d "
+                                                << d[a] << " n " << std::dec << n << ": got "
+                                                << std::hexfloat << got[a] << ", additions give "
+                                                << want[a]);
+    }
+  }
+}
+
 } // namespace
 
 CaseStats runCase(const std::uint8_t* data, std::size_t size)
@@ -180,6 +227,7 @@ CaseStats runCase(const std::uint8_t* data, std::size_t size)
       checkRay(lin, voxelBoxes, r);
     }
     checkSkipper(s, grid, mask, boxes, lin);
+    checkJumps(src);
     return { grid.regionCount(), mask.activeCount(), boxes.size(), rays.size() };
   }
   catch (const std::exception& e)
