@@ -147,11 +147,13 @@ public:
   /// All three give the same image.
   vtkSetClampMacro(InLoopRequery, int, -1, 1);
   vtkGetMacro(InLoopRequery, int);
-  /// On (default): a jump is made of the same float additions the stock ray
-  /// makes, so every sample lands bit-for-bit where the stock sample lands
-  /// (measured: identical images on llvmpipe and on an NVIDIA H100). Off: one
-  /// multiply-add per jump, faster on very sparse volumes on GPUs, images equal
-  /// up to float rounding of the sample positions.
+  /// On (default): a jump lands bit-for-bit where the stock ray's float
+  /// additions land, so every sample is a stock sample (measured: identical
+  /// images on llvmpipe and on an NVIDIA H100). Jumps of 32+ steps take the
+  /// additions in whole-binade runs, one integer addition on the position's
+  /// bits per run (Module/ExactSteps.h; needs GL_ARB_shader_bit_encoding,
+  /// else every addition is made). Off: one multiply-add per jump, images
+  /// equal up to float rounding of the sample positions.
   vtkSetMacro(ExactSamplePositions, bool);
   vtkGetMacro(ExactSamplePositions, bool);
   vtkBooleanMacro(ExactSamplePositions, bool);

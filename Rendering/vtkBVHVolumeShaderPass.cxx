@@ -4,6 +4,7 @@
 #include "vtkBVHVolumeMapper.h"
 #include "vtkObjectFactory.h"
 #include "vtkShaderProgram.h"
+#include "vtk_glew.h"
 
 #include "vtkBVHVolumeDecFS.h"
 #include "vtkBVHVolumeExitFS.h"
@@ -21,15 +22,21 @@ vtkStandardNewMacro(vtkBVHVolumeShaderPass);
 
 namespace
 {
-// Benchmark probe (issue 7), read once per shader build: how an exact jump is coded.
-// 0 = one step per iteration, each position kept alive by a compare;
-// 1 = the same, four steps per iteration; 2 = four steps per iteration on a
-// `precise` position (GL_ARB_gpu_shader5), no compare; 3 = long jumps in
-// whole-binade runs (GL_ARB_shader_bit_encoding, Module/ExactSteps.h).
+// How an exact jump is coded, read once per shader build. 3 (the default
+// where the context has GL_ARB_shader_bit_encoding, which VTK's #version 150
+// shaders need for floatBitsToUint) = jumps of 32+ steps in whole-binade
+// runs (Module/ExactSteps.h), shorter ones as 0; 0 = one addition per
+// iteration, each position kept alive by a compare. Benchmark probe
+// BVHV_JUMP_MODE (issue 7): 0-3, where 1 = four additions per iteration and
+// 2 = four per iteration on a `precise` position (GL_ARB_gpu_shader5).
 int jumpMode()
 {
-  const char* v = std::getenv("BVHV_JUMP_MODE");
-  return v ? std::max(0, std::min(3, std::atoi(v))) : 0;
+  if (const char* v = std::getenv("BVHV_JUMP_MODE"))
+  {
+    return std::max(0, std::min(3, std::atoi(v)));
+  }
+  // glew's flag for the current context (the shader is built while it is current).
+  return GLEW_ARB_shader_bit_encoding ? 3 : 0;
 }
 // Inserts `code` after the first occurrence of `tag`, keeping the tag.
 bool insertAfter(std::string& source, const std::string& tag, const std::string& code)

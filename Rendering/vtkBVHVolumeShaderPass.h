@@ -115,7 +115,7 @@ private:
   int IntervalsPerQuery = 16;
   bool LastInjectionOk = true;
   bool LastLatticeOk = true;
-  // BVHV_JUMP_MODE as read for the shader being built (vtkBVHVolumeShaderPass.cxx).
+  // The exact-jump coding of the shader being built (vtkBVHVolumeShaderPass.cxx jumpMode).
   int JumpMode = 0;
   int NodeLayout = 0;
   vtkTimeStamp ShaderStage;

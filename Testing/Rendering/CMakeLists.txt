@@ -17,11 +17,16 @@ add_test(NAME LosslessInLoopRequery
   COMMAND TestLossless "--gtest_filter=*cthead*:*stent*:*frog*")
 set_tests_properties(LosslessInLoopRequery PROPERTIES LABELS rendering TIMEOUT 900
   ENVIRONMENT "BVHV_TEST_REQUERY=1;BVHV_TEST_INTERVALS=2")
-# Exact jumps in whole-binade runs (BVHV_JUMP_MODE=3, Module/ExactSteps.h)
-# on every scene, held to max diff 0: they must give the stock positions.
-add_test(NAME LosslessBinadeJumps COMMAND TestLossless)
-set_tests_properties(LosslessBinadeJumps PROPERTIES LABELS rendering TIMEOUT 900
-  ENVIRONMENT "BVHV_JUMP_MODE=3;BVHV_LOSSLESS_BOUND=0")
+# Exact positions, held to max diff 0 on every scene: the default jumps
+# (whole-binade runs, Module/ExactSteps.h) and, on three volumes, the
+# addition-by-addition jumps (BVHV_JUMP_MODE=0, where the extension is missing).
+add_test(NAME LosslessBitExact COMMAND TestLossless)
+set_tests_properties(LosslessBitExact PROPERTIES LABELS rendering TIMEOUT 900
+  ENVIRONMENT "BVHV_LOSSLESS_BOUND=0")
+add_test(NAME LosslessStepJumps
+  COMMAND TestLossless "--gtest_filter=*cthead*:*stent*:*lung1*")
+set_tests_properties(LosslessStepJumps PROPERTIES LABELS rendering TIMEOUT 900
+  ENVIRONMENT "BVHV_JUMP_MODE=0;BVHV_LOSSLESS_BOUND=0")
 
 # Stiff and extreme cases, bad input and lifecycle (issue 6): ESS on = ESS off
 # = stock on each, clear errors on bad input. One program; the test files are
