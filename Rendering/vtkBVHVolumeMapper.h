@@ -216,11 +216,11 @@ public:
   /// of the node texture.
   vtkGetMacro(HostMemoryBytes, vtkIdType);
   vtkGetMacro(GPUMemoryBytes, vtkIdType);
-  /// The node texture's layout the last render used: 0 = two texels per
-  /// node; 1, 2 = one texel (16-bit bounds; 2 also fetches a node's
-  /// successors before testing it). A benchmark probe, chosen by the
-  /// BVHV_NODE_LAYOUT environment variable (default 0); 1 and 2 fall back to
-  /// 0 for bounds past 65535. Same samples, same image.
+  /// The node texture's layout the last render used: 1 (default) = one
+  /// RGBA32UI texel per node (16-bit bounds); 0 = two texels per node, used
+  /// when a bound is past 65535; 2 = one texel, and the walk also fetches a
+  /// node's successors before testing it. The benchmark probe
+  /// BVHV_NODE_LAYOUT (0-2) overrides the default. Same samples, same image.
   vtkGetMacro(NodeLayoutActive, int);
   ///@}
 

@@ -29,7 +29,7 @@ constexpr int kNodeTextureWidth = 1 << kNodeTextureWidthLog2; // texels per row
 int nodeLayoutProbe()
 {
   const char* v = std::getenv("BVHV_NODE_LAYOUT");
-  return v ? std::max(0, std::min(2, std::atoi(v))) : 0;
+  return v ? std::max(0, std::min(2, std::atoi(v))) : 1;
 }
 
 bool viewOrderProbe()

@@ -9,7 +9,7 @@
  * no ray can enter (lo > hi), so the shader never reads an empty texture.
  *
  * Two benchmark probes (issue 7) are read here, per render:
- * - BVHV_NODE_LAYOUT (0 default, 1, 2): the shader's BVH_NODE_LAYOUT. 0 = two
+ * - BVHV_NODE_LAYOUT (0, 1 default, 2): the shader's BVH_NODE_LAYOUT. 0 = two
  *   texels per node (bvhv::GpuBvhNode); 1 = one texel (bvhv::packCompactNodes,
  *   16-bit bounds); 2 = one texel, and the walk fetches both successors of a
  *   node before testing it. 1 and 2 fall back to 0 when a bound does not fit
@@ -44,7 +44,7 @@ namespace bvhv
 namespace rendering
 {
 
-/// BVHV_NODE_LAYOUT (0..2; 0 when unset).
+/// BVHV_NODE_LAYOUT (0..2; 1, the default, when unset).
 int nodeLayoutProbe();
 /// BVHV_VIEW_ORDER > 0.
 bool viewOrderProbe();

@@ -3,7 +3,8 @@
 //
 // The node array is Module/LinearBvh.h's layout, read from an RGBA32UI 2D
 // texture of width in_bvhTexWidth (or 2^BVH_TEX_WIDTH_LOG2 when defined).
-// BVH_NODE_LAYOUT 0 (default): two texels per node,
+// BVH_NODE_LAYOUT 0 (this file's default; the renderer uses 1 where bounds fit
+// 16 bits): two texels per node,
 //   texel 2i = (lo.xyz, link), texel 2i+1 = (hi.xyz, skip);
 // link == 0xFFFFFFFF marks a leaf, otherwise it is the right child (the left
 // child is i+1); skip is the first node after the node's subtree. Bounds

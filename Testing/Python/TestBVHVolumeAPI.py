@@ -319,7 +319,7 @@ class Api(unittest.TestCase):
     def test_node_layout_probe(self):
         # BVHV_NODE_LAYOUT (a benchmark probe, read per render): the one-texel
         # layouts take effect, give the stock image and the same samples and
-        # node visits; an unset variable restores the two-texel layout.
+        # node visits; an unset variable restores the default, one texel.
         prop = make_property(self.lo, self.hi)
         ref = render(vtkOpenGLGPUVolumeRayCastMapper(), self.image, prop)
 
@@ -336,7 +336,7 @@ class Api(unittest.TestCase):
                 m = bvhvolume.vtkBVHVolumeMapper()
                 im = render(m, self.image, prop)
                 self.assertTrue(m.GetSkippingActive(), m.GetSkippingStatus())
-                self.assertEqual(m.GetNodeLayoutActive(), int(layout or 0))
+                self.assertEqual(m.GetNodeLayoutActive(), int(layout or 1))
                 self.assertEqual(max_diff(im, ref), 0, "node layout %s" % layout)
                 figures[layout] = (counted(m, m.DIAGNOSTIC_SAMPLES),
                                    counted(m, m.DIAGNOSTIC_BVH_NODES),
