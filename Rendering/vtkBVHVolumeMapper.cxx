@@ -668,6 +668,9 @@ void vtkBVHVolumeMapper::GPURender(vtkRenderer* ren, vtkVolume* vol)
     }
   }
   this->Superclass::GPURender(ren, vol);
+  this->JumpCodingActive = this->SkippingActive && this->ExactSamplePositions
+    ? this->Internals->Pass->GetJumpMode()
+    : 0;
   this->LockSampleDistanceToInputSpacing = lock;
   this->SampleDistance = sampleDistance;
   if (this->Internals->NodeTexture)

@@ -222,6 +222,12 @@ public:
   /// node's successors before testing it. The benchmark probe
   /// BVHV_NODE_LAYOUT (0-2) overrides the default. Same samples, same image.
   vtkGetMacro(NodeLayoutActive, int);
+  /// How the last render's exact jumps were coded: 3 (default where the
+  /// context has GL_ARB_shader_bit_encoding) = jumps of 32+ steps in
+  /// whole-binade runs (Module/ExactSteps.h); 0 = one float addition per
+  /// step skipped (also when skipping or ExactSamplePositions is off); 1, 2
+  /// = benchmark probes (BVHV_JUMP_MODE). Same samples, same image.
+  vtkGetMacro(JumpCodingActive, int);
   ///@}
 
   void ReleaseGraphicsResources(vtkWindow* window) override;
@@ -276,6 +282,7 @@ protected:
   vtkIdType HostMemoryBytes = 0;
   vtkIdType GPUMemoryBytes = 0;
   int NodeLayoutActive = 0;
+  int JumpCodingActive = 0;
 
 private:
   vtkBVHVolumeMapper(const vtkBVHVolumeMapper&) = delete;

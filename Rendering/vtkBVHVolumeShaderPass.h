@@ -79,6 +79,10 @@ public:
     }
   }
 
+  /// The exact-jump coding of the last built skipping shader (BVH_JUMP_MODE:
+  /// 0 additions one by one, 3 whole-binade runs; 1, 2 probes).
+  int GetJumpMode() const { return this->JumpMode; }
+
   /// True if the last built shader held every insertion point; false means
   /// the stock template changed and skipping had to stay out.
   bool GetLastInjectionOk() const { return this->LastInjectionOk; }

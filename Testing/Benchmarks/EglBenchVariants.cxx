@@ -166,6 +166,13 @@ void variantSweep(Bench& bench, const std::vector<Loaded>& volumes,
         std::printf("(%s: node layout %d asked, %d used)\n", v.name.c_str(), v.layout,
           m->GetNodeLayoutActive());
       }
+      if (v.name == "base" && m->GetSkippingActive())
+      {
+        // What the defaults chose on this GL (binade-run jumps need
+        // GL_ARB_shader_bit_encoding; one-texel nodes need 16-bit bounds).
+        std::printf("(base: jump coding %d, node layout %d)\n", m->GetJumpCodingActive(),
+          m->GetNodeLayoutActive());
+      }
       std::fflush(stdout);
       m->ReleaseGraphicsResources(bench.window);
       for (const char* probe : { "BVHV_JUMP_MODE", "BVHV_VIEW_ORDER", "BVHV_NODE_LAYOUT" })

@@ -316,6 +316,35 @@ class Api(unittest.TestCase):
         self.assertFalse(m.GetTightBoxesActive())
         self.assertEqual(m.GetNumberOfRegions(), regions(8))
 
+    def test_jump_coding(self):
+        # Exact jumps in whole-binade runs are the default where the context
+        # has GL_ARB_shader_bit_encoding (Mesa's llvmpipe has it);
+        # BVHV_JUMP_MODE=0 makes every addition; both give the stock image
+        # and the same samples. Fast positions report 0 (no exact jump).
+        prop = make_property(self.lo, self.hi)
+        ref = render(vtkOpenGLGPUVolumeRayCastMapper(), self.image, prop)
+        samples = {}
+        try:
+            for mode in (None, "0"):
+                if mode is None:
+                    os.environ.pop("BVHV_JUMP_MODE", None)
+                else:
+                    os.environ["BVHV_JUMP_MODE"] = mode
+                m = bvhvolume.vtkBVHVolumeMapper()
+                im = render(m, self.image, prop)
+                self.assertTrue(m.GetSkippingActive(), m.GetSkippingStatus())
+                self.assertEqual(m.GetJumpCodingActive(), 3 if mode is None else 0)
+                self.assertEqual(max_diff(im, ref), 0, "jump mode %s" % mode)
+                samples[mode] = sum(pixel_counts(m, self.image, prop, m.DIAGNOSTIC_SAMPLES))
+        finally:
+            os.environ.pop("BVHV_JUMP_MODE", None)
+        self.assertEqual(samples[None], samples["0"])
+        self.assertGreater(samples[None], 0)
+        m = bvhvolume.vtkBVHVolumeMapper()
+        m.SetExactSamplePositions(False)
+        render(m, self.image, prop)
+        self.assertEqual(m.GetJumpCodingActive(), 0)
+
     def test_node_layout_probe(self):
         # BVHV_NODE_LAYOUT (a benchmark probe, read per render): the one-texel
         # layouts take effect, give the stock image and the same samples and
