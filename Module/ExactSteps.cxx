@@ -3,7 +3,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstring>
 #include <limits>
 
 namespace bvhv
@@ -11,20 +10,6 @@ namespace bvhv
 
 namespace
 {
-
-std::uint32_t bitsOf(float f)
-{
-  std::uint32_t b;
-  std::memcpy(&b, &f, sizeof b);
-  return b;
-}
-
-float fromBits(std::uint32_t b)
-{
-  float f;
-  std::memcpy(&f, &b, sizeof f);
-  return f;
-}
 
 constexpr std::uint32_t kUnbounded = std::numeric_limits<std::uint32_t>::max();
 constexpr std::uint32_t kHidden = 0x800000u;   // 2^23: the smallest mantissa of a binade
@@ -45,11 +30,11 @@ std::uint32_t quotientAtMost(std::uint32_t num, std::uint32_t den)
 
 BinadeRun binadeRun(float p, float d)
 {
-  const std::uint32_t b = bitsOf(p);
+  const std::uint32_t b = floatBits(p);
   // An addition that leaves p as it is leaves it so for ever: d = 0 (but
   // -0 + +0 = +0), |d| below half an ulp, p infinite, or, on a GL that
   // flushes denormals, a denormal d.
-  if (bitsOf(p + d) == b)
+  if (floatBits(p + d) == b)
   {
     return { kUnbounded, 0 };
   }
@@ -61,7 +46,7 @@ BinadeRun binadeRun(float p, float d)
   // The change of |p| per addition, in units of p's ulp 2^(ex - 150): a
   // power-of-two scale, exact below the guard.
   const float e = (b >> 31) ? -d : d;
-  const float delta = e * fromBits((277u - ex) << 23);
+  const float delta = e * bitsFloat((277u - ex) << 23);
   if (!(std::fabs(delta) < kMaxRatio))
   {
     return { 0u, 0 };
@@ -107,9 +92,9 @@ glm::vec3 advanceExact(glm::vec3 p, glm::vec3 d, std::uint32_t n, std::uint32_t*
     else
     {
       // |k * step| < 2^24: the mantissa field absorbs it without a carry.
-      p.x = fromBits(bitsOf(p.x) + std::uint32_t(std::int64_t(k) * rx.mantissaStep));
-      p.y = fromBits(bitsOf(p.y) + std::uint32_t(std::int64_t(k) * ry.mantissaStep));
-      p.z = fromBits(bitsOf(p.z) + std::uint32_t(std::int64_t(k) * rz.mantissaStep));
+      p.x = bitsFloat(floatBits(p.x) + std::uint32_t(std::int64_t(k) * rx.mantissaStep));
+      p.y = bitsFloat(floatBits(p.y) + std::uint32_t(std::int64_t(k) * ry.mantissaStep));
+      p.z = bitsFloat(floatBits(p.z) + std::uint32_t(std::int64_t(k) * rz.mantissaStep));
       n -= k;
     }
     ++count;

@@ -27,9 +27,24 @@
 #include <glm/vec3.hpp>
 
 #include <cstdint>
+#include <cstring>
 
 namespace bvhv
 {
+
+/// A float's bit pattern, and back.
+inline std::uint32_t floatBits(float f)
+{
+  std::uint32_t b;
+  std::memcpy(&b, &f, sizeof b);
+  return b;
+}
+inline float bitsFloat(std::uint32_t b)
+{
+  float f;
+  std::memcpy(&f, &b, sizeof f);
+  return f;
+}
 
 /// One component's run: the next `steps` additions of d to p each add
 /// `mantissaStep` to p's bit pattern (0: p does not change). steps == 0

@@ -5,6 +5,7 @@
 // and long stalls. Built with -ffp-contract=off (CMakeLists.txt) so the
 // reference loop is n plain additions.
 #include "ExactSteps.h"
+#include "FloatAdditions.h"
 
 #include <gtest/gtest.h>
 
@@ -14,42 +15,15 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
-#include <cstring>
 #include <limits>
 #include <random>
 
 using namespace bvhv;
+using bvhv::test::additions;
+using bvhv::test::sameBits;
 
 namespace
 {
-
-std::uint32_t bitsOf(float f)
-{
-  std::uint32_t b;
-  std::memcpy(&b, &f, sizeof b);
-  return b;
-}
-
-float fromBits(std::uint32_t b)
-{
-  float f;
-  std::memcpy(&f, &b, sizeof f);
-  return f;
-}
-
-glm::vec3 additions(glm::vec3 p, glm::vec3 d, std::uint32_t n)
-{
-  for (std::uint32_t i = 0; i < n; ++i)
-  {
-    p += d;
-  }
-  return p;
-}
-
-bool sameBits(glm::vec3 a, glm::vec3 b)
-{
-  return bitsOf(a.x) == bitsOf(b.x) && bitsOf(a.y) == bitsOf(b.y) && bitsOf(a.z) == bitsOf(b.z);
-}
 
 /// Checks one jump; returns the runs taken.
 std::uint32_t check(glm::vec3 p, glm::vec3 d, std::uint32_t n)
@@ -148,7 +122,7 @@ TEST(ExactSteps, BinadeEdges)
     for (int a = 0; a < 3; ++a)
     {
       const float edge = std::ldexp(1.0f, expo(rng)) * (rng() % 2 ? 1.0f : -1.0f);
-      p[a] = fromBits(bitsOf(edge) + std::uint32_t(nudge(rng)));
+      p[a] = bitsFloat(floatBits(edge) + std::uint32_t(nudge(rng)));
       // A step of a non-integer number of p's ulps (so rounding matters).
       const float ulp = std::ldexp(1.0f, std::ilogb(p[a]) - 23);
       d[a] = ulps(rng) * ulp;
@@ -166,11 +140,11 @@ TEST(ExactSteps, TiesTakeOrdinaryAdditions)
   {
     for (std::uint32_t start : { 0x3F000000u, 0x3F000001u, 0x3F7FFFF0u, 0x3E800003u })
     {
-      const float p = fromBits(start);
+      const float p = bitsFloat(start);
       const float ulp = std::ldexp(1.0f, std::ilogb(p) - 23);
       const float d = (float(r) + 0.5f) * ulp;
       // Refused, unless the addition leaves p as it is (r = 0, even mantissa).
-      EXPECT_TRUE(binadeRun(p, d).steps == 0u || bitsOf(p + d) == bitsOf(p)) << "r " << r;
+      EXPECT_TRUE(binadeRun(p, d).steps == 0u || floatBits(p + d) == floatBits(p)) << "r " << r;
       check(glm::vec3(p, -p, p * 0.75f), glm::vec3(d, d, -d), 200);
     }
   }
@@ -199,7 +173,7 @@ TEST(ExactSteps, ExtremeValues)
         for (int a = 0; a < 3; ++a)
         {
           const bool bothNan = std::isnan(got[a]) && std::isnan(want[a]);
-          EXPECT_TRUE(bothNan || bitsOf(got[a]) == bitsOf(want[a]))
+          EXPECT_TRUE(bothNan || floatBits(got[a]) == floatBits(want[a]))
             << std::hexfloat << "p " << p << " d " << d << " n " << n << " axis " << a << ": got "
             << got[a] << ", additions give " << want[a];
         }

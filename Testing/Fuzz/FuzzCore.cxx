@@ -11,6 +11,7 @@
 
 #include "EmptySpaceSkipper.h"
 #include "ExactSteps.h"
+#include "FloatAdditions.h"
 #include "Parallel.h"
 
 #include <cmath>
@@ -116,9 +117,8 @@ void checkJumps(ByteSource& src)
     {
       if (raw)
       {
-        std::uint32_t pb = src.u32(), db = src.u32();
-        std::memcpy(&p[a], &pb, sizeof pb);
-        std::memcpy(&d[a], &db, sizeof db);
+        p[a] = bitsFloat(src.u32());
+        d[a] = bitsFloat(src.u32());
         continue;
       }
       p[a] = float(src.unit() * 1.2 - 0.1);
@@ -127,18 +127,11 @@ void checkJumps(ByteSource& src)
           (src.chance(50) ? 1.0f : -1.0f);
     }
     const std::uint32_t n = static_cast<std::uint32_t>(src.range(0, 3000));
-    glm::vec3 want = p;
-    for (std::uint32_t i = 0; i < n; ++i)
-    {
-      want += d;
-    }
+    const glm::vec3 want = test::additions(p, d, n);
     const glm::vec3 got = advanceExact(p, d, n);
     for (int a = 0; a < 3; ++a)
     {
-      std::uint32_t gb, wb;
-      std::memcpy(&gb, &got[a], sizeof gb);
-      std::memcpy(&wb, &want[a], sizeof wb);
-      FUZZ_CHECK(gb == wb, "advanceExact axis " << a << ": p " << std::hexfloat << p[a] << " d "
+      FUZZ_CHECK(floatBits(got[a]) == floatBits(want[a]), "advanceExact axis " << a << ": p " << std::hexfloat << p[a] << " d "
                                                 << d[a] << " n " << std::dec << n << ": got "
                                                 << std::hexfloat << got[a] << ", additions give "
                                                 << want[a]);

@@ -8,6 +8,7 @@
 #include "GlslBvhQueryFixture.h"
 
 #include "ExactSteps.h"
+#include "FloatAdditions.h"
 
 #include <gtest/gtest.h>
 
@@ -16,39 +17,17 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
-#include <cstring>
 #include <limits>
 #include <random>
 #include <vector>
 
 using namespace bvhv;
+using bvhv::test::additions;
+using bvhv::test::sameBits;
 using namespace bvhv::glsl;
 
 namespace
 {
-
-std::uint32_t bitsOf(float f)
-{
-  std::uint32_t b;
-  std::memcpy(&b, &f, sizeof b);
-  return b;
-}
-
-float fromBits(std::uint32_t b)
-{
-  float f;
-  std::memcpy(&f, &b, sizeof f);
-  return f;
-}
-
-glm::vec3 additions(glm::vec3 p, glm::vec3 d, std::uint32_t n)
-{
-  for (std::uint32_t i = 0; i < n; ++i)
-  {
-    p += d;
-  }
-  return p;
-}
 
 std::vector<GlslRunner::Jump> makeJumps()
 {
@@ -79,7 +58,7 @@ std::vector<GlslRunner::Jump> makeJumps()
     for (int a = 0; a < 3; ++a)
     {
       const float edge = std::ldexp(1.0f, expo(rng)) * (rng() % 2 ? 1.0f : -1.0f);
-      p[a] = fromBits(bitsOf(edge) + std::uint32_t(nudge(rng)));
+      p[a] = bitsFloat(floatBits(edge) + std::uint32_t(nudge(rng)));
       d[a] = ulps(rng) * std::ldexp(1.0f, std::ilogb(p[a]) - 23);
     }
     j.push_back({ p, d, len(rng) });
@@ -131,18 +110,18 @@ TEST_F(GlslBvhQuery, AdvanceExactEqualsTheAdditions)
     steps += j.n;
     for (int a = 0; a < 3; ++a)
     {
-      badCpu += bitsOf(cpu[a]) != bitsOf(cpuAdd[a]);
+      badCpu += floatBits(cpu[a]) != floatBits(cpuAdd[a]);
       float want = cpuAdd[a];
       if (j.n <= 4096)
       {
         ++checkedOnGl;
-        if (bitsOf(got[i].additions[a]) != bitsOf(cpuAdd[a]))
+        if (floatBits(got[i].additions[a]) != floatBits(cpuAdd[a]))
         {
           ++flushed;
           want = got[i].additions[a];
         }
       }
-      if (bitsOf(got[i].runs[a]) != bitsOf(want) && ++bad <= 10)
+      if (floatBits(got[i].runs[a]) != floatBits(want) && ++bad <= 10)
       {
         ADD_FAILURE() << std::hexfloat << "jump " << i << " axis " << a << ": p " << j.p[a]
                       << " d " << j.d[a] << " n " << j.n << ": runs " << got[i].runs[a]

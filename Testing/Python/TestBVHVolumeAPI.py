@@ -7,6 +7,7 @@ Run with the VTK the module was built against, e.g.
   PYTHONPATH=build/vtk92/python xvfb-run -a /usr/bin/python3 Testing/Python/TestBVHVolumeAPI.py
 BVHV_DATA_DIR points at the real volumes (default: <repo>/data).
 """
+import contextlib
 import os
 import sys
 import unittest
@@ -37,6 +38,20 @@ def window():
         _window.SetSize(128, 128)
         _window.AddRenderer(vtkRenderer())
     return _window
+
+
+@contextlib.contextmanager
+def probe_env(name, value):
+    """Sets (or, for None, unsets) a benchmark probe's environment variable
+    for the block, and unsets it after."""
+    if value is None:
+        os.environ.pop(name, None)
+    else:
+        os.environ[name] = value
+    try:
+        yield
+    finally:
+        os.environ.pop(name, None)
 
 
 def read_stent():
@@ -324,20 +339,14 @@ class Api(unittest.TestCase):
         prop = make_property(self.lo, self.hi)
         ref = render(vtkOpenGLGPUVolumeRayCastMapper(), self.image, prop)
         samples = {}
-        try:
-            for mode in (None, "0"):
-                if mode is None:
-                    os.environ.pop("BVHV_JUMP_MODE", None)
-                else:
-                    os.environ["BVHV_JUMP_MODE"] = mode
+        for mode in (None, "0"):
+            with probe_env("BVHV_JUMP_MODE", mode):
                 m = bvhvolume.vtkBVHVolumeMapper()
                 im = render(m, self.image, prop)
                 self.assertTrue(m.GetSkippingActive(), m.GetSkippingStatus())
                 self.assertEqual(m.GetJumpCodingActive(), 3 if mode is None else 0)
                 self.assertEqual(max_diff(im, ref), 0, "jump mode %s" % mode)
                 samples[mode] = sum(pixel_counts(m, self.image, prop, m.DIAGNOSTIC_SAMPLES))
-        finally:
-            os.environ.pop("BVHV_JUMP_MODE", None)
         self.assertEqual(samples[None], samples["0"])
         self.assertGreater(samples[None], 0)
         m = bvhvolume.vtkBVHVolumeMapper()
@@ -356,12 +365,8 @@ class Api(unittest.TestCase):
             return sum(pixel_counts(m, self.image, prop, mode))
 
         figures = {}
-        try:
-            for layout in ("0", "1", "2", None):
-                if layout is None:
-                    os.environ.pop("BVHV_NODE_LAYOUT", None)
-                else:
-                    os.environ["BVHV_NODE_LAYOUT"] = layout
+        for layout in ("0", "1", "2", None):
+            with probe_env("BVHV_NODE_LAYOUT", layout):
                 m = bvhvolume.vtkBVHVolumeMapper()
                 im = render(m, self.image, prop)
                 self.assertTrue(m.GetSkippingActive(), m.GetSkippingStatus())
@@ -370,8 +375,6 @@ class Api(unittest.TestCase):
                 figures[layout] = (counted(m, m.DIAGNOSTIC_SAMPLES),
                                    counted(m, m.DIAGNOSTIC_BVH_NODES),
                                    m.GetGPUMemoryBytes())
-        finally:
-            os.environ.pop("BVHV_NODE_LAYOUT", None)
         print("node layouts (samples, nodes visited, GPU bytes):", figures)
         for layout in ("1", "2", None):
             self.assertEqual(figures[layout][:2], figures["0"][:2], "node layout %s" % layout)
