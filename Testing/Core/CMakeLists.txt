@@ -13,7 +13,7 @@ set(tests
   TestTightBoxes
   TestRealVolumes)
 foreach(t IN LISTS tests)
-  add_executable(${t} ${t}.cxx TestHelpers.h)
+  add_executable(${t} ${t}.cxx TestHelpers.h FloatAdditions.h)
   target_link_libraries(${t} PRIVATE BVHVolume::Core BVHVolumeTestData GTest::gtest GTest::gtest_main)
   # Real volumes take a while on 2 cores; the others run in seconds.
   gtest_discover_tests(${t} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 LABELS core)
