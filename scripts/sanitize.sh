@@ -68,7 +68,8 @@ if [ "$do_tests" = 1 ]; then
   dri=/usr/lib/$(gcc -print-multiarch)/dri/swrast_dri.so
   [ -f "$dri" ] && preload="$preload $dri"
   log "ctest in build/asan: mapper tests under Xvfb (LD_PRELOAD=$preload)"
-  (cd "$repo/build/asan" && xvfb-run -a env LD_PRELOAD="$preload" \
+  # (-noreset: see scripts/test.sh)
+  (cd "$repo/build/asan" && xvfb-run -a -s "-screen 0 1280x1024x24 -noreset" env LD_PRELOAD="$preload" \
     ctest --output-on-failure -j "$jobs" -L rendering -LE 'python|package') || status=1
   log "sanitizer tests: $([ $status = 0 ] && echo passed || echo FAILED)"
 fi

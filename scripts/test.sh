@@ -14,7 +14,11 @@ for flavour in vtk92 vtk91; do
   [ "$flavour" = vtk92 ] && extra=(-DBVHV_BUILD_PARAVIEW_PLUGIN=ON)
   bash "$repo/scripts/build.sh" "$flavour" "${extra[@]}"
   # The mapper tests render: Debian's VTK needs an X display (Xvfb here).
-  (cd "$repo/build/$flavour" && xvfb-run -a ctest --output-on-failure -j2) || status=1
+  # -noreset: by default Xvfb resets when its last client leaves, and a test
+  # that connects during the reset (ctest -j2: one test ends as the next
+  # starts) fails with "bad X server connection" (seen once in CI, 2026-12-18).
+  (cd "$repo/build/$flavour" &&
+    xvfb-run -a -s "-screen 0 1280x1024x24 -noreset" ctest --output-on-failure -j2) || status=1
 done
 echo "=== sanitizers (ASan+UBSan) and the core fuzzer"
 bash "$repo/scripts/sanitize.sh" || status=1
