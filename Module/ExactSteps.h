@@ -19,9 +19,11 @@
 /// stock loop takes it. The three components of a position move in
 /// lock-step (the run is the shortest of the three).
 ///
-/// The GLSL twin is bvhAdvanceExact in Rendering/glsl/vtkBVHVolumeQueryFS.glsl;
-/// Testing/Core/TestExactSteps.cxx checks this against the additions and
-/// Testing/GLSL checks the shader against this.
+/// The GLSL twin is bvhAdvanceExact in Rendering/glsl/vtkBVHVolumeQueryFS.glsl
+/// (the same rules, branch-free over the three components);
+/// Testing/Core/TestExactSteps.cxx checks this against the additions, and
+/// Testing/GLSL/TestGlslExactSteps.cxx checks the shader against its own
+/// additions and this against the CPU's.
 #pragma once
 
 #include <glm/vec3.hpp>

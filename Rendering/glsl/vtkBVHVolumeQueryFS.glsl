@@ -322,8 +322,8 @@ int bvhMergeLeaves(float gap)
 
 #if BVH_JUMP_MODE == 3 && BVH_EXACT_POSITIONS
 // n additions p += d in O(binades crossed), bit for bit (GL_ARB_shader_bit_encoding):
-// Module/ExactSteps.cxx binadeRun and advanceExact, step for step (see the
-// comment there). While p stays inside one binade every addition adds the
+// Module/ExactSteps.cxx binadeRun and advanceExact, the same rules, here
+// branch-free over the three components (see the comment there). While p stays inside one binade every addition adds the
 // same integer to p's mantissa, so a run of them is one integer addition on
 // p's bits; at a binade edge, a tie, zero or a denormal, one ordinary float
 // addition is taken, as the stock loop takes it.
