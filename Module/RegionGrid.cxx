@@ -17,6 +17,27 @@ int regionsAlongAxis(int dims, int size)
   return std::max(1, (dims - 1 + size - 1) / size);
 }
 
+std::size_t regionCount(glm::ivec3 dims, int size)
+{
+  return std::size_t(regionsAlongAxis(dims.x, size)) * regionsAlongAxis(dims.y, size) *
+    regionsAlongAxis(dims.z, size);
+}
+
+int automaticRegionSize(glm::ivec3 dims)
+{
+  int size = 8;
+  while (size < kAutoRegionMaxSize && regionCount(dims, size) > kAutoRegionLimit)
+  {
+    size *= 2;
+  }
+  return size;
+}
+
+bool tightBoxesApply(glm::ivec3 dims, int size)
+{
+  return size >= 4 && size % 2 == 0 && regionCount(dims, size / 2) <= kTightRegionLimit;
+}
+
 RegionGrid::RegionGrid(glm::ivec3 volumeDims, int components, const RegionGridConfig& config)
   : VolumeDims(volumeDims)
   , Components(components)

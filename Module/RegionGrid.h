@@ -151,4 +151,23 @@ private:
 /// Regions along one axis of `dims` voxels with regions of `size` voxels.
 int regionsAlongAxis(int dims, int size);
 
+/// Regions of edge `size` covering a volume of `dims` voxels.
+std::size_t regionCount(glm::ivec3 dims, int size);
+
+/// The automatic region size keeps the grid at or below this many regions
+/// (2^18: per-TF work stays under a few ms on two CPU cores at any volume size).
+constexpr std::size_t kAutoRegionLimit = std::size_t(1) << 18;
+/// The largest region edge the automatic choice takes.
+constexpr int kAutoRegionMaxSize = 128;
+/// The smallest of 8, 16, ..., kAutoRegionMaxSize whose grid has at most
+/// kAutoRegionLimit regions (kAutoRegionMaxSize when none has).
+int automaticRegionSize(glm::ivec3 dims);
+
+/// Tight boxes test activity per half-edge region; past this many half-edge
+/// regions (2^21) the grid's host memory and per-TF pass outweigh the gain.
+constexpr std::size_t kTightRegionLimit = std::size_t(1) << 21;
+/// Whether tight boxes apply to regions of edge `size`: even, at least 4,
+/// and at most kTightRegionLimit half-edge regions.
+bool tightBoxesApply(glm::ivec3 dims, int size);
+
 } // namespace bvhv

@@ -8,9 +8,11 @@ set(private_classes
 
 set(private_sources
   vtkBVHVolumeActivity.cxx
+  vtkBVHVolumeLattice.cxx
   vtkBVHVolumeNodeTextures.cxx)
 set(private_headers
   vtkBVHVolumeActivity.h
+  vtkBVHVolumeLattice.h
   vtkBVHVolumeNodeTextures.h)
 
 # GLSL snippets become C strings (vtkBVHVolumeQueryFS etc.).

@@ -2,6 +2,7 @@
 #include "vtkBVHVolumeMapper.h"
 
 #include "vtkBVHVolumeActivity.h"
+#include "vtkBVHVolumeLattice.h"
 #include "vtkBVHVolumeNodeTextures.h"
 #include "vtkBVHVolumeShaderPass.h"
 
@@ -98,12 +99,7 @@ public:
   float PadSteps = 0.f;
   int SoftwareGL = -1; // unknown until the first render
   // Whole-volume lattice (vtkBVHVolumeLatticeFS.glsl).
-  float LatScale[3] = { 1.f, 1.f, 1.f };
-  float LatShift[3] = { 0.f, 0.f, 0.f };
-  float LatWholeMin[3] = { 0.f, 0.f, 0.f };
-  float LatWholeMax[3] = { 0.f, 0.f, 0.f };
-  float LatPieceMin[3] = { 0.f, 0.f, 0.f };
-  float LatPieceMax[3] = { 0.f, 0.f, 0.f };
+  bvhv::rendering::Lattice Lattice;
   bool TakeAllSamples = false; // diagnostics with skipping off
 
   std::set<std::string> Warned;
@@ -197,56 +193,23 @@ bool vtkBVHVolumeMapper::HasPartitionedTexture()
 }
 
 //------------------------------------------------------------------------------
+void vtkBVHVolumeMapper::SkippingOff(const std::string& status)
+{
+  this->SkippingActive = false;
+  this->TightBoxesActive = false;
+  this->SkippingStatus = status;
+  this->Internals->Pass->Configure(false, false, 0, false, true);
+}
+
+//------------------------------------------------------------------------------
 void vtkBVHVolumeMapper::UpdateSkipping(vtkRenderer* ren, vtkVolume* vol)
 {
   vtkInternals& in = *this->Internals;
-
-  // Keep the pass in the volume's keys (appending, never replacing others).
-  vtkInformation* keys = vol->GetPropertyKeys();
-  if (!keys)
-  {
-    vtkNew<vtkInformation> fresh;
-    vol->SetPropertyKeys(fresh);
-    keys = fresh;
-  }
-  bool present = false;
-  // With ImageSampleDistance != 1 VTK sizes its image-sample framebuffer by
-  // the last pass's ActiveDrawBuffers; vtkOpenGLRenderPass's default is 0 (a
-  // framebuffer without attachments: "Failed to attach ImageSampleFBO", then
-  // a crash). Ours draws what the passes before it draw: at least one buffer.
-  unsigned int drawBuffers = 1;
-  for (int i = 0; keys->Has(vtkOpenGLRenderPass::RenderPasses()) &&
-       i < keys->Length(vtkOpenGLRenderPass::RenderPasses());
-       ++i)
-  {
-    vtkObjectBase* other = keys->Get(vtkOpenGLRenderPass::RenderPasses(), i);
-    present = present || other == in.Pass.GetPointer();
-    if (other != in.Pass.GetPointer())
-    {
-      drawBuffers = std::max(drawBuffers, static_cast<vtkOpenGLRenderPass*>(other)->GetActiveDrawBuffers());
-    }
-  }
-  in.Pass->SetActiveDrawBuffers(drawBuffers);
-  if (!present)
-  {
-    // Set at the end, not Append: vtkInformation::Append(ObjectBaseVectorKey)
-    // registers the object twice and releases it once (VTK 9.1 and 9.2), so
-    // the pass would never be freed (LeakSanitizer, TestLossless MapperLifetime).
-    keys->Set(vtkOpenGLRenderPass::RenderPasses(), in.Pass,
-      keys->Length(vtkOpenGLRenderPass::RenderPasses()));
-  }
-
-  auto off = [&](const std::string& status) {
-    this->SkippingActive = false;
-    this->TightBoxesActive = false;
-    this->SkippingStatus = status;
-    in.Pass->Configure(false, false, 0, false, true);
-  };
-
+  in.Pass->AttachTo(vol);
   in.TakeAllSamples = false;
   if (!this->EmptySpaceSkipping)
   {
-    off("off (EmptySpaceSkipping is false)");
+    this->SkippingOff("off (EmptySpaceSkipping is false)");
     if (this->DiagnosticMode != DIAGNOSTIC_OFF && this->UnsupportedReason(vol).empty())
     {
       // The diagnostic image of the stock ray: the counting code, every sample taken.
@@ -255,86 +218,99 @@ void vtkBVHVolumeMapper::UpdateSkipping(vtkRenderer* ren, vtkVolume* vol)
     }
     return;
   }
-  const std::string reason = this->UnsupportedReason(vol);
-  if (!reason.empty())
-  {
-    this->WarnOnce(reason);
-    off("off: " + reason);
-    return;
-  }
-
+  std::string problem = this->UnsupportedReason(vol);
   vtkImageData* input = vtkImageData::SafeDownCast(this->GetInput());
-  int cellFlag = 0;
-  vtkDataArray* scalars = input ? vtkAbstractMapper::GetScalars(input, this->ScalarMode,
-                                    this->ArrayAccessMode, this->ArrayId, this->ArrayName, cellFlag)
-                                : nullptr;
+  vtkDataArray* scalars = nullptr;
   bvhv::VolumeView view;
-  std::string viewProblem = scalars ? bvhv::rendering::makeVolumeView(input, scalars, cellFlag, view)
-                                    : std::string("the input has no scalars to render");
-  if (!viewProblem.empty())
+  if (problem.empty())
   {
-    this->WarnOnce(viewProblem);
-    off("off: " + viewProblem);
+    int cellFlag = 0;
+    scalars = input ? vtkAbstractMapper::GetScalars(input, this->ScalarMode, this->ArrayAccessMode,
+                        this->ArrayId, this->ArrayName, cellFlag)
+                    : nullptr;
+    problem = scalars ? bvhv::rendering::makeVolumeView(input, scalars, cellFlag, view)
+                      : std::string("the input has no scalars to render");
+  }
+  bvhv::ActivityParams params;
+  if (problem.empty())
+  {
+    const bool tight = this->UpdateRegionGrid(vol, view, scalars);
+    problem = this->UpdateClusters(vol, scalars, tight, params);
+  }
+  if (!problem.empty())
+  {
+    this->WarnOnce(problem);
+    this->SkippingOff("off: " + problem);
     return;
   }
 
-  // Per volume: region min/max.
-  vtkVolumeProperty* prop = vol->GetProperty();
-  const int apron = bvhv::rendering::needsGradients(prop, view.components) ? 2 : 1;
-  auto regionsAt = [&view](int edge) {
-    return std::size_t(bvhv::regionsAlongAxis(view.dims.x, edge)) *
-      bvhv::regionsAlongAxis(view.dims.y, edge) * bvhv::regionsAlongAxis(view.dims.z, edge);
-  };
-  int size = this->RegionSize;
-  if (size == 0)
+  const double activeFraction =
+    double(this->NumberOfActiveRegions) / double(std::max<vtkIdType>(1, this->NumberOfRegions));
+  if (activeFraction > this->MaxActiveFraction)
   {
-    size = 8;
-    while (size < 128 && regionsAt(size) > (std::size_t(1) << 18))
-    {
-      size *= 2;
-    }
+    std::ostringstream s;
+    s << "off: " << static_cast<int>(activeFraction * 100.0 + 0.5)
+      << "% of the regions are active (more than MaxActiveFraction)";
+    this->SkippingOff(s.str());
+    return;
   }
+  if (this->UploadNodes(ren, vol, input))
+  {
+    this->ConfigurePass(params);
+  }
+}
+
+//------------------------------------------------------------------------------
+bool vtkBVHVolumeMapper::UpdateRegionGrid(
+  vtkVolume* vol, const bvhv::VolumeView& view, vtkDataArray* scalars)
+{
+  vtkInternals& in = *this->Internals;
+  const int apron = bvhv::rendering::needsGradients(vol->GetProperty(), view.components) ? 2 : 1;
+  const int size = this->RegionSize > 0 ? this->RegionSize : bvhv::automaticRegionSize(view.dims);
   // Tight boxes: the grid holds half-edge regions, clustered in 2^3 blocks.
-  const int half = size / 2;
-  const bool tight = this->TightBoxes && size >= 4 && size % 2 == 0 &&
-    regionsAt(half) <= (std::size_t(1) << 21);
-  const int gridSize = tight ? half : size;
+  const bool tight = this->TightBoxes && bvhv::tightBoxesApply(view.dims, size);
+  const int gridSize = tight ? size / 2 : size;
   this->TightBoxesActive = tight;
+  this->EffectiveRegionSize[0] = this->EffectiveRegionSize[1] = this->EffectiveRegionSize[2] = size;
   // Keyed on the scalar array itself (not the image): ParaView re-delivers
   // pieces as new image objects around the same array.
   const vtkMTimeType dataTime = scalars->GetMTime();
-  if (!in.GridValid || in.GridScalars != scalars || in.GridDataTime != dataTime ||
-    in.GridDims[0] != view.dims.x || in.GridDims[1] != view.dims.y || in.GridDims[2] != view.dims.z ||
-    in.GridRegionSize[0] != gridSize || in.GridApron != apron)
+  if (in.GridValid && in.GridScalars == scalars && in.GridDataTime == dataTime &&
+    in.GridDims[0] == view.dims.x && in.GridDims[1] == view.dims.y && in.GridDims[2] == view.dims.z &&
+    in.GridRegionSize[0] == gridSize && in.GridApron == apron)
   {
-    auto t0 = std::chrono::steady_clock::now();
-    bvhv::RegionGridConfig config;
-    config.regionSize = glm::ivec3(gridSize);
-    config.apron = apron;
-    in.Skipper.setRegionGrid(bvhv::RegionGrid::build(view, config, smpParallelFor()));
-    this->LastRegionGridTime = msSince(t0);
-    ++this->RegionGridBuilds;
-    in.GridValid = true;
-    in.GridScalars = scalars;
-    in.GridDataTime = dataTime;
-    in.GridDims[0] = view.dims.x;
-    in.GridDims[1] = view.dims.y;
-    in.GridDims[2] = view.dims.z;
-    in.GridRegionSize[0] = in.GridRegionSize[1] = in.GridRegionSize[2] = gridSize;
-    in.GridApron = apron;
-    in.ActivityKey.clear();
+    return tight;
   }
-  this->EffectiveRegionSize[0] = this->EffectiveRegionSize[1] = this->EffectiveRegionSize[2] = size;
+  auto t0 = std::chrono::steady_clock::now();
+  bvhv::RegionGridConfig config;
+  config.regionSize = glm::ivec3(gridSize);
+  config.apron = apron;
+  in.Skipper.setRegionGrid(bvhv::RegionGrid::build(view, config, smpParallelFor()));
+  this->LastRegionGridTime = msSince(t0);
+  ++this->RegionGridBuilds;
+  in.GridValid = true;
+  in.GridScalars = scalars;
+  in.GridDataTime = dataTime;
+  in.GridDims[0] = view.dims.x;
+  in.GridDims[1] = view.dims.y;
+  in.GridDims[2] = view.dims.z;
+  in.GridRegionSize[0] = in.GridRegionSize[1] = in.GridRegionSize[2] = gridSize;
+  in.GridApron = apron;
+  in.ActivityKey.clear();
+  return tight;
+}
 
-  // Per TF: activity, then clusters and BVH only when the bits changed.
-  bvhv::ActivityParams params;
+//------------------------------------------------------------------------------
+std::string vtkBVHVolumeMapper::UpdateClusters(
+  vtkVolume* vol, vtkDataArray* scalars, bool tight, bvhv::ActivityParams& params)
+{
+  vtkInternals& in = *this->Internals;
+  vtkVolumeProperty* prop = vol->GetProperty();
   std::string key;
-  viewProblem = bvhv::rendering::makeActivityParams(this, prop, scalars, params, key);
-  if (!viewProblem.empty())
+  const std::string problem = bvhv::rendering::makeActivityParams(this, prop, scalars, params, key);
+  if (!problem.empty())
   {
-    this->WarnOnce(viewProblem);
-    off("off: " + viewProblem);
-    return;
+    return problem;
   }
   bvhv::ClusteringConfig clustering;
   clustering.method = this->ClusteringMethod == SAT_CUBES ? bvhv::ClusteringMethod::SatCubes
@@ -367,19 +343,13 @@ void vtkBVHVolumeMapper::UpdateSkipping(vtkRenderer* ren, vtkVolume* vol)
   this->NumberOfClusters = static_cast<vtkIdType>(in.Skipper.boxes().size());
   this->NumberOfBVHNodes = static_cast<vtkIdType>(in.Skipper.bvh().nodes.size());
   this->HostMemoryBytes = static_cast<vtkIdType>(in.Skipper.memoryBytes());
+  return std::string();
+}
 
-  const double activeFraction =
-    double(this->NumberOfActiveRegions) / double(std::max<vtkIdType>(1, this->NumberOfRegions));
-  if (activeFraction > this->MaxActiveFraction)
-  {
-    std::ostringstream s;
-    s << "off: " << static_cast<int>(activeFraction * 100.0 + 0.5)
-      << "% of the regions are active (more than MaxActiveFraction)";
-    off(s.str());
-    return;
-  }
-
-  // Upload the node array when it changed (or the context did).
+//------------------------------------------------------------------------------
+bool vtkBVHVolumeMapper::UploadNodes(vtkRenderer* ren, vtkVolume* vol, vtkImageData* input)
+{
+  vtkInternals& in = *this->Internals;
   vtkOpenGLRenderWindow* context = vtkOpenGLRenderWindow::SafeDownCast(ren->GetRenderWindow());
   const auto t0 = std::chrono::steady_clock::now();
   glm::vec3 eye(0.0f);
@@ -396,8 +366,8 @@ void vtkBVHVolumeMapper::UpdateSkipping(vtkRenderer* ren, vtkVolume* vol)
   {
     vtkErrorMacro(<< nodes.error);
     this->GPUMemoryBytes = in.Textures.bytes();
-    off("off: the BVH node texture could not be created");
-    return;
+    this->SkippingOff("off: the BVH node texture could not be created");
+    return false;
   }
   if (nodes.uploaded)
   {
@@ -405,8 +375,14 @@ void vtkBVHVolumeMapper::UpdateSkipping(vtkRenderer* ren, vtkVolume* vol)
     this->LastUploadTime = msSince(t0);
     ++this->BVHUploads;
   }
-  const int layout = nodes.layout;
+  this->NodeLayoutActive = nodes.layout;
+  return true;
+}
 
+//------------------------------------------------------------------------------
+void vtkBVHVolumeMapper::ConfigurePass(const bvhv::ActivityParams& params)
+{
+  vtkInternals& in = *this->Internals;
   for (int a = 0; a < 3; ++a)
   {
     const int d = in.GridDims[a];
@@ -419,18 +395,11 @@ void vtkBVHVolumeMapper::UpdateSkipping(vtkRenderer* ren, vtkVolume* vol)
   if (in.SoftwareGL < 0)
   {
     // Software rasterisers run masked code on every step: see vtkBVHVolumeStepFS.glsl.
-    const char* renderer = reinterpret_cast<const char*>(glGetString(GL_RENDERER));
-    const std::string name = renderer ? renderer : "";
-    in.SoftwareGL = (name.find("llvmpipe") != std::string::npos ||
-                      name.find("softpipe") != std::string::npos ||
-                      name.find("SWR") != std::string::npos)
-      ? 1
-      : 0;
+    in.SoftwareGL = vtkBVHVolumeShaderPass::IsSoftwareGL() ? 1 : 0;
   }
   const bool requery = this->InLoopRequery < 0 ? in.SoftwareGL == 0 : this->InLoopRequery > 0;
   in.Pass->SetExactPositions(this->ExactSamplePositions);
-  in.Pass->SetNodeLayout(layout);
-  this->NodeLayoutActive = layout;
+  in.Pass->SetNodeLayout(this->NodeLayoutActive);
   in.Pass->Configure(true, params.blend == bvhv::BlendMode::Isosurface, this->DiagnosticMode,
     this->DiagnosticCounts, requery, this->IntervalsPerQuery);
   this->SkippingActive = true;
@@ -443,12 +412,7 @@ void vtkBVHVolumeMapper::SetShaderParameters(vtkShaderProgram* program)
   vtkInternals& in = *this->Internals;
   if (in.Pass->GetLattice())
   {
-    program->SetUniform3f("in_bvhLatScale", in.LatScale);
-    program->SetUniform3f("in_bvhLatShift", in.LatShift);
-    program->SetUniform3f("in_bvhLatWholeMin", in.LatWholeMin);
-    program->SetUniform3f("in_bvhLatWholeMax", in.LatWholeMax);
-    program->SetUniform3f("in_bvhLatPieceMin", in.LatPieceMin);
-    program->SetUniform3f("in_bvhLatPieceMax", in.LatPieceMax);
+    bvhv::rendering::setLatticeUniforms(program, in.Lattice);
   }
   if (!in.Pass->GetSkipping())
   {
@@ -576,68 +540,32 @@ void vtkBVHVolumeMapper::PartitionForTextureLimit(vtkRenderer* ren)
 void vtkBVHVolumeMapper::UpdateLattice()
 {
   vtkInternals& in = *this->Internals;
-  this->WholeVolumeLatticeActive = false;
-  const int* w = this->WholeVolumeExtent;
-  vtkImageData* input = vtkImageData::SafeDownCast(this->GetInput());
-  if (input && w[0] <= w[1] && w[2] <= w[3] && w[4] <= w[5])
+  std::string mapperReason;
+  if (this->GetNumberOfInputConnections(0) != 1)
   {
-    int e[6];
-    input->GetExtent(e);
-    const bool whole = std::equal(e, e + 6, w);
-    const bool inside = e[0] >= w[0] && e[1] <= w[1] && e[2] >= w[2] && e[3] <= w[3] &&
-      e[4] >= w[4] && e[5] <= w[5];
-    std::string reason;
-    if (whole)
+    mapperReason = "several inputs";
+  }
+  else if (this->GetNumberOfClippingPlanes() > 0)
+  {
+    mapperReason = "clipping planes (they move the ray start)";
+  }
+  else if (this->AutoPartitioned || this->HasPartitionedTexture())
+  {
+    mapperReason = "a partitioned texture";
+  }
+  const bvhv::rendering::LatticeDecision d = bvhv::rendering::wholeVolumeLattice(
+    vtkImageData::SafeDownCast(this->GetInput()), this->WholeVolumeExtent, mapperReason, in.Lattice);
+  this->WholeVolumeLatticeActive = d.applies;
+  if (!d.reason.empty())
+  {
+    const std::string message = "WholeVolumeExtent is not applied: " + d.reason +
+      "; the piece's rays start on its own box (the image differs from the whole volume's)";
+    if (in.Warned.insert(message).second)
     {
-      // The input is the whole volume: the stock rays are the whole volume's.
-    }
-    else if (!inside)
-    {
-      reason = "the input's extent is not inside WholeVolumeExtent";
-    }
-    else if (this->GetNumberOfInputConnections(0) != 1)
-    {
-      reason = "several inputs";
-    }
-    else if (this->GetNumberOfClippingPlanes() > 0)
-    {
-      reason = "clipping planes (they move the ray start)";
-    }
-    else if (this->AutoPartitioned || this->HasPartitionedTexture())
-    {
-      reason = "a partitioned texture";
-    }
-    else if (input->GetDirectionMatrix() && !input->GetDirectionMatrix()->IsIdentity())
-    {
-      reason = "a direction matrix other than the identity";
-    }
-    else
-    {
-      double origin[3], spacing[3];
-      input->GetOrigin(origin);
-      input->GetSpacing(spacing);
-      for (int a = 0; a < 3; ++a)
-      {
-        in.LatScale[a] = static_cast<float>(1.0 / spacing[a]);
-        in.LatShift[a] = static_cast<float>(-origin[a] / spacing[a]);
-        in.LatWholeMin[a] = static_cast<float>(w[2 * a]);
-        in.LatWholeMax[a] = static_cast<float>(w[2 * a + 1]);
-        in.LatPieceMin[a] = static_cast<float>(e[2 * a]);
-        in.LatPieceMax[a] = static_cast<float>(e[2 * a + 1]);
-      }
-      this->WholeVolumeLatticeActive = true;
-    }
-    if (!reason.empty())
-    {
-      const std::string message = "WholeVolumeExtent is not applied: " + reason +
-        "; the piece's rays start on its own box (the image differs from the whole volume's)";
-      if (in.Warned.insert(message).second)
-      {
-        vtkWarningMacro(<< message);
-      }
+      vtkWarningMacro(<< message);
     }
   }
-  in.Pass->SetLattice(this->WholeVolumeLatticeActive);
+  in.Pass->SetLattice(d.applies);
 }
 
 //------------------------------------------------------------------------------

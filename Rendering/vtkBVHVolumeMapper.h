@@ -34,7 +34,14 @@
 #include <string> // for std::string
 
 class vtkBVHVolumeShaderPass;
+class vtkDataArray;
+class vtkImageData;
 class vtkShaderProgram;
+namespace bvhv
+{
+struct ActivityParams; // Module/Activity.h
+struct VolumeView;     // Module/VolumeView.h
+}
 
 class VTKBVHVOLUMERENDERING_EXPORT vtkBVHVolumeMapper : public vtkOpenGLGPUVolumeRayCastMapper
 {
@@ -291,6 +298,20 @@ private:
   friend class vtkBVHVolumeShaderPass;
   /// Decides whether this frame skips, brings the BVH up to date and uploads it.
   void UpdateSkipping(vtkRenderer* ren, vtkVolume* vol);
+  /// Per volume: picks the region size, rebuilds the region min/max grid
+  /// when the data or the size changed. Returns whether tight boxes apply.
+  bool UpdateRegionGrid(vtkVolume* vol, const bvhv::VolumeView& view, vtkDataArray* scalars);
+  /// Per TF: activity, clusters and BVH when their inputs changed; empty on
+  /// success, else why the property cannot be skipped over.
+  std::string UpdateClusters(
+    vtkVolume* vol, vtkDataArray* scalars, bool tight, bvhv::ActivityParams& params);
+  /// Brings the node texture of this context up to date; false (skipping
+  /// off, with a VTK error) when it cannot be created.
+  bool UploadNodes(vtkRenderer* ren, vtkVolume* vol, vtkImageData* input);
+  /// The shader variant and uniforms' values for this frame's skipping.
+  void ConfigurePass(const bvhv::ActivityParams& params);
+  /// Turns skipping off for this frame with `status`.
+  void SkippingOff(const std::string& status);
   /// Decides whether this frame uses the whole-volume lattice; sets its uniforms' values.
   void UpdateLattice();
   /// Whether any assembled input's texture is split into blocks (SetPartitions).

@@ -2,8 +2,11 @@
 #include "vtkBVHVolumeShaderPass.h"
 
 #include "vtkBVHVolumeMapper.h"
+#include "vtkInformation.h"
+#include "vtkNew.h"
 #include "vtkObjectFactory.h"
 #include "vtkShaderProgram.h"
+#include "vtkVolume.h"
 #include "vtk_glew.h"
 
 #include "vtkBVHVolumeDecFS.h"
@@ -127,6 +130,51 @@ void vtkBVHVolumeShaderPass::Configure(bool skipping, bool isosurface, int diagn
     this->InLoopRequery = inLoopRequery;
     this->ShaderStage.Modified();
   }
+}
+
+void vtkBVHVolumeShaderPass::AttachTo(vtkVolume* volume)
+{
+  vtkInformation* keys = volume->GetPropertyKeys();
+  if (!keys)
+  {
+    vtkNew<vtkInformation> fresh;
+    volume->SetPropertyKeys(fresh);
+    keys = fresh;
+  }
+  bool present = false;
+  // With ImageSampleDistance != 1 VTK sizes its image-sample framebuffer by
+  // the last pass's ActiveDrawBuffers; vtkOpenGLRenderPass's default is 0 (a
+  // framebuffer without attachments: "Failed to attach ImageSampleFBO", then
+  // a crash). Ours draws what the passes before it draw: at least one buffer.
+  unsigned int drawBuffers = 1;
+  for (int i = 0; keys->Has(vtkOpenGLRenderPass::RenderPasses()) &&
+       i < keys->Length(vtkOpenGLRenderPass::RenderPasses());
+       ++i)
+  {
+    vtkObjectBase* other = keys->Get(vtkOpenGLRenderPass::RenderPasses(), i);
+    present = present || other == this;
+    if (other != this)
+    {
+      drawBuffers = std::max(drawBuffers, static_cast<vtkOpenGLRenderPass*>(other)->GetActiveDrawBuffers());
+    }
+  }
+  this->SetActiveDrawBuffers(drawBuffers);
+  if (!present)
+  {
+    // Set at the end, not Append: vtkInformation::Append(ObjectBaseVectorKey)
+    // registers the object twice and releases it once (VTK 9.1 and 9.2), so
+    // the pass would never be freed (LeakSanitizer, TestLossless MapperLifetime).
+    keys->Set(vtkOpenGLRenderPass::RenderPasses(), this,
+      keys->Length(vtkOpenGLRenderPass::RenderPasses()));
+  }
+}
+
+bool vtkBVHVolumeShaderPass::IsSoftwareGL()
+{
+  const char* renderer = reinterpret_cast<const char*>(glGetString(GL_RENDERER));
+  const std::string name = renderer ? renderer : "";
+  return name.find("llvmpipe") != std::string::npos ||
+    name.find("softpipe") != std::string::npos || name.find("SWR") != std::string::npos;
 }
 
 bool vtkBVHVolumeShaderPass::Acts(vtkAbstractMapper* mapper) const

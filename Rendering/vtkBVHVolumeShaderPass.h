@@ -30,6 +30,7 @@
 #include "vtkOpenGLRenderPass.h"
 
 class vtkBVHVolumeMapper;
+class vtkVolume;
 
 class vtkBVHVolumeShaderPass : public vtkOpenGLRenderPass
 {
@@ -39,6 +40,14 @@ public:
 
   /// The mapper this pass serves; nullptr makes the pass inert.
   void SetOwner(vtkBVHVolumeMapper* mapper) { this->Owner = mapper; }
+
+  /// Places the pass in the volume's property keys (appending, never
+  /// replacing other passes) and draws as many buffers as the others do.
+  void AttachTo(vtkVolume* volume);
+
+  /// Whether the current context's GL_RENDERER is a software rasteriser
+  /// (llvmpipe, softpipe, SWR), which runs masked code on every step.
+  static bool IsSoftwareGL();
 
   /// Shader variant; a change makes the mapper rebuild its shader.
   /// inLoopRequery: collect more intervals inside the sample loop when a

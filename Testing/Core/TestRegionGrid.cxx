@@ -200,3 +200,43 @@ TEST(RegionGrid, RejectsBadInput)
   VolumeView tooBig = test::floatView(v, glm::ivec3(8, 8, 9));
   EXPECT_THROW(g.accumulate(tooBig), std::invalid_argument);
 }
+
+// The automatic region size and the tight-box rule, at the grid sizes the
+// mapper meets: the real volumes (ch2better 301x370x316: 8^3 is 71,440
+// regions, inside 2^18) and the paper's resampled 1024^3 / 2048^3.
+TEST(RegionGrid, AutomaticRegionSizeKeepsTheCap)
+{
+  EXPECT_EQ(regionCount(glm::ivec3(301, 370, 316), 8), 38u * 47u * 40u);
+  EXPECT_EQ(automaticRegionSize(glm::ivec3(301, 370, 316)), 8);
+  EXPECT_EQ(automaticRegionSize(glm::ivec3(1)), 8);
+  // 1024^3: 8^3 gives 2^21 regions, 16^3 2^18 (exactly the cap: kept).
+  EXPECT_EQ(automaticRegionSize(glm::ivec3(1025)), 16);
+  EXPECT_EQ(automaticRegionSize(glm::ivec3(1026)), 32);
+  EXPECT_EQ(automaticRegionSize(glm::ivec3(2048)), 32);
+  // Past the largest size the choice stops at it, whatever the count.
+  EXPECT_EQ(automaticRegionSize(glm::ivec3(1 << 16)), kAutoRegionMaxSize);
+  for (int n : { 2, 100, 513, 1025, 3000 })
+  {
+    const int s = automaticRegionSize(glm::ivec3(n, n / 2 + 1, 7));
+    EXPECT_LE(regionCount(glm::ivec3(n, n / 2 + 1, 7), s), kAutoRegionLimit) << n;
+    if (s > 8)
+    {
+      EXPECT_GT(regionCount(glm::ivec3(n, n / 2 + 1, 7), s / 2), kAutoRegionLimit) << n;
+    }
+  }
+}
+
+TEST(RegionGrid, TightBoxesApplyToEvenEdgesUnderTheCap)
+{
+  const glm::ivec3 ch2(301, 370, 316);
+  EXPECT_TRUE(tightBoxesApply(ch2, 8)); // 4^3 halves: 75 x 93 x 79 = 551 K
+  EXPECT_FALSE(tightBoxesApply(ch2, 4)); // 2^3 halves: 150 x 185 x 158 = 4.4 M > 2^21
+  EXPECT_FALSE(tightBoxesApply(ch2, 2));
+  EXPECT_FALSE(tightBoxesApply(ch2, 9));
+  // 2048^3: at 32^3 the 16^3 halves are 2^21 (the cap, kept); at 16^3 they are 2^24.
+  EXPECT_TRUE(tightBoxesApply(glm::ivec3(2049), 32));
+  EXPECT_FALSE(tightBoxesApply(glm::ivec3(2049), 16));
+  // 1024^3 at 16^3: 2^21 halves, exactly the cap; one voxel more is past it.
+  EXPECT_TRUE(tightBoxesApply(glm::ivec3(1025), 16));
+  EXPECT_FALSE(tightBoxesApply(glm::ivec3(1026), 16));
+}
