@@ -12,6 +12,7 @@ set(classes
   Parallel
   RayTraversal
   RegionGrid
+  SkipCost
   SummedAreaTable
   VolumeView)
 set(sources SatCubeClustering.cxx GreedyBoxClustering.cxx)

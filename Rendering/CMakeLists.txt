@@ -8,10 +8,12 @@ set(private_classes
 
 set(private_sources
   vtkBVHVolumeActivity.cxx
+  vtkBVHVolumeCostModel.cxx
   vtkBVHVolumeLattice.cxx
   vtkBVHVolumeNodeTextures.cxx)
 set(private_headers
   vtkBVHVolumeActivity.h
+  vtkBVHVolumeCostModel.h
   vtkBVHVolumeLattice.h
   vtkBVHVolumeNodeTextures.h)
 

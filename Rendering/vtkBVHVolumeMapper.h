@@ -78,9 +78,39 @@ public:
 
   ///@{
   /// Voxels per region edge, 1..1024; 0 (default) picks the smallest of
-  /// 8, 16, 32, 64, 128 that keeps the grid at or below 2^18 regions.
+  /// 8, 16, 32, 64, 128 that keeps the grid at or below 2^18 regions, or,
+  /// with RegionSizeByCost, the cheapest size by the cost model.
   vtkSetClampMacro(RegionSize, int, 0, 1024);
   vtkGetMacro(RegionSize, int);
+  ///@}
+
+  ///@{
+  /// Cost model for the region size (default off; applies when RegionSize
+  /// is 0). On every transfer-function or data change, each of the region
+  /// edges 4, 8, 16, 32 (those whose grid stays within 2^21 regions) gets
+  /// its own activity, clusters and BVH, and the samples and BVH node visits
+  /// of the shader's skipping loop are counted on the CPU (Module/SkipCost.h)
+  /// for 64 x 64 rays of the current view, composite rays stopping where
+  /// the opacity saturates. The size with the least samples +
+  /// CostModelNodeWeight x nodes is rendered. The image is the same for
+  /// every size (lossless); only time differs. It costs host memory (a grid
+  /// per candidate, in HostMemoryBytes) and time per TF edit
+  /// (LastRegionChoiceTime). Camera moves alone do not re-choose.
+  vtkSetMacro(RegionSizeByCost, bool);
+  vtkGetMacro(RegionSizeByCost, bool);
+  vtkBooleanMacro(RegionSizeByCost, bool);
+  /// Cost of one BVH node visit in samples, 0..1000 (default 1.24: fitted on
+  /// llvmpipe, five real volumes, issue 7's notes; not yet fitted on a GPU).
+  vtkSetClampMacro(CostModelNodeWeight, double, 0.0, 1000.0);
+  vtkGetMacro(CostModelNodeWeight, double);
+  /// Milliseconds of the last choice (all candidates' passes and counts).
+  vtkGetMacro(LastRegionChoiceTime, double);
+  /// The cost model's counts for the size it chose, scaled from its rays to
+  /// the viewport's pixels: samples and BVH node visits of one frame of the
+  /// view it was made for (what DIAGNOSTIC_SAMPLES / DIAGNOSTIC_BVH_NODES
+  /// count exactly); 0 before the first choice.
+  vtkGetMacro(EstimatedSamples, double);
+  vtkGetMacro(EstimatedNodeVisits, double);
   ///@}
 
   ///@{
@@ -254,6 +284,11 @@ protected:
 
   bool EmptySpaceSkipping = true;
   int RegionSize = 0;
+  bool RegionSizeByCost = false;
+  double CostModelNodeWeight = 1.24;
+  double LastRegionChoiceTime = 0.0;
+  double EstimatedSamples = 0.0;
+  double EstimatedNodeVisits = 0.0;
   int ClusteringMethod = GREEDY_BOXES;
   double MaxEmptyFraction = 0.0;
   bool TightBoxes = true;
@@ -298,9 +333,14 @@ private:
   friend class vtkBVHVolumeShaderPass;
   /// Decides whether this frame skips, brings the BVH up to date and uploads it.
   void UpdateSkipping(vtkRenderer* ren, vtkVolume* vol);
-  /// Per volume: picks the region size, rebuilds the region min/max grid
-  /// when the data or the size changed. Returns whether tight boxes apply.
-  bool UpdateRegionGrid(vtkVolume* vol, const bvhv::VolumeView& view, vtkDataArray* scalars);
+  /// The region edge this frame renders with: RegionSize, the automatic
+  /// size, or the cost model's choice (RegionSizeByCost).
+  int ChooseRegionSize(vtkRenderer* ren, vtkVolume* vol, vtkImageData* input,
+    const bvhv::VolumeView& view, vtkDataArray* scalars);
+  /// Per volume: rebuilds the region min/max grid when the data or the
+  /// region edge `size` changed. Returns whether tight boxes apply.
+  bool UpdateRegionGrid(
+    vtkVolume* vol, const bvhv::VolumeView& view, vtkDataArray* scalars, int size);
   /// Per TF: activity, clusters and BVH when their inputs changed; empty on
   /// success, else why the property cannot be skipped over.
   std::string UpdateClusters(

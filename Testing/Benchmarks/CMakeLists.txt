@@ -8,6 +8,11 @@ target_link_libraries(bvhv_core_table PRIVATE BVHVolume::Core BVHVolumeTestData)
 add_executable(bvhv_walk_order WalkOrder.cxx)
 target_link_libraries(bvhv_walk_order PRIVATE BVHVolume::Core BVHVolumeTestData)
 
+# Samples, BVH nodes and intervals of the shader's skipping loop per region
+# size, counted on the CPU (Module/SkipCost.h), and a cost model's pick (issue 7).
+add_executable(bvhv_skip_cost SkipCostTool.cxx)
+target_link_libraries(bvhv_skip_cost PRIVATE BVHVolume::Core BVHVolumeTestData)
+
 # bvhv_egl_bench: the mapper benchmark without X, through an EGL context of
 # its own (the GPU machine: scripts/gpu/). Only where EGL is found.
 find_package(OpenGL COMPONENTS EGL)

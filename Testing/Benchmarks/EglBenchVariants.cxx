@@ -12,7 +12,9 @@
 // how exact jumps are coded, see vtkBVHVolumeShaderPass.cxx), nN
 // (BVHV_NODE_LAYOUT=N: 1 = one-texel nodes, 2 = one-texel nodes and the
 // successor prefetch, see vtkBVHVolumeQueryFS.glsl), vo (BVHV_VIEW_ORDER=1:
-// the node array re-laid near child first for each view).
+// the node array re-laid near child first for each view), cm
+// (RegionSizeByCost: the cost model picks the region size per TF), wN
+// (CostModelNodeWeight N/100).
 #include "EglBenchCommon.h"
 
 #include "vtkBVHVolumeMapper.h"
@@ -51,6 +53,8 @@ bool parseVariant(const std::string& text, VariantSpec& v)
     else if (t == "vo") { v.viewOrder = true; }
     else if (t == "walk") { v.walk = true; }
     else if (t == "empty") { v.empty = true; }
+    else if (t == "cm") { v.costModel = true; }
+    else if (t.size() > 1 && t[0] == 'w') { v.costModel = true; v.nodeWeight = std::atof(num) / 100.0; }
     else if (t.size() > 1 && t[0] == 'j') { v.jump = std::atoi(num); }
     else if (t.size() > 1 && t[0] == 'n') { v.layout = std::atoi(num); }
     else if (t.size() > 1 && t[0] == 'r') { v.region = std::atoi(num); }
@@ -138,6 +142,11 @@ void variantSweep(Bench& bench, const std::vector<Loaded>& volumes,
       m->SetMaxEmptyFraction(v.emptyFraction);
       m->SetClusteringMethod(v.sat ? vtkBVHVolumeMapper::SAT_CUBES : vtkBVHVolumeMapper::GREEDY_BOXES);
       m->SetTightBoxes(v.tight);
+      m->SetRegionSizeByCost(v.costModel);
+      if (v.nodeWeight >= 0.0)
+      {
+        m->SetCostModelNodeWeight(v.nodeWeight);
+      }
       m->SetExactSamplePositions(v.exact);
       m->SetInLoopRequery(v.requery);
       m->SetDiagnosticMode(v.walk ? vtkBVHVolumeMapper::DIAGNOSTIC_WALK_ONLY : 0);
@@ -172,6 +181,13 @@ void variantSweep(Bench& bench, const std::vector<Loaded>& volumes,
         // GL_ARB_shader_bit_encoding; one-texel nodes need 16-bit bounds).
         std::printf("(base: jump coding %d, node layout %d)\n", m->GetJumpCodingActive(),
           m->GetNodeLayoutActive());
+      }
+      if (v.costModel && m->GetSkippingActive())
+      {
+        std::printf("(%s: the cost model chose %d^3 in %.1f ms; it estimated %.0f samples and "
+                    "%.0f node visits for the first view)\n",
+          v.name.c_str(), m->GetEffectiveRegionSize()[0], m->GetLastRegionChoiceTime(),
+          m->GetEstimatedSamples(), m->GetEstimatedNodeVisits());
       }
       std::fflush(stdout);
       m->ReleaseGraphicsResources(bench.window);

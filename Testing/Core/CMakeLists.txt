@@ -10,6 +10,7 @@ set(tests
   TestFirstLeaves
   TestEmptySpaceSkipper
   TestExactSteps
+  TestSkipCost
   TestTightBoxes
   TestRealVolumes)
 foreach(t IN LISTS tests)

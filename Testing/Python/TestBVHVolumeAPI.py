@@ -331,6 +331,60 @@ class Api(unittest.TestCase):
         self.assertFalse(m.GetTightBoxesActive())
         self.assertEqual(m.GetNumberOfRegions(), regions(8))
 
+    def test_region_size_by_cost(self):
+        # The cost model (RegionSizeByCost): the image is the stock one for
+        # whatever size it picks; its CPU counts match the shader's exact
+        # diagnostic counts for that size; the node weight moves the choice
+        # the way it must (0: fewest samples, the smallest candidate on this
+        # sparse volume; 1000: fewest nodes, the largest); it re-chooses on a
+        # TF edit, not on a re-render or a camera move; RegionSize > 0 wins.
+        prop = make_property(self.lo, self.hi)
+        ref = render(vtkOpenGLGPUVolumeRayCastMapper(), self.image, prop)
+        m = bvhvolume.vtkBVHVolumeMapper()
+        self.assertFalse(m.GetRegionSizeByCost())  # the default
+        self.assertAlmostEqual(m.GetCostModelNodeWeight(), 1.24)
+        chosen = {}
+        for weight in (0.0, 1.24, 1000.0):
+            m = bvhvolume.vtkBVHVolumeMapper()
+            m.RegionSizeByCostOn()
+            m.SetCostModelNodeWeight(weight)
+            scene = Scene(m, self.image, prop)
+            im = scene.render()
+            self.assertTrue(m.GetSkippingActive(), m.GetSkippingStatus())
+            self.assertEqual(max_diff(im, ref), 0, "node weight %g" % weight)
+            size = m.GetEffectiveRegionSize()[0]
+            self.assertIn(size, (4, 8, 16, 32))
+            self.assertGreater(m.GetLastRegionChoiceTime(), 0.0)
+            samples = sum(pixel_counts(m, self.image, prop, m.DIAGNOSTIC_SAMPLES))
+            nodes = sum(pixel_counts(m, self.image, prop, m.DIAGNOSTIC_BVH_NODES))
+            est_s, est_n = m.GetEstimatedSamples(), m.GetEstimatedNodeVisits()
+            print("node weight %g: %d^3 in %.1f ms; samples %.0f estimated, %d exact; nodes %.0f "
+                  "estimated, %d exact" % (weight, size, m.GetLastRegionChoiceTime(), est_s,
+                                           samples, est_n, nodes))
+            self.assertLess(abs(est_s - samples), 0.05 * samples)
+            self.assertLess(abs(est_n - nodes), 0.25 * nodes)
+            chosen[weight] = size
+        self.assertEqual(chosen[0.0], 4)
+        self.assertEqual(chosen[1000.0], 32)
+        # No new choice on a re-render, a camera move or a colour edit; one on an opacity edit.
+        t = m.GetLastRegionChoiceTime()
+        grids = m.GetRegionGridBuilds()
+        scene.camera.Azimuth(40)
+        scene.render()
+        prop.GetRGBTransferFunction().AddRGBPoint(0.5 * (self.lo + self.hi), 1.0, 0.0, 0.0)
+        scene.render()
+        self.assertEqual(m.GetLastRegionChoiceTime(), t)
+        self.assertEqual(m.GetRegionGridBuilds(), grids)
+        prop.GetScalarOpacity().AddPoint(self.lo + 0.2 * (self.hi - self.lo), 0.0)
+        m.SetCostModelNodeWeight(0.0)
+        scene.render()
+        self.assertNotEqual(m.GetLastRegionChoiceTime(), t)
+        self.assertEqual(m.GetEffectiveRegionSize()[0], 4)
+        # A fixed RegionSize is kept.
+        m.SetRegionSize(16)
+        scene.render()
+        self.assertEqual(m.GetEffectiveRegionSize()[0], 16)
+
     def test_jump_coding(self):
         # Exact jumps in whole-binade runs are the default where the context
         # has GL_ARB_shader_bit_encoding (Mesa's llvmpipe has it);

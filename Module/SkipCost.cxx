@@ -1,0 +1,220 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "SkipCost.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <vector>
+
+namespace bvhv
+{
+
+namespace
+{
+
+template <typename T>
+double voxelAt(const VolumeView& v, glm::ivec3 i)
+{
+  const std::size_t at = ((std::size_t(i.z) * v.dims.y + i.y) * v.dims.x + i.x) * v.components;
+  return static_cast<double>(static_cast<const T*>(v.data)[at]);
+}
+
+double scalarAt(const VolumeView& v, glm::ivec3 i)
+{
+  switch (v.type)
+  {
+    case ScalarType::Int8: return voxelAt<std::int8_t>(v, i);
+    case ScalarType::UInt8: return voxelAt<std::uint8_t>(v, i);
+    case ScalarType::Int16: return voxelAt<std::int16_t>(v, i);
+    case ScalarType::UInt16: return voxelAt<std::uint16_t>(v, i);
+    case ScalarType::Int32: return voxelAt<std::int32_t>(v, i);
+    case ScalarType::UInt32: return voxelAt<std::uint32_t>(v, i);
+    case ScalarType::Float32: return voxelAt<float>(v, i);
+    case ScalarType::Float64: return voxelAt<double>(v, i);
+  }
+  return 0.0;
+}
+
+/// Linear-filtered table read at scalar s (the shader's lookup, clamp to edge).
+float opacityAt(const OpacityTable& t, double s)
+{
+  const std::size_t n = t.values.size();
+  if (n == 0 || !(t.rangeMax > t.rangeMin) || !std::isfinite(s))
+  {
+    return 0.0f;
+  }
+  const double p = (s - t.rangeMin) / (t.rangeMax - t.rangeMin) * double(n) - 0.5;
+  const double f = std::floor(p);
+  const double w = p - f;
+  const long last = static_cast<long>(n) - 1;
+  const long i0 = std::clamp(static_cast<long>(f), 0L, last);
+  const long i1 = std::clamp(static_cast<long>(f) + 1, 0L, last);
+  return static_cast<float>((1.0 - w) * t.values[i0] + w * t.values[i1]);
+}
+
+} // namespace
+
+float rayEnd(const VolumeView& volume, const OpacityTable& table, const Ray& ray, float lastStep)
+{
+  if (!volume.data || !(lastStep >= 0.0f))
+  {
+    return std::max(0.0f, lastStep);
+  }
+  const glm::ivec3 hi = volume.dims - 1;
+  float alpha = 0.0f;
+  for (float t = 0.0f; t <= lastStep; t += 1.0f)
+  {
+    const glm::vec3 p = ray.origin + t * ray.direction;
+    const glm::ivec3 i = glm::clamp(glm::ivec3(glm::floor(p + 0.5f)), glm::ivec3(0), hi);
+    const float a = opacityAt(table, scalarAt(volume, i));
+    alpha += (1.0f - alpha) * a;
+    if (alpha > kTerminationOpacity)
+    {
+      return t;
+    }
+  }
+  return lastStep;
+}
+
+SkipCounts walkLikeTheShader(const LinearBvh& bvh, const Ray& ray, float lastStep, float end,
+  const SkipLoopConfig& config)
+{
+  end = std::min(end, lastStep);
+  SkipCounts c;
+  std::vector<Interval> leaves;
+  float current = 0.0f; // the step the ray is at (g_currentT)
+  // bvhCollect: the first K leaves ahead of `current`, merged.
+  auto collect = [&](bool& more) {
+    Ray from{ ray.origin + current * ray.direction, ray.direction };
+    TraversalCounters tc;
+    more = firstLeaves(bvh, from, 0.0f, lastStep - current + 1.0f, config.k, leaves, &tc);
+    c.nodes += static_cast<double>(tc.nodesVisited);
+    c.queries += 1.0;
+    mergeIntervals(leaves, config.mergeGap);
+    for (Interval& iv : leaves)
+    {
+      iv.enter += current;
+      iv.exit += current;
+    }
+  };
+  bool more = false;
+  collect(more);
+  std::size_t next = 0;
+  while (current <= end)
+  {
+    if (next >= leaves.size() && more && config.inLoopRequery)
+    {
+      collect(more);
+      next = 0;
+    }
+    if (next >= leaves.size())
+    {
+      if (more)
+      {
+        c.samples += std::floor(end - current) + 1.0f; // every remaining sample
+      }
+      break;
+    }
+    const Interval iv = leaves[next++];
+    c.intervals += 1.0;
+    current = std::max(current, std::ceil(iv.enter) - config.padSteps);
+    if (current > end)
+    {
+      break;
+    }
+    const float last = std::min(std::floor(iv.exit) + config.padSteps, std::floor(end));
+    if (last >= current)
+    {
+      c.samples += last - current + 1.0f;
+    }
+    current = std::max(current, last + 1.0f);
+  }
+  return c;
+}
+
+void computeRayEnds(const VolumeView& volume, const OpacityTable* table, std::vector<CostRay>& rays,
+  const ParallelFor& parallel)
+{
+  parallel(rays.size(), 64, [&](std::size_t begin, std::size_t end) {
+    for (std::size_t i = begin; i < end; ++i)
+    {
+      CostRay& r = rays[i];
+      r.end = table ? rayEnd(volume, *table, r.ray, r.last) : r.last;
+    }
+  });
+}
+
+SkipCounts countRays(const LinearBvh& bvh, const std::vector<CostRay>& rays,
+  const SkipLoopConfig& config)
+{
+  SkipCounts total;
+  for (const CostRay& r : rays)
+  {
+    total += walkLikeTheShader(bvh, r.ray, r.last, r.end, config);
+  }
+  return total;
+}
+
+RegionSizeChooser::RegionSizeChooser(ParallelFor parallel)
+  : Parallel(std::move(parallel))
+{
+}
+
+void RegionSizeChooser::reset()
+{
+  this->Candidates.clear();
+}
+
+RegionChoice RegionSizeChooser::choose(const VolumeView& view, const ActivityParams& params,
+  const std::vector<CostRay>& rays, const RegionChoiceConfig& config)
+{
+  RegionChoice choice;
+  double best = 0.0;
+  for (int size : config.candidates)
+  {
+    if (size < 1)
+    {
+      continue;
+    }
+    const bool tight = config.tightBoxes && tightBoxesApply(view.dims, size);
+    const int gridSize = tight ? size / 2 : size;
+    if (regionCount(view.dims, gridSize) > kTightRegionLimit)
+    {
+      continue;
+    }
+    const auto key = std::make_pair(gridSize, config.apron);
+    auto it = this->Candidates.find(key);
+    if (it == this->Candidates.end())
+    {
+      RegionGridConfig gc;
+      gc.regionSize = glm::ivec3(gridSize);
+      gc.apron = config.apron;
+      it = this->Candidates.emplace(key, EmptySpaceSkipper(this->Parallel)).first;
+      it->second.setRegionGrid(RegionGrid::build(view, gc, this->Parallel));
+    }
+    ClusteringConfig clustering = config.clustering;
+    clustering.blockFactor = tight ? 2 : 1;
+    it->second.update(params, clustering);
+    RegionChoice::Candidate c{ size, tight, countRays(it->second.bvh(), rays, config.loop), 0.0 };
+    c.cost = c.counts.samples + config.nodeWeight * c.counts.nodes;
+    if (choice.size == 0 || c.cost < best)
+    {
+      choice.size = size;
+      best = c.cost;
+    }
+    choice.candidates.push_back(c);
+  }
+  return choice;
+}
+
+std::size_t RegionSizeChooser::memoryBytes() const
+{
+  std::size_t bytes = 0;
+  for (const auto& c : this->Candidates)
+  {
+    bytes += c.second.memoryBytes();
+  }
+  return bytes;
+}
+
+} // namespace bvhv

@@ -1,0 +1,156 @@
+// SPDX-License-Identifier: BSD-3-Clause
+/// @file SkipCost.h
+/// @brief What skipping costs a ray, counted on the CPU: the samples, BVH
+/// node visits and intervals the ray-cast shader's skipping loop takes.
+///
+/// The frame time of a skipping ray caster is, to first order, a cost per
+/// sample plus a cost per BVH node visited (issue 7's notes fit
+/// 11.1 ms per M samples + 13.8 ms per M nodes on llvmpipe at 384^2). Both
+/// counts depend on the region size, and the best size differs per volume
+/// and transfer function. This file counts them without rendering, so a
+/// region size can be chosen by a cost model:
+///
+/// - `rayEnd`: where the ray stops: the first step at which front-to-back
+///   compositing of the opacity table passes the termination threshold
+///   (nearest-voxel lookups: an estimate; the GPU interpolates), else its last
+///   step. Samples that skipping drops read zero opacity, so this end is the
+///   same for every region size and for the stock ray.
+/// - `walkLikeTheShader`: the skipping loop of vtkBVHVolumeNextFS.glsl /
+///   StepFS / DecFS on the CPU reference walk (`firstLeaves`, the same K, merge
+///   gap and pad), counting what the shader's diagnostic modes count
+///   (DIAGNOSTIC_SAMPLES, DIAGNOSTIC_BVH_NODES, DIAGNOSTIC_INTERVALS).
+///
+/// Rays are in voxel index space with one step as the direction: t counts
+/// steps from the ray's first sample.
+#pragma once
+
+#include "EmptySpaceSkipper.h"
+#include "OpacityTable.h"
+#include "Parallel.h"
+#include "RayTraversal.h"
+#include "VolumeView.h"
+
+#include <map>
+#include <utility>
+#include <vector>
+
+namespace bvhv
+{
+
+/// The ray caster's settings the counts depend on.
+struct SkipLoopConfig
+{
+  int k = 16;             ///< leaves collected per query (IntervalsPerQuery)
+  float mergeGap = 1.0f;  ///< intervals closer than this many steps are merged
+  float padSteps = 0.0f;  ///< steps kept on each side of an interval (isosurface)
+  /// Collect more leaves when the list runs out (hardware GL); false takes
+  /// every remaining sample instead (the default on software GL).
+  bool inLoopRequery = true;
+};
+
+struct SkipCounts
+{
+  double samples = 0.0;
+  double nodes = 0.0;
+  double intervals = 0.0;
+  double queries = 0.0;
+  SkipCounts& operator+=(const SkipCounts& o)
+  {
+    samples += o.samples;
+    nodes += o.nodes;
+    intervals += o.intervals;
+    queries += o.queries;
+    return *this;
+  }
+};
+
+/// The opacity front-to-back compositing stops at (VTK's GPU mapper:
+/// 1 - 1/255).
+constexpr float kTerminationOpacity = 1.0f - 1.0f / 255.0f;
+
+/// The last step index the stock ray takes: the first step at which the
+/// composited opacity exceeds kTerminationOpacity, else `lastStep`. `table`
+/// holds the per-sample opacity (already corrected for the sample distance)
+/// read at component 0 of `volume`, nearest voxel.
+float rayEnd(const VolumeView& volume, const OpacityTable& table, const Ray& ray, float lastStep);
+
+/// The counts of the shader's skipping loop on `ray`, whose last step in the
+/// volume is `lastStep` and which stops after step `end` (rayEnd): jumps to
+/// each interval's first step, samples to its last, queries again when the
+/// list runs out (or, without in-loop requery, samples to the end). Queries
+/// reach to `lastStep`, as the shader's do: it cannot know where the ray
+/// will terminate.
+SkipCounts walkLikeTheShader(const LinearBvh& bvh, const Ray& ray, float lastStep, float end,
+  const SkipLoopConfig& config);
+
+/// A ray of the cost model: voxel index space, one step as direction, its
+/// last step in the volume and the step it stops after (rayEnd).
+struct CostRay
+{
+  Ray ray;
+  float last = 0.0f;
+  float end = 0.0f;
+};
+
+/// Sets every ray's `end` by rayEnd (table: the renderer's per-sample
+/// opacity of component 0), or to its `last` when `table` is null (blend
+/// modes without early termination).
+void computeRayEnds(const VolumeView& volume, const OpacityTable* table, std::vector<CostRay>& rays,
+  const ParallelFor& parallel = threadParallelFor());
+
+/// Sums walkLikeTheShader over `rays`.
+SkipCounts countRays(const LinearBvh& bvh, const std::vector<CostRay>& rays,
+  const SkipLoopConfig& config);
+
+/// What the region-size cost model weighs.
+struct RegionChoiceConfig
+{
+  /// Region edges tried (those whose grid would pass kTightRegionLimit regions are left out).
+  std::vector<int> candidates = { 4, 8, 16, 32 };
+  /// Cost of one BVH node visit in samples: frame time ~ samples + nodeWeight
+  /// * nodes. 1.24 = 13.8 / 11.1 ms per M, fitted on llvmpipe (384^2, five
+  /// real volumes, gpu-opt-notes-2026-12-18.md); not yet fitted on a GPU.
+  double nodeWeight = 1.24;
+  bool tightBoxes = true; ///< as the mapper's TightBoxes (tightBoxesApply decides per size)
+  int apron = 1;          ///< RegionGridConfig::apron
+  ClusteringConfig clustering; ///< blockFactor is set per candidate
+  SkipLoopConfig loop;
+};
+
+struct RegionChoice
+{
+  int size = 0; ///< 0 when no candidate applies
+  /// Each candidate's counts and modelled cost (samples + nodeWeight * nodes).
+  struct Candidate
+  {
+    int size;
+    bool tight;
+    SkipCounts counts;
+    double cost;
+  };
+  std::vector<Candidate> candidates;
+};
+
+/// The region size by the cost model: keeps a skipper per candidate size
+/// (its grid per volume, its activity, clusters and BVH per TF) and counts
+/// each one's skipping loop on the cost rays.
+class RegionSizeChooser
+{
+public:
+  explicit RegionSizeChooser(ParallelFor parallel = threadParallelFor());
+  /// Per volume: drops the candidates' grids (the next choose() rebuilds them).
+  void reset();
+  /// Per TF or view: the cheapest candidate for `rays` (ends set).
+  /// `params` must carry filled tables (as EmptySpaceSkipper::update needs).
+  RegionChoice choose(const VolumeView& view, const ActivityParams& params,
+    const std::vector<CostRay>& rays, const RegionChoiceConfig& config);
+  /// Bytes held by the candidates' grids, bits, boxes and nodes.
+  std::size_t memoryBytes() const;
+
+private:
+  ParallelFor Parallel;
+  /// Keyed by (grid region edge, apron).
+  std::map<std::pair<int, int>, EmptySpaceSkipper> Candidates;
+};
+
+} // namespace bvhv

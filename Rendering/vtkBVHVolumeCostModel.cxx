@@ -1,0 +1,125 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "vtkBVHVolumeCostModel.h"
+
+#include "vtkImageData.h"
+#include "vtkMatrix4x4.h"
+#include "vtkNew.h"
+#include "vtkPiecewiseFunction.h"
+#include "vtkRenderer.h"
+#include "vtkVolume.h"
+#include "vtkVolumeProperty.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace bvhv
+{
+namespace rendering
+{
+
+namespace
+{
+// VTK's opacity tables have at least this many entries (vtkOpenGLVolumeLookupTable).
+constexpr int kShownEntries = 1024;
+
+/// Display point (x, y, depth) to the image's continuous index space.
+glm::dvec3 displayToIndex(vtkRenderer* ren, vtkMatrix4x4* toLocal, vtkImageData* input,
+  double x, double y, double depth)
+{
+  ren->SetDisplayPoint(x, y, depth);
+  ren->DisplayToWorld();
+  double w[4];
+  ren->GetWorldPoint(w);
+  const double world[4] = { w[0] / w[3], w[1] / w[3], w[2] / w[3], 1.0 };
+  double local[4];
+  toLocal->MultiplyPoint(world, local);
+  const double p[3] = { local[0] / local[3], local[1] / local[3], local[2] / local[3] };
+  double ijk[3];
+  input->TransformPhysicalPointToContinuousIndex(p, ijk);
+  return glm::dvec3(ijk[0], ijk[1], ijk[2]);
+}
+
+/// The physical (local) point of a continuous index.
+glm::dvec3 indexToLocal(vtkImageData* input, glm::dvec3 ijk)
+{
+  const double in[3] = { ijk.x, ijk.y, ijk.z };
+  double p[3];
+  input->TransformContinuousIndexToPhysicalPoint(in, p);
+  return glm::dvec3(p[0], p[1], p[2]);
+}
+} // namespace
+
+std::vector<CostRay> costRays(vtkRenderer* ren, vtkVolume* vol, vtkImageData* input,
+  glm::ivec3 dims, double sampleDistance, int n)
+{
+  std::vector<CostRay> rays;
+  if (!ren || !vol || !input || n < 1 || !(sampleDistance > 0.0))
+  {
+    return rays;
+  }
+  vtkNew<vtkMatrix4x4> toLocal;
+  vtkMatrix4x4::Invert(vol->GetMatrix(), toLocal);
+  const int* size = ren->GetSize();
+  const int* origin = ren->GetOrigin();
+  const glm::vec3 hi = glm::vec3(dims - 1);
+  rays.reserve(std::size_t(n) * n);
+  for (int py = 0; py < n; ++py)
+  {
+    for (int px = 0; px < n; ++px)
+    {
+      const double x = origin[0] + (px + 0.5) * size[0] / n;
+      const double y = origin[1] + (py + 0.5) * size[1] / n;
+      const glm::dvec3 a = displayToIndex(ren, toLocal, input, x, y, 0.0);
+      const glm::dvec3 b = displayToIndex(ren, toLocal, input, x, y, 1.0);
+      // One sample step in index space: sampleDistance along the ray in local units.
+      const glm::dvec3 la = indexToLocal(input, a), lb = indexToLocal(input, b);
+      const double length = glm::length(lb - la);
+      if (!(length > 0.0) || !std::isfinite(length))
+      {
+        continue;
+      }
+      const glm::dvec3 step = (b - a) * (sampleDistance / length);
+      Ray ray{ glm::vec3(a), glm::vec3(step) };
+      Interval box;
+      if (!intersectBox(ray, glm::vec3(0.0f), hi, 0.0f, 3.0e38f, box))
+      {
+        continue;
+      }
+      CostRay r;
+      r.ray.origin = glm::vec3(a + double(box.enter) * step);
+      r.ray.direction = glm::vec3(step);
+      r.last = std::floor(box.exit - box.enter);
+      r.end = r.last;
+      rays.push_back(r);
+    }
+  }
+  return rays;
+}
+
+OpacityTable shownOpacity(
+  vtkVolumeProperty* property, const ActivityParams& params, int transfer, double sampleDistance)
+{
+  const OpacityTable& range = params.transfers[static_cast<std::size_t>(transfer)].opacity;
+  OpacityTable t;
+  t.rangeMin = range.rangeMin;
+  t.rangeMax = range.rangeMax;
+  t.values.assign(kShownEntries, 0.0f);
+  vtkPiecewiseFunction* f = property->GetScalarOpacity(transfer);
+  if (!f || f->GetSize() < 1 || !(t.rangeMax > t.rangeMin))
+  {
+    return t;
+  }
+  std::vector<double> values(kShownEntries);
+  f->GetTable(t.rangeMin, t.rangeMax, kShownEntries, values.data());
+  const double unit = property->GetScalarOpacityUnitDistance(transfer);
+  const double exponent = unit > 0.0 ? sampleDistance / unit : 1.0;
+  for (int i = 0; i < kShownEntries; ++i)
+  {
+    const double a = std::clamp(values[i], 0.0, 1.0);
+    t.values[i] = static_cast<float>(1.0 - std::pow(1.0 - a, exponent));
+  }
+  return t;
+}
+
+} // namespace rendering
+} // namespace bvhv

@@ -1,0 +1,223 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// The CPU counts of the shader's skipping loop (Module/SkipCost.h) against
+// brute force: samples are the integer steps inside the merged box
+// intervals up to the ray's end; rayEnd against the closed form on a
+// constant volume; the region-size chooser's pick is the argmin of its own
+// costs and follows the node weight.
+#include "Bvh.h"
+#include "LinearBvh.h"
+#include "SkipCost.h"
+#include "TestHelpers.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+using namespace bvhv;
+
+namespace
+{
+
+LinearBvh randomBoxes(std::mt19937& rng, int n, std::vector<VoxelBox>& boxes)
+{
+  std::uniform_int_distribution<int> pos(0, 60), len(0, 9);
+  boxes.clear();
+  for (int i = 0; i < n; ++i)
+  {
+    VoxelBox b;
+    b.lo = glm::ivec3(pos(rng), pos(rng), pos(rng));
+    b.hi = b.lo + glm::ivec3(len(rng), len(rng), len(rng));
+    boxes.push_back(b);
+  }
+  return linearize(buildBvh(boxes));
+}
+
+/// Integer steps t in [0, end] inside the union of the box intervals over
+/// [0, last + 1], merged with `gap`.
+double bruteSamples(const std::vector<VoxelBox>& boxes, const Ray& ray, float last, float end,
+  float gap)
+{
+  std::vector<Interval> iv = bruteForceIntervals(boxes, ray, 0.0f, last + 1.0f);
+  mergeIntervals(iv, gap);
+  double n = 0.0;
+  float from = 0.0f;
+  for (const Interval& i : iv)
+  {
+    const float a = std::max(from, std::ceil(i.enter));
+    const float b = std::min(std::floor(i.exit), std::floor(std::min(end, last)));
+    if (b >= a)
+    {
+      n += b - a + 1.0f;
+    }
+    from = std::max(from, b + 1.0f);
+  }
+  return n;
+}
+
+Ray randomRay(std::mt19937& rng)
+{
+  std::uniform_real_distribution<float> u(-1.0f, 1.0f), p(-5.0f, 75.0f);
+  Ray r;
+  r.origin = glm::vec3(p(rng), p(rng), p(rng));
+  r.direction = 0.5f * glm::normalize(glm::vec3(u(rng), u(rng), u(rng)) + 1e-3f);
+  return r;
+}
+
+} // namespace
+
+TEST(SkipCost, OneQuerySamplesEqualBruteForce)
+{
+  std::mt19937 rng(7);
+  std::vector<VoxelBox> boxes;
+  for (int scene = 0; scene < 20; ++scene)
+  {
+    const LinearBvh bvh = randomBoxes(rng, 1 + scene * 3, boxes);
+    for (int i = 0; i < 200; ++i)
+    {
+      const Ray ray = randomRay(rng);
+      const float last = 300.0f;
+      const float end = (i % 3 == 0) ? 80.0f : last;
+      SkipLoopConfig c;
+      c.k = 1 << 20; // every leaf in the first query
+      const SkipCounts got = walkLikeTheShader(bvh, ray, last, end, c);
+      ASSERT_EQ(got.samples, bruteSamples(boxes, ray, last, end, c.mergeGap))
+        << "scene " << scene << " ray " << i;
+      ASSERT_EQ(got.queries, 1.0);
+      ASSERT_GE(got.nodes, 1.0);
+    }
+  }
+}
+
+TEST(SkipCost, ShortListsNeverDropABoxStep)
+{
+  // With K leaves per query and re-queries, merging cannot reach across two
+  // lists: the samples lie between the unmerged and the merged brute force.
+  // Without in-loop requery the rest of the ray is sampled: never fewer.
+  std::mt19937 rng(11);
+  std::vector<VoxelBox> boxes;
+  for (int scene = 0; scene < 20; ++scene)
+  {
+    const LinearBvh bvh = randomBoxes(rng, 5 + scene * 4, boxes);
+    for (int i = 0; i < 200; ++i)
+    {
+      const Ray ray = randomRay(rng);
+      const float last = 300.0f, end = last;
+      for (int k : { 1, 2, 4 })
+      {
+        SkipLoopConfig c;
+        c.k = k;
+        const SkipCounts re = walkLikeTheShader(bvh, ray, last, end, c);
+        const double lo = bruteSamples(boxes, ray, last, end, 0.0f);
+        const double hi = bruteSamples(boxes, ray, last, end, c.mergeGap);
+        ASSERT_GE(re.samples, lo) << "k " << k;
+        ASSERT_LE(re.samples, hi) << "k " << k;
+        c.inLoopRequery = false;
+        const SkipCounts once = walkLikeTheShader(bvh, ray, last, end, c);
+        ASSERT_GE(once.samples, lo) << "k " << k;
+        ASSERT_EQ(once.queries, 1.0);
+        ASSERT_LE(once.nodes, re.nodes);
+      }
+    }
+  }
+}
+
+TEST(SkipCost, RayEndOnAConstantVolume)
+{
+  // Opacity a per sample: after n + 1 samples 1 - (1 - a)^(n + 1), so the
+  // ray ends at the first n where that passes 1 - 1/255.
+  std::vector<float> v(16 * 16 * 16, 100.0f);
+  const VolumeView view = test::floatView(v, glm::ivec3(16));
+  for (float a : { 0.01f, 0.05f, 0.3f, 0.9f })
+  {
+    OpacityTable t;
+    t.values.assign(64, a);
+    t.rangeMin = 0.0;
+    t.rangeMax = 255.0;
+    const Ray ray{ glm::vec3(0.0f, 7.0f, 7.0f), glm::vec3(0.05f, 0.0f, 0.0f) };
+    float alpha = 0.0f;
+    float expect = 300.0f;
+    for (int n = 0; n <= 300; ++n)
+    {
+      alpha += (1.0f - alpha) * a;
+      if (alpha > kTerminationOpacity)
+      {
+        expect = float(n);
+        break;
+      }
+    }
+    EXPECT_EQ(rayEnd(view, t, ray, 300.0f), expect) << a;
+  }
+  OpacityTable none;
+  none.values.assign(64, 0.0f);
+  const Ray ray{ glm::vec3(0.0f, 7.0f, 7.0f), glm::vec3(0.05f, 0.0f, 0.0f) };
+  EXPECT_EQ(rayEnd(view, none, ray, 300.0f), 300.0f);
+}
+
+TEST(SkipCost, ChooserPicksItsCheapestAndFollowsTheWeight)
+{
+  std::mt19937 rng(3);
+  const glm::ivec3 dims(48, 40, 36);
+  std::vector<float> v = test::blobVolume(dims, rng, 4);
+  const VolumeView view = test::floatView(v, dims);
+  ActivityParams params;
+  params.transfers.push_back({ 0, conservativeTable({ { 0.0, 0.0 }, { 150.0, 0.0 }, { 255.0, 0.5 } },
+                                     true, 0.0, 255.0, 1024) });
+  std::vector<CostRay> rays;
+  for (int i = 0; i < 400; ++i)
+  {
+    CostRay r;
+    r.ray = randomRay(rng);
+    r.last = 200.0f;
+    rays.push_back(r);
+  }
+  // Without a table (no early termination) every ray runs to its last step;
+  // with one it may stop before.
+  OpacityTable opaque;
+  opaque.values.assign(64, 0.5f);
+  opaque.rangeMin = 0.0;
+  opaque.rangeMax = 255.0;
+  computeRayEnds(view, &opaque, rays);
+  int stopped = 0;
+  for (const CostRay& r : rays)
+  {
+    EXPECT_LE(r.end, r.last);
+    stopped += r.end < r.last ? 1 : 0;
+  }
+  EXPECT_GT(stopped, 0);
+  computeRayEnds(view, nullptr, rays);
+  for (const CostRay& r : rays)
+  {
+    EXPECT_EQ(r.end, r.last);
+  }
+  RegionSizeChooser chooser;
+  double samplesAt[64] = {}, nodesAt[64] = {};
+  for (double w : { 0.0, 1.24, 1e6 })
+  {
+    RegionChoiceConfig config;
+    config.nodeWeight = w;
+    const RegionChoice c = chooser.choose(view, params, rays, config);
+    ASSERT_EQ(c.candidates.size(), 4u);
+    double best = 1e300;
+    int bestSize = 0;
+    for (const auto& cand : c.candidates)
+    {
+      EXPECT_DOUBLE_EQ(cand.cost, cand.counts.samples + w * cand.counts.nodes);
+      EXPECT_EQ(cand.tight, tightBoxesApply(dims, cand.size));
+      if (cand.cost < best)
+      {
+        best = cand.cost;
+        bestSize = cand.size;
+      }
+      samplesAt[cand.size] = cand.counts.samples;
+      nodesAt[cand.size] = cand.counts.nodes;
+    }
+    EXPECT_EQ(c.size, bestSize) << w;
+  }
+  // Smaller regions: tighter boxes, fewer samples; larger: fewer nodes.
+  EXPECT_LT(samplesAt[4], samplesAt[32]);
+  EXPECT_GT(nodesAt[4], nodesAt[32]);
+  EXPECT_GT(chooser.memoryBytes(), 0u);
+  chooser.reset();
+  EXPECT_EQ(chooser.memoryBytes(), 0u);
+}
