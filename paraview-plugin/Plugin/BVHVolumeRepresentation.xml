@@ -91,6 +91,35 @@
           regions (the region statistics then count half-edge regions).
         </Documentation>
       </IntVectorProperty>
+      <IntVectorProperty name="RegionSizeByCost"
+                         label="Region Size By Cost"
+                         command="SetRegionSizeByCost"
+                         number_of_elements="1"
+                         default_values="0"
+                         panel_visibility="advanced">
+        <BooleanDomain name="bool" />
+        <Documentation>
+          With Region Size 0: on every opacity or data change, try region
+          edges 4, 8, 16 and 32, count on the CPU the samples and BVH node
+          visits of 64 x 64 rays of the current view for each, and render
+          the cheapest (samples + Cost Model Node Weight x nodes). Same
+          image for any choice; costs host memory (a grid per candidate)
+          and tens of ms per opacity edit. Camera moves alone do not
+          re-choose.
+        </Documentation>
+      </IntVectorProperty>
+      <DoubleVectorProperty name="CostModelNodeWeight"
+                            label="Cost Model Node Weight"
+                            command="SetCostModelNodeWeight"
+                            number_of_elements="1"
+                            default_values="1.24"
+                            panel_visibility="advanced">
+        <DoubleRangeDomain name="range" min="0" max="1000" />
+        <Documentation>
+          Cost of one BVH node visit in samples for Region Size By Cost
+          (1.24: fitted on llvmpipe; not yet fitted on a GPU).
+        </Documentation>
+      </DoubleVectorProperty>
       <DoubleVectorProperty name="MaxActiveFraction"
                             label="Max Active Fraction"
                             command="SetMaxActiveFraction"
@@ -429,6 +458,8 @@
             <Property name="ClusteringMethod" />
             <Property name="MaxEmptyFraction" />
             <Property name="TightBoxes" />
+            <Property name="RegionSizeByCost" />
+            <Property name="CostModelNodeWeight" />
             <Property name="MaxActiveFraction" />
             <Property name="DiagnosticMode" />
             <Property name="DiagnosticScale" />

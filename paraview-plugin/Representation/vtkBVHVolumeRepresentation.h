@@ -48,6 +48,10 @@ public:
   double GetMaxEmptyFraction();
   void SetTightBoxes(bool value);
   bool GetTightBoxes();
+  void SetRegionSizeByCost(bool value);
+  bool GetRegionSizeByCost();
+  void SetCostModelNodeWeight(double value);
+  double GetCostModelNodeWeight();
   void SetMaxActiveFraction(double value);
   double GetMaxActiveFraction();
   void SetDiagnosticMode(int value);

@@ -106,6 +106,18 @@ c.check(sT["NumberOfRegions"] < s6["NumberOfRegions"] and sT["NumberOfClusters"]
         % (s6["NumberOfRegions"], sT["NumberOfRegions"], sT["NumberOfClusters"]))
 c.image_equal("TightBoxes off vs Volume", imgT, ref4)
 display.TightBoxes = 1
+c.check(display.RegionSizeByCost == 0, "RegionSizeByCost is off by default (%s)" % display.RegionSizeByCost)
+display.RegionSize = 0
+display.RegionSizeByCost = 1
+display.CostModelNodeWeight = 1000.0  # node visits dominate: the largest candidate
+imgC, sC = render()
+print("RegionSizeByCost, node weight 1000:", T.format_stats(sC))
+c.check(list(sC["EffectiveRegionSize"]) == [32, 32, 32],
+        "RegionSizeByCost with node weight 1000 picks 32^3 (%s)" % (sC["EffectiveRegionSize"],))
+c.image_equal("RegionSizeByCost vs Volume", imgC, ref4)
+display.RegionSizeByCost = 0
+display.CostModelNodeWeight = 1.24
+display.RegionSize = 16
 display.IntervalsPerQuery = 4
 img8, _ = render()
 c.image_equal("IntervalsPerQuery 4 vs Volume", img8, ref4)
