@@ -56,16 +56,24 @@ float opacityAt(const OpacityTable& t, double s)
 
 float rayEnd(const VolumeView& volume, const OpacityTable& table, const Ray& ray, float lastStep)
 {
-  if (!volume.data || !(lastStep >= 0.0f))
+  lastStep = std::isnan(lastStep) ? 0.0f : std::clamp(lastStep, 0.0f, kMaxCostSteps);
+  if (!volume.data)
   {
-    return std::max(0.0f, lastStep);
+    return lastStep;
   }
   const glm::ivec3 hi = volume.dims - 1;
   float alpha = 0.0f;
-  for (float t = 0.0f; t <= lastStep; t += 1.0f)
+  const int steps = static_cast<int>(lastStep);
+  for (int n = 0; n <= steps; ++n)
   {
+    const float t = static_cast<float>(n);
     const glm::vec3 p = ray.origin + t * ray.direction;
-    const glm::ivec3 i = glm::clamp(glm::ivec3(glm::floor(p + 0.5f)), glm::ivec3(0), hi);
+    if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
+    {
+      return t; // a ray no renderer could march: end it here
+    }
+    // Nearest voxel, clamped in float first (a float past int's range is UB to convert).
+    const glm::ivec3 i(glm::clamp(glm::floor(p + 0.5f), glm::vec3(0.0f), glm::vec3(hi)));
     const float a = opacityAt(table, scalarAt(volume, i));
     alpha += (1.0f - alpha) * a;
     if (alpha > kTerminationOpacity)
@@ -79,7 +87,8 @@ float rayEnd(const VolumeView& volume, const OpacityTable& table, const Ray& ray
 SkipCounts walkLikeTheShader(const LinearBvh& bvh, const Ray& ray, float lastStep, float end,
   const SkipLoopConfig& config)
 {
-  end = std::min(end, lastStep);
+  lastStep = std::isnan(lastStep) ? 0.0f : std::clamp(lastStep, 0.0f, kMaxCostSteps);
+  end = std::isnan(end) ? lastStep : std::clamp(end, 0.0f, lastStep);
   SkipCounts c;
   std::vector<Interval> leaves;
   float current = 0.0f; // the step the ray is at (g_currentT)

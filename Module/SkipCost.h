@@ -64,6 +64,13 @@ struct SkipCounts
   }
 };
 
+/// Longest ray the counts follow, in steps (2^16: a 2048^3 diagonal at
+/// 0.5-voxel steps is 7,100). Both functions below clamp `lastStep` to it,
+/// so a degenerate sample distance cannot make them loop for ever; callers
+/// should not ask for longer rays (the mapper falls back to the automatic
+/// region size).
+constexpr float kMaxCostSteps = 65536.0f;
+
 /// The opacity front-to-back compositing stops at (VTK's GPU mapper:
 /// 1 - 1/255).
 constexpr float kTerminationOpacity = 1.0f - 1.0f / 255.0f;

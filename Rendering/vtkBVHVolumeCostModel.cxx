@@ -1,6 +1,10 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "vtkBVHVolumeCostModel.h"
 
+#include "vtkBVHVolumeActivity.h"
+#include "vtkBVHVolumeMapper.h"
+
+#include "vtkDataArray.h"
 #include "vtkImageData.h"
 #include "vtkMatrix4x4.h"
 #include "vtkNew.h"
@@ -10,7 +14,9 @@
 #include "vtkVolumeProperty.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
+#include <sstream>
 
 namespace bvhv
 {
@@ -119,6 +125,117 @@ OpacityTable shownOpacity(
     t.values[i] = static_cast<float>(1.0 - std::pow(1.0 - a, exponent));
   }
   return t;
+}
+
+namespace
+{
+/// The cost model's settings: the mapper's clustering and the shader's loop.
+RegionChoiceConfig choiceConfig(vtkBVHVolumeMapper* m, vtkVolumeProperty* prop,
+  const VolumeView& view, const ActivityParams& params, bool softwareGL)
+{
+  RegionChoiceConfig config;
+  config.nodeWeight = m->GetCostModelNodeWeight();
+  config.tightBoxes = m->GetTightBoxes();
+  config.apron = needsGradients(prop, view.components) ? 2 : 1;
+  config.clustering.method = m->GetClusteringMethod() == vtkBVHVolumeMapper::SAT_CUBES
+    ? ClusteringMethod::SatCubes
+    : ClusteringMethod::GreedyBoxes;
+  config.clustering.maxEmptyFraction = m->GetMaxEmptyFraction();
+  config.loop.k = m->GetIntervalsPerQuery();
+  const double gap = m->GetIntervalMergeGap() < 0.0 ? 1.0 : m->GetIntervalMergeGap();
+  const bool iso = params.blend == BlendMode::Isosurface;
+  config.loop.padSteps =
+    iso ? static_cast<float>(std::max<std::size_t>(1, params.isoValues.size())) : 0.f;
+  config.loop.mergeGap = static_cast<float>(gap) + 2.0f * config.loop.padSteps;
+  config.loop.inLoopRequery =
+    m->GetInLoopRequery() < 0 ? !softwareGL : m->GetInLoopRequery() > 0;
+  return config;
+}
+} // namespace
+
+void RegionSizeCost::clear()
+{
+  this->Chooser.reset();
+  this->Key.clear();
+  this->Data = nullptr;
+  this->Chosen = 0;
+}
+
+int RegionSizeCost::choose(vtkBVHVolumeMapper* mapper, vtkRenderer* ren, vtkVolume* vol,
+  vtkImageData* input, const VolumeView& view, vtkDataArray* scalars, double sampleDistance,
+  bool softwareGL)
+{
+  vtkVolumeProperty* prop = vol->GetProperty();
+  ActivityParams params;
+  std::string key;
+  if (!makeActivityParams(mapper, prop, scalars, params, key).empty())
+  {
+    return 0; // the mapper's per-TF step reports the problem
+  }
+  const RegionChoiceConfig config = choiceConfig(mapper, prop, view, params, softwareGL);
+  std::ostringstream k;
+  k.precision(17);
+  k << key << "|d" << view.dims.x << "," << view.dims.y << "," << view.dims.z << "|a"
+    << config.apron << "|c" << int(config.clustering.method) << "|e"
+    << config.clustering.maxEmptyFraction << "|t" << config.tightBoxes << "|w"
+    << config.nodeWeight << "|k" << config.loop.k << "|g" << config.loop.mergeGap << "|r"
+    << config.loop.inLoopRequery << "|s" << sampleDistance;
+  if (k.str() == this->Key)
+  {
+    return this->Chosen;
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  if (this->Data != scalars || this->DataTime != scalars->GetMTime())
+  {
+    this->Chooser.reset(); // per volume: the candidates' grids
+    this->Data = scalars;
+    this->DataTime = scalars->GetMTime();
+  }
+  std::vector<CostRay> rays = costRays(ren, vol, input, view.dims, sampleDistance, kRays);
+  if (rays.empty())
+  {
+    return 0; // the volume is not in view: choose when it is
+  }
+  for (const CostRay& r : rays)
+  {
+    if (!(r.last <= kMaxCostSteps))
+    {
+      if (!this->WarnedLong)
+      {
+        vtkWarningWithObjectMacro(mapper, << "RegionSizeByCost: rays of more than "
+                                          << kMaxCostSteps << " samples (the sample distance is "
+                                          << "small for the volume); the automatic region size is used.");
+        this->WarnedLong = true;
+      }
+      this->Key = k.str();
+      this->Chosen = 0;
+      return 0;
+    }
+  }
+  fillOpacityTables(prop, params);
+  // Composite rays stop where the opacity saturates; the other modes take
+  // every sample to the end of the volume.
+  const bool terminates = params.blend == BlendMode::Composite && view.components == 1;
+  const OpacityTable shown =
+    terminates ? shownOpacity(prop, params, 0, sampleDistance) : OpacityTable();
+  computeRayEnds(view, terminates ? &shown : nullptr, rays, this->Parallel);
+  const RegionChoice choice = this->Chooser.choose(view, params, rays, config);
+  this->Chosen = choice.size;
+  this->Key = k.str();
+  const int* viewport = ren->GetSize();
+  const double perRay = double(viewport[0]) * viewport[1] / (double(kRays) * kRays);
+  this->Last = Stats();
+  for (const auto& c : choice.candidates)
+  {
+    if (c.size == choice.size)
+    {
+      this->Last.samples = c.counts.samples * perRay;
+      this->Last.nodes = c.counts.nodes * perRay;
+    }
+  }
+  this->Last.ms =
+    std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  return this->Chosen;
 }
 
 } // namespace rendering

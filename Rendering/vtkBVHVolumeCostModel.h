@@ -17,8 +17,13 @@
 #include "Activity.h"
 #include "SkipCost.h"
 
+#include "vtkType.h" // vtkMTimeType
+
+#include <string>
 #include <vector>
 
+class vtkBVHVolumeMapper;
+class vtkDataArray;
 class vtkImageData;
 class vtkRenderer;
 class vtkVolume;
@@ -43,6 +48,49 @@ std::vector<CostRay> costRays(vtkRenderer* ren, vtkVolume* vol, vtkImageData* in
 /// opacity is left out: an estimate of where rays terminate, not a render.
 OpacityTable shownOpacity(
   vtkVolumeProperty* property, const ActivityParams& params, int transfer, double sampleDistance);
+
+/// The mapper's RegionSizeByCost: the chooser and what its last choice was
+/// made for (the opacity key, the data, the mapper's clustering and loop
+/// settings; not the camera, so moving it does not re-choose).
+class RegionSizeCost
+{
+public:
+  /// Rays per side of the grid over the viewport (64^2 = 4096 rays).
+  static constexpr int kRays = 64;
+
+  struct Stats
+  {
+    double ms = 0.0;      ///< the last choice, all candidates
+    double samples = 0.0; ///< the chosen size's counts, scaled to the viewport's pixels
+    double nodes = 0.0;
+  };
+
+  explicit RegionSizeCost(ParallelFor parallel)
+    : Chooser(parallel)
+    , Parallel(std::move(parallel))
+  {
+  }
+  /// The cost model's region edge for this frame, re-chosen only when its
+  /// inputs changed; 0 when it cannot choose (no scalars the mapper can
+  /// skip over, the volume out of view, rays past kMaxCostSteps: warned
+  /// once): the caller takes the automatic size.
+  int choose(vtkBVHVolumeMapper* mapper, vtkRenderer* ren, vtkVolume* vol, vtkImageData* input,
+    const VolumeView& view, vtkDataArray* scalars, double sampleDistance, bool softwareGL);
+  /// RegionSizeByCost off: drops the candidates and the last choice.
+  void clear();
+  const Stats& stats() const { return this->Last; }
+  std::size_t memoryBytes() const { return this->Chooser.memoryBytes(); }
+
+private:
+  RegionSizeChooser Chooser;
+  ParallelFor Parallel;
+  std::string Key;
+  vtkDataArray* Data = nullptr;
+  vtkMTimeType DataTime = 0;
+  int Chosen = 0;
+  bool WarnedLong = false;
+  Stats Last;
+};
 
 } // namespace rendering
 } // namespace bvhv

@@ -32,7 +32,6 @@
 #include "EmptySpaceSkipper.h"
 #include "LinearBvh.h"
 #include "RegionGrid.h"
-#include "SkipCost.h"
 
 #include <algorithm>
 #include <chrono>
@@ -50,9 +49,6 @@ double msSince(std::chrono::steady_clock::time_point t0)
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0)
     .count();
 }
-
-// Rays per side of the cost model's grid over the viewport (64^2 = 4096 rays).
-constexpr int kCostRays = 64;
 
 /// The core's parallel loops, run by vtkSMPTools.
 bvhv::ParallelFor smpParallelFor()
@@ -89,13 +85,8 @@ public:
   // What the activity bits were computed from.
   std::string ActivityKey;
 
-  // The region-size cost model (RegionSizeByCost): its candidates, what the
-  // last choice was made for, and the choice.
-  bvhv::RegionSizeChooser Chooser{ smpParallelFor() };
-  std::string ChoiceKey;
-  vtkDataArray* ChoiceData = nullptr;
-  vtkMTimeType ChoiceDataTime = 0;
-  int ChosenSize = 0;
+  // The region-size cost model (RegionSizeByCost).
+  bvhv::rendering::RegionSizeCost Cost{ smpParallelFor() };
 
   // The node texture of each GL context (a mapper shown in several
   // windows); NodeTexture is this frame's.
@@ -286,81 +277,25 @@ int vtkBVHVolumeMapper::ChooseRegionSize(vtkRenderer* ren, vtkVolume* vol, vtkIm
   const int automatic = bvhv::automaticRegionSize(view.dims);
   if (!this->RegionSizeByCost)
   {
-    in.ChoiceKey.clear();
+    in.Cost.clear();
     return automatic;
   }
-  vtkVolumeProperty* prop = vol->GetProperty();
-  bvhv::ActivityParams params;
-  std::string key;
-  if (!bvhv::rendering::makeActivityParams(this, prop, scalars, params, key).empty())
-  {
-    return automatic; // UpdateClusters reports the problem
-  }
-  bvhv::RegionChoiceConfig config;
-  config.nodeWeight = this->CostModelNodeWeight;
-  config.tightBoxes = this->TightBoxes;
-  config.apron = bvhv::rendering::needsGradients(prop, view.components) ? 2 : 1;
-  config.clustering.method = this->ClusteringMethod == SAT_CUBES
-    ? bvhv::ClusteringMethod::SatCubes
-    : bvhv::ClusteringMethod::GreedyBoxes;
-  config.clustering.maxEmptyFraction = this->MaxEmptyFraction;
-  config.loop.k = this->IntervalsPerQuery;
-  config.loop.mergeGap = static_cast<float>(this->IntervalMergeGap < 0.0 ? 1.0 : this->IntervalMergeGap);
-  const bool iso = params.blend == bvhv::BlendMode::Isosurface;
-  config.loop.padSteps = iso ? static_cast<float>(std::max<std::size_t>(1, params.isoValues.size())) : 0.f;
-  config.loop.mergeGap += 2.0f * config.loop.padSteps;
   if (in.SoftwareGL < 0)
   {
     in.SoftwareGL = vtkBVHVolumeShaderPass::IsSoftwareGL() ? 1 : 0;
   }
-  config.loop.inLoopRequery = this->InLoopRequery < 0 ? in.SoftwareGL == 0 : this->InLoopRequery > 0;
-  std::ostringstream k;
-  k << key << "|d" << view.dims.x << "," << view.dims.y << "," << view.dims.z << "|a"
-    << config.apron << "|c" << this->ClusteringMethod << "|e" << this->MaxEmptyFraction << "|t"
-    << this->TightBoxes << "|w" << this->CostModelNodeWeight << "|k" << config.loop.k << "|g"
-    << config.loop.mergeGap << "|r" << config.loop.inLoopRequery;
-  if (k.str() == in.ChoiceKey)
-  {
-    return in.ChosenSize;
-  }
-  const auto t0 = std::chrono::steady_clock::now();
-  if (in.ChoiceData != scalars || in.ChoiceDataTime != scalars->GetMTime())
-  {
-    in.Chooser.reset(); // per volume: the candidates' grids
-    in.ChoiceData = scalars;
-    in.ChoiceDataTime = scalars->GetMTime();
-  }
-  bvhv::rendering::fillOpacityTables(prop, params);
   double spacing[3];
   input->GetSpacing(spacing);
   const double sampleDistance = this->LockSampleDistanceToInputSpacing
     ? this->SpacingAdjustedSampleDistance(spacing, input->GetExtent())
     : this->SampleDistance;
-  std::vector<bvhv::CostRay> rays =
-    bvhv::rendering::costRays(ren, vol, input, view.dims, sampleDistance, kCostRays);
-  // Composite rays stop where the opacity saturates; the other modes take
-  // every sample to the end of the volume.
-  const bool terminates = params.blend == bvhv::BlendMode::Composite && view.components == 1;
-  const bvhv::OpacityTable shown = terminates
-    ? bvhv::rendering::shownOpacity(prop, params, 0, sampleDistance)
-    : bvhv::OpacityTable();
-  bvhv::computeRayEnds(view, terminates ? &shown : nullptr, rays, smpParallelFor());
-  const bvhv::RegionChoice choice = in.Chooser.choose(view, params, rays, config);
-  in.ChosenSize = choice.size > 0 ? choice.size : automatic;
-  const int* viewport = ren->GetSize();
-  const double perRay = double(viewport[0]) * viewport[1] / (double(kCostRays) * kCostRays);
-  this->EstimatedSamples = this->EstimatedNodeVisits = 0.0;
-  for (const auto& c : choice.candidates)
-  {
-    if (c.size == choice.size)
-    {
-      this->EstimatedSamples = c.counts.samples * perRay;
-      this->EstimatedNodeVisits = c.counts.nodes * perRay;
-    }
-  }
-  in.ChoiceKey = k.str();
-  this->LastRegionChoiceTime = msSince(t0);
-  return in.ChosenSize;
+  const int size =
+    in.Cost.choose(this, ren, vol, input, view, scalars, sampleDistance, in.SoftwareGL == 1);
+  const auto& stats = in.Cost.stats();
+  this->LastRegionChoiceTime = stats.ms;
+  this->EstimatedSamples = stats.samples;
+  this->EstimatedNodeVisits = stats.nodes;
+  return size > 0 ? size : automatic;
 }
 
 //------------------------------------------------------------------------------
@@ -444,7 +379,7 @@ std::string vtkBVHVolumeMapper::UpdateClusters(
   this->NumberOfActiveRegions = static_cast<vtkIdType>(in.Skipper.activeRegions());
   this->NumberOfClusters = static_cast<vtkIdType>(in.Skipper.boxes().size());
   this->NumberOfBVHNodes = static_cast<vtkIdType>(in.Skipper.bvh().nodes.size());
-  this->HostMemoryBytes = static_cast<vtkIdType>(in.Skipper.memoryBytes() + in.Chooser.memoryBytes());
+  this->HostMemoryBytes = static_cast<vtkIdType>(in.Skipper.memoryBytes() + in.Cost.memoryBytes());
   return std::string();
 }
 

@@ -12,6 +12,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <random>
 
 using namespace bvhv;
@@ -220,4 +221,29 @@ TEST(SkipCost, ChooserPicksItsCheapestAndFollowsTheWeight)
   EXPECT_GT(chooser.memoryBytes(), 0u);
   chooser.reset();
   EXPECT_EQ(chooser.memoryBytes(), 0u);
+}
+
+TEST(SkipCost, ExtremeRaysEndAtTheCap)
+{
+  // A degenerate sample distance (rays of 1e30 steps), NaN and negative
+  // lengths: the counts stop at kMaxCostSteps instead of looping for ever.
+  std::mt19937 rng(5);
+  std::vector<VoxelBox> boxes;
+  const LinearBvh bvh = randomBoxes(rng, 30, boxes);
+  const Ray ray{ glm::vec3(30.0f, 30.0f, -1.0f), glm::vec3(0.0f, 0.0f, 1e-6f) };
+  SkipLoopConfig c;
+  for (float last : { 1e30f, std::numeric_limits<float>::infinity(), std::nanf(""), -5.0f })
+  {
+    const SkipCounts got = walkLikeTheShader(bvh, ray, last, last, c);
+    EXPECT_LE(got.samples, kMaxCostSteps + 1.0) << last;
+    EXPECT_GE(got.samples, 0.0) << last;
+  }
+  std::vector<float> v(8 * 8 * 8, 1.0f);
+  const VolumeView view = test::floatView(v, glm::ivec3(8));
+  OpacityTable none;
+  none.values.assign(16, 0.0f);
+  EXPECT_EQ(rayEnd(view, none, ray, 1e30f), kMaxCostSteps);
+  EXPECT_EQ(rayEnd(view, none, ray, std::nanf("")), 0.0f);
+  const Ray wild{ glm::vec3(1e30f), glm::vec3(1e30f) };
+  EXPECT_LE(rayEnd(view, none, wild, 100.0f), 100.0f);
 }
