@@ -5,7 +5,9 @@
 #pragma once
 
 #include "Activity.h"
+#include "Bvh.h"
 #include "OpacityTable.h"
+#include "RayTraversal.h"
 #include "VolumeView.h"
 
 #include <glm/glm.hpp>
@@ -120,6 +122,30 @@ inline VolumeView floatView(const std::vector<float>& v, glm::ivec3 dims)
   view.dims = dims;
   view.components = 1;
   return view;
+}
+
+/// Brute force of the cost model's sample count (SkipCost.h
+/// walkLikeTheShader with every leaf in one query): the integer steps t in
+/// [0, min(end, last)] inside the union of the box intervals over
+/// [0, last + 1], merged with `gap`.
+inline double bruteSkipSamples(const std::vector<VoxelBox>& boxes, const Ray& ray, float last,
+  float end, float gap)
+{
+  std::vector<Interval> iv = bruteForceIntervals(boxes, ray, 0.0f, last + 1.0f);
+  mergeIntervals(iv, gap);
+  double n = 0.0;
+  float from = 0.0f;
+  for (const Interval& i : iv)
+  {
+    const float a = std::max(from, std::ceil(i.enter));
+    const float b = std::min(std::floor(i.exit), std::floor(std::min(end, last)));
+    if (b >= a)
+    {
+      n += b - a + 1.0f;
+    }
+    from = std::max(from, b + 1.0f);
+  }
+  return n;
 }
 
 } // namespace bvhv::test

@@ -34,28 +34,6 @@ LinearBvh randomBoxes(std::mt19937& rng, int n, std::vector<VoxelBox>& boxes)
   return linearize(buildBvh(boxes));
 }
 
-/// Integer steps t in [0, end] inside the union of the box intervals over
-/// [0, last + 1], merged with `gap`.
-double bruteSamples(const std::vector<VoxelBox>& boxes, const Ray& ray, float last, float end,
-  float gap)
-{
-  std::vector<Interval> iv = bruteForceIntervals(boxes, ray, 0.0f, last + 1.0f);
-  mergeIntervals(iv, gap);
-  double n = 0.0;
-  float from = 0.0f;
-  for (const Interval& i : iv)
-  {
-    const float a = std::max(from, std::ceil(i.enter));
-    const float b = std::min(std::floor(i.exit), std::floor(std::min(end, last)));
-    if (b >= a)
-    {
-      n += b - a + 1.0f;
-    }
-    from = std::max(from, b + 1.0f);
-  }
-  return n;
-}
-
 Ray randomRay(std::mt19937& rng)
 {
   std::uniform_real_distribution<float> u(-1.0f, 1.0f), p(-5.0f, 75.0f);
@@ -82,7 +60,7 @@ TEST(SkipCost, OneQuerySamplesEqualBruteForce)
       SkipLoopConfig c;
       c.k = 1 << 20; // every leaf in the first query
       const SkipCounts got = walkLikeTheShader(bvh, ray, last, end, c);
-      ASSERT_EQ(got.samples, bruteSamples(boxes, ray, last, end, c.mergeGap))
+      ASSERT_EQ(got.samples, test::bruteSkipSamples(boxes, ray, last, end, c.mergeGap))
         << "scene " << scene << " ray " << i;
       ASSERT_EQ(got.queries, 1.0);
       ASSERT_GE(got.nodes, 1.0);
@@ -109,8 +87,8 @@ TEST(SkipCost, ShortListsNeverDropABoxStep)
         SkipLoopConfig c;
         c.k = k;
         const SkipCounts re = walkLikeTheShader(bvh, ray, last, end, c);
-        const double lo = bruteSamples(boxes, ray, last, end, 0.0f);
-        const double hi = bruteSamples(boxes, ray, last, end, c.mergeGap);
+        const double lo = test::bruteSkipSamples(boxes, ray, last, end, 0.0f);
+        const double hi = test::bruteSkipSamples(boxes, ray, last, end, c.mergeGap);
         ASSERT_GE(re.samples, lo) << "k " << k;
         ASSERT_LE(re.samples, hi) << "k " << k;
         c.inLoopRequery = false;

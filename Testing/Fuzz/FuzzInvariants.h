@@ -22,6 +22,8 @@
 ///   box enters and each list entry is a box's interval; merged first leaves
 ///   equal the brute force; interval midpoints lie in a box and gap midpoints
 ///   in none (geometry, with a tolerance);
+/// - the cost model's loop replay (SkipCost.h) samples the integer steps
+///   inside the merged box intervals;
 /// - EmptySpaceSkipper gives the same bits, boxes and nodes and does not
 ///   re-cluster for the same TF.
 /// A failed check throws Failure (FUZZ_CHECK).

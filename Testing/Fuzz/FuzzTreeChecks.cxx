@@ -3,6 +3,9 @@
 // reference traversals, against brute force over regions and boxes.
 #include "FuzzInvariants.h"
 
+#include "SkipCost.h"
+#include "TestHelpers.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstring>
@@ -274,6 +277,22 @@ void checkRay(const LinearBvh& lin, const std::vector<VoxelBox>& boxes, const Ra
   if (boxes.size() <= 512)
   {
     checkGeometry(boxes, r, ref);
+  }
+
+  // The cost model's replay of the shader's loop (SkipCost.h) on the ray
+  // from tmin: with every leaf in one query, its samples are the integer
+  // steps inside the merged box intervals (brute force).
+  const float span = r.tmax - r.tmin;
+  if (boxes.size() <= 512 && std::isfinite(r.tmin) && span >= 0.0f && span <= 4096.0f)
+  {
+    const Ray from{ r.ray.origin + r.tmin * r.ray.direction, r.ray.direction };
+    const float last = std::floor(span);
+    SkipLoopConfig loop;
+    loop.k = 1 << 20;
+    const SkipCounts got = walkLikeTheShader(lin, from, last, last, loop);
+    const double want = test::bruteSkipSamples(boxes, from, last, last, loop.mergeGap);
+    FUZZ_CHECK(got.samples == want,
+      "walkLikeTheShader takes " << got.samples << " samples, brute force " << want << "; " << describe(r));
   }
 }
 
