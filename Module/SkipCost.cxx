@@ -12,29 +12,6 @@ namespace bvhv
 namespace
 {
 
-template <typename T>
-double voxelAt(const VolumeView& v, glm::ivec3 i)
-{
-  const std::size_t at = ((std::size_t(i.z) * v.dims.y + i.y) * v.dims.x + i.x) * v.components;
-  return static_cast<double>(static_cast<const T*>(v.data)[at]);
-}
-
-double scalarAt(const VolumeView& v, glm::ivec3 i)
-{
-  switch (v.type)
-  {
-    case ScalarType::Int8: return voxelAt<std::int8_t>(v, i);
-    case ScalarType::UInt8: return voxelAt<std::uint8_t>(v, i);
-    case ScalarType::Int16: return voxelAt<std::int16_t>(v, i);
-    case ScalarType::UInt16: return voxelAt<std::uint16_t>(v, i);
-    case ScalarType::Int32: return voxelAt<std::int32_t>(v, i);
-    case ScalarType::UInt32: return voxelAt<std::uint32_t>(v, i);
-    case ScalarType::Float32: return voxelAt<float>(v, i);
-    case ScalarType::Float64: return voxelAt<double>(v, i);
-  }
-  return 0.0;
-}
-
 /// Linear-filtered table read at scalar s (the shader's lookup, clamp to edge).
 float opacityAt(const OpacityTable& t, double s)
 {
@@ -74,7 +51,8 @@ float rayEnd(const VolumeView& volume, const OpacityTable& table, const Ray& ray
     }
     // Nearest voxel, clamped in float first (a float past int's range is UB to convert).
     const glm::ivec3 i(glm::clamp(glm::floor(p + 0.5f), glm::vec3(0.0f), glm::vec3(hi)));
-    const float a = opacityAt(table, scalarAt(volume, i));
+    const std::size_t element = (std::size_t(i.z) * volume.dims.y + i.y) * volume.dims.x + i.x;
+    const float a = opacityAt(table, scalarAt(volume, element));
     alpha += (1.0f - alpha) * a;
     if (alpha > kTerminationOpacity)
     {

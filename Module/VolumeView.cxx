@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "VolumeView.h"
 
+#include <cstdint>
+
 namespace bvhv
 {
 
@@ -46,6 +48,32 @@ const char* scalarTypeName(ScalarType type)
       return "float64";
   }
   return "?";
+}
+
+namespace
+{
+template <typename T>
+double typedAt(const VolumeView& v, std::size_t at)
+{
+  return static_cast<double>(static_cast<const T*>(v.data)[at]);
+}
+} // namespace
+
+double scalarAt(const VolumeView& v, std::size_t element, int component)
+{
+  const std::size_t at = element * static_cast<std::size_t>(v.components) + component;
+  switch (v.type)
+  {
+    case ScalarType::Int8: return typedAt<std::int8_t>(v, at);
+    case ScalarType::UInt8: return typedAt<std::uint8_t>(v, at);
+    case ScalarType::Int16: return typedAt<std::int16_t>(v, at);
+    case ScalarType::UInt16: return typedAt<std::uint16_t>(v, at);
+    case ScalarType::Int32: return typedAt<std::int32_t>(v, at);
+    case ScalarType::UInt32: return typedAt<std::uint32_t>(v, at);
+    case ScalarType::Float32: return typedAt<float>(v, at);
+    case ScalarType::Float64: return typedAt<double>(v, at);
+  }
+  return 0.0;
 }
 
 } // namespace bvhv

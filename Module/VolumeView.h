@@ -55,4 +55,9 @@ struct VolumeView
   }
 };
 
+/// Component `component` of element `element` (a voxel index, x fastest)
+/// of `v` as a double: one switch per call, for the few reads that are not
+/// in a typed inner loop (the cost model's ray ends, tests).
+double scalarAt(const VolumeView& v, std::size_t element, int component = 0);
+
 } // namespace bvhv

@@ -18,26 +18,9 @@ using namespace bvhv;
 namespace
 {
 
-template <typename T>
-double voxelAt(const test::OwnedVolume& v, std::size_t i)
-{
-  return double(static_cast<const T*>(v.view.data)[i * v.view.components]);
-}
-
 double voxel(const test::OwnedVolume& v, std::size_t i)
 {
-  switch (v.view.type)
-  {
-    case ScalarType::Int8: return voxelAt<std::int8_t>(v, i);
-    case ScalarType::UInt8: return voxelAt<std::uint8_t>(v, i);
-    case ScalarType::Int16: return voxelAt<std::int16_t>(v, i);
-    case ScalarType::UInt16: return voxelAt<std::uint16_t>(v, i);
-    case ScalarType::Int32: return voxelAt<std::int32_t>(v, i);
-    case ScalarType::UInt32: return voxelAt<std::uint32_t>(v, i);
-    case ScalarType::Float32: return voxelAt<float>(v, i);
-    case ScalarType::Float64: return voxelAt<double>(v, i);
-  }
-  return 0.0;
+  return scalarAt(v.view, i);
 }
 
 } // namespace
