@@ -270,16 +270,12 @@ int vtkBVHVolumeMapper::ChooseRegionSize(vtkRenderer* ren, vtkVolume* vol, vtkIm
   const bvhv::VolumeView& view, vtkDataArray* scalars)
 {
   vtkInternals& in = *this->Internals;
-  if (this->RegionSize > 0)
+  if (this->RegionSize > 0 || !this->RegionSizeByCost)
   {
-    return this->RegionSize;
+    in.Cost.clear(); // the candidates' grids are not needed
+    return this->RegionSize > 0 ? this->RegionSize : bvhv::automaticRegionSize(view.dims);
   }
   const int automatic = bvhv::automaticRegionSize(view.dims);
-  if (!this->RegionSizeByCost)
-  {
-    in.Cost.clear();
-    return automatic;
-  }
   if (in.SoftwareGL < 0)
   {
     in.SoftwareGL = vtkBVHVolumeShaderPass::IsSoftwareGL() ? 1 : 0;

@@ -380,10 +380,12 @@ class Api(unittest.TestCase):
         scene.render()
         self.assertNotEqual(m.GetLastRegionChoiceTime(), t)
         self.assertEqual(m.GetEffectiveRegionSize()[0], 4)
-        # A fixed RegionSize is kept.
+        # A fixed RegionSize is kept, and the candidates' grids are released.
+        host = m.GetHostMemoryBytes()
         m.SetRegionSize(16)
         scene.render()
         self.assertEqual(m.GetEffectiveRegionSize()[0], 16)
+        self.assertLess(m.GetHostMemoryBytes(), host / 2)
 
     def test_jump_coding(self):
         # Exact jumps in whole-binade runs are the default where the context
