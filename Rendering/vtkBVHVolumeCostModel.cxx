@@ -127,6 +127,19 @@ OpacityTable shownOpacity(
   return t;
 }
 
+SkipLoopConfig skipLoopConfig(
+  vtkBVHVolumeMapper* m, const ActivityParams& params, bool softwareGL)
+{
+  SkipLoopConfig loop;
+  loop.k = m->GetIntervalsPerQuery();
+  const double gap = m->GetIntervalMergeGap() < 0.0 ? 1.0 : m->GetIntervalMergeGap();
+  const bool iso = params.blend == BlendMode::Isosurface;
+  loop.padSteps = iso ? static_cast<float>(std::max<std::size_t>(1, params.isoValues.size())) : 0.f;
+  loop.mergeGap = static_cast<float>(gap) + 2.0f * loop.padSteps;
+  loop.inLoopRequery = m->GetInLoopRequery() < 0 ? !softwareGL : m->GetInLoopRequery() > 0;
+  return loop;
+}
+
 namespace
 {
 /// The cost model's settings: the mapper's clustering and the shader's loop.
@@ -141,14 +154,7 @@ RegionChoiceConfig choiceConfig(vtkBVHVolumeMapper* m, vtkVolumeProperty* prop,
     ? ClusteringMethod::SatCubes
     : ClusteringMethod::GreedyBoxes;
   config.clustering.maxEmptyFraction = m->GetMaxEmptyFraction();
-  config.loop.k = m->GetIntervalsPerQuery();
-  const double gap = m->GetIntervalMergeGap() < 0.0 ? 1.0 : m->GetIntervalMergeGap();
-  const bool iso = params.blend == BlendMode::Isosurface;
-  config.loop.padSteps =
-    iso ? static_cast<float>(std::max<std::size_t>(1, params.isoValues.size())) : 0.f;
-  config.loop.mergeGap = static_cast<float>(gap) + 2.0f * config.loop.padSteps;
-  config.loop.inLoopRequery =
-    m->GetInLoopRequery() < 0 ? !softwareGL : m->GetInLoopRequery() > 0;
+  config.loop = skipLoopConfig(m, params, softwareGL);
   return config;
 }
 } // namespace
@@ -162,17 +168,11 @@ void RegionSizeCost::clear()
 }
 
 int RegionSizeCost::choose(vtkBVHVolumeMapper* mapper, vtkRenderer* ren, vtkVolume* vol,
-  vtkImageData* input, const VolumeView& view, vtkDataArray* scalars, double sampleDistance,
-  bool softwareGL)
+  vtkImageData* input, const VolumeView& view, vtkDataArray* scalars, const ActivityParams& frame,
+  const std::string& key, double sampleDistance, bool softwareGL)
 {
   vtkVolumeProperty* prop = vol->GetProperty();
-  ActivityParams params;
-  std::string key;
-  if (!makeActivityParams(mapper, prop, scalars, params, key).empty())
-  {
-    return 0; // the mapper's per-TF step reports the problem
-  }
-  const RegionChoiceConfig config = choiceConfig(mapper, prop, view, params, softwareGL);
+  const RegionChoiceConfig config = choiceConfig(mapper, prop, view, frame, softwareGL);
   std::ostringstream k;
   k.precision(17);
   k << key << "|d" << view.dims.x << "," << view.dims.y << "," << view.dims.z << "|a"
@@ -212,6 +212,7 @@ int RegionSizeCost::choose(vtkBVHVolumeMapper* mapper, vtkRenderer* ren, vtkVolu
       return 0;
     }
   }
+  ActivityParams params = frame;
   fillOpacityTables(prop, params);
   // Composite rays stop where the opacity saturates; the other modes take
   // every sample to the end of the volume.

@@ -49,6 +49,13 @@ std::vector<CostRay> costRays(vtkRenderer* ren, vtkVolume* vol, vtkImageData* in
 OpacityTable shownOpacity(
   vtkVolumeProperty* property, const ActivityParams& params, int transfer, double sampleDistance);
 
+/// The shader's skipping loop for this frame as the mapper configures it:
+/// IntervalsPerQuery, the merge gap in steps (IntervalMergeGap, default 1,
+/// plus the pad on both sides), the pad (isosurface: one step per
+/// isovalue), in-loop requery (InLoopRequery; automatic = off on software GL).
+SkipLoopConfig skipLoopConfig(
+  vtkBVHVolumeMapper* mapper, const ActivityParams& params, bool softwareGL);
+
 /// The mapper's RegionSizeByCost: the chooser and what its last choice was
 /// made for (the opacity key, the data, the mapper's clustering and loop
 /// settings; not the camera, so moving it does not re-choose).
@@ -71,11 +78,13 @@ public:
   {
   }
   /// The cost model's region edge for this frame, re-chosen only when its
-  /// inputs changed; 0 when it cannot choose (no scalars the mapper can
-  /// skip over, the volume out of view, rays past kMaxCostSteps: warned
-  /// once): the caller takes the automatic size.
+  /// inputs changed; 0 when it cannot choose (the volume out of view, rays
+  /// past kMaxCostSteps: warned once): the caller takes the automatic size.
+  /// `params` and `key` are makeActivityParams' for this frame (tables not
+  /// filled).
   int choose(vtkBVHVolumeMapper* mapper, vtkRenderer* ren, vtkVolume* vol, vtkImageData* input,
-    const VolumeView& view, vtkDataArray* scalars, double sampleDistance, bool softwareGL);
+    const VolumeView& view, vtkDataArray* scalars, const ActivityParams& params,
+    const std::string& key, double sampleDistance, bool softwareGL);
   /// RegionSizeByCost off: drops the candidates and the last choice.
   void clear();
   const Stats& stats() const { return this->Last; }

@@ -101,7 +101,19 @@ public:
   float TexToVoxel[3] = { 1.f, 1.f, 1.f };
   float GridMax[3] = { 0.f, 0.f, 0.f };
   float PadSteps = 0.f;
+  float MergeGap = 1.f;
   int SoftwareGL = -1; // unknown until the first render
+
+  /// Whether this mapper's GL is a software rasteriser (asked once; it runs
+  /// masked code on every step: see vtkBVHVolumeStepFS.glsl).
+  bool Software()
+  {
+    if (this->SoftwareGL < 0)
+    {
+      this->SoftwareGL = vtkBVHVolumeShaderPass::IsSoftwareGL() ? 1 : 0;
+    }
+    return this->SoftwareGL == 1;
+  }
   // Whole-volume lattice (vtkBVHVolumeLatticeFS.glsl).
   bvhv::rendering::Lattice Lattice;
   bool TakeAllSamples = false; // diagnostics with skipping off
@@ -238,9 +250,18 @@ void vtkBVHVolumeMapper::UpdateSkipping(vtkRenderer* ren, vtkVolume* vol)
   bvhv::ActivityParams params;
   if (problem.empty())
   {
-    const int size = this->ChooseRegionSize(ren, vol, input, view, scalars);
+    // The opacity inputs, once per frame (no table sampled yet): the cost
+    // model and the per-TF step share them; a property skipping cannot
+    // cover is reported after the grid, as the per-TF step's problem.
+    std::string key;
+    problem = bvhv::rendering::makeActivityParams(this, vol->GetProperty(), scalars, params, key);
+    const int size =
+      this->ChooseRegionSize(ren, vol, input, view, scalars, problem.empty() ? &params : nullptr, key);
     const bool tight = this->UpdateRegionGrid(vol, view, scalars, size);
-    problem = this->UpdateClusters(vol, scalars, tight, params);
+    if (problem.empty())
+    {
+      this->UpdateClusters(vol, tight, key, params);
+    }
   }
   if (!problem.empty())
   {
@@ -267,7 +288,8 @@ void vtkBVHVolumeMapper::UpdateSkipping(vtkRenderer* ren, vtkVolume* vol)
 
 //------------------------------------------------------------------------------
 int vtkBVHVolumeMapper::ChooseRegionSize(vtkRenderer* ren, vtkVolume* vol, vtkImageData* input,
-  const bvhv::VolumeView& view, vtkDataArray* scalars)
+  const bvhv::VolumeView& view, vtkDataArray* scalars, const bvhv::ActivityParams* params,
+  const std::string& key)
 {
   vtkInternals& in = *this->Internals;
   if (this->RegionSize > 0 || !this->RegionSizeByCost)
@@ -276,9 +298,9 @@ int vtkBVHVolumeMapper::ChooseRegionSize(vtkRenderer* ren, vtkVolume* vol, vtkIm
     return this->RegionSize > 0 ? this->RegionSize : bvhv::automaticRegionSize(view.dims);
   }
   const int automatic = bvhv::automaticRegionSize(view.dims);
-  if (in.SoftwareGL < 0)
+  if (!params)
   {
-    in.SoftwareGL = vtkBVHVolumeShaderPass::IsSoftwareGL() ? 1 : 0;
+    return automatic; // the per-TF step reports the problem
   }
   double spacing[3];
   input->GetSpacing(spacing);
@@ -286,7 +308,7 @@ int vtkBVHVolumeMapper::ChooseRegionSize(vtkRenderer* ren, vtkVolume* vol, vtkIm
     ? this->SpacingAdjustedSampleDistance(spacing, input->GetExtent())
     : this->SampleDistance;
   const int size =
-    in.Cost.choose(this, ren, vol, input, view, scalars, sampleDistance, in.SoftwareGL == 1);
+    in.Cost.choose(this, ren, vol, input, view, scalars, *params, key, sampleDistance, in.Software());
   const auto& stats = in.Cost.stats();
   this->LastRegionChoiceTime = stats.ms;
   this->EstimatedSamples = stats.samples;
@@ -334,17 +356,11 @@ bool vtkBVHVolumeMapper::UpdateRegionGrid(
 }
 
 //------------------------------------------------------------------------------
-std::string vtkBVHVolumeMapper::UpdateClusters(
-  vtkVolume* vol, vtkDataArray* scalars, bool tight, bvhv::ActivityParams& params)
+void vtkBVHVolumeMapper::UpdateClusters(
+  vtkVolume* vol, bool tight, std::string key, bvhv::ActivityParams& params)
 {
   vtkInternals& in = *this->Internals;
   vtkVolumeProperty* prop = vol->GetProperty();
-  std::string key;
-  const std::string problem = bvhv::rendering::makeActivityParams(this, prop, scalars, params, key);
-  if (!problem.empty())
-  {
-    return problem;
-  }
   bvhv::ClusteringConfig clustering;
   clustering.method = this->ClusteringMethod == SAT_CUBES ? bvhv::ClusteringMethod::SatCubes
                                                           : bvhv::ClusteringMethod::GreedyBoxes;
@@ -376,7 +392,6 @@ std::string vtkBVHVolumeMapper::UpdateClusters(
   this->NumberOfClusters = static_cast<vtkIdType>(in.Skipper.boxes().size());
   this->NumberOfBVHNodes = static_cast<vtkIdType>(in.Skipper.bvh().nodes.size());
   this->HostMemoryBytes = static_cast<vtkIdType>(in.Skipper.memoryBytes() + in.Cost.memoryBytes());
-  return std::string();
 }
 
 //------------------------------------------------------------------------------
@@ -422,19 +437,13 @@ void vtkBVHVolumeMapper::ConfigurePass(const bvhv::ActivityParams& params)
     in.TexToVoxel[a] = static_cast<float>(d);
     in.GridMax[a] = static_cast<float>(d - 1);
   }
-  in.PadSteps = params.blend == bvhv::BlendMode::Isosurface
-    ? static_cast<float>(std::max<std::size_t>(1, params.isoValues.size()))
-    : 0.f;
-  if (in.SoftwareGL < 0)
-  {
-    // Software rasterisers run masked code on every step: see vtkBVHVolumeStepFS.glsl.
-    in.SoftwareGL = vtkBVHVolumeShaderPass::IsSoftwareGL() ? 1 : 0;
-  }
-  const bool requery = this->InLoopRequery < 0 ? in.SoftwareGL == 0 : this->InLoopRequery > 0;
+  const bvhv::SkipLoopConfig loop = bvhv::rendering::skipLoopConfig(this, params, in.Software());
+  in.PadSteps = loop.padSteps;
+  in.MergeGap = loop.mergeGap;
   in.Pass->SetExactPositions(this->ExactSamplePositions);
   in.Pass->SetNodeLayout(this->NodeLayoutActive);
   in.Pass->Configure(true, params.blend == bvhv::BlendMode::Isosurface, this->DiagnosticMode,
-    this->DiagnosticCounts, requery, this->IntervalsPerQuery);
+    this->DiagnosticCounts, loop.inLoopRequery, loop.k);
   this->SkippingActive = true;
   this->SkippingStatus = "on";
 }
@@ -473,8 +482,7 @@ void vtkBVHVolumeMapper::SetShaderParameters(vtkShaderProgram* program)
   program->SetUniform3f("in_bvhTexToVoxel", in.TexToVoxel);
   program->SetUniformf("in_bvhPadSteps", in.PadSteps);
   program->SetUniformf("in_bvhNever", -3.4e38f);
-  const double gap = this->IntervalMergeGap < 0.0 ? 1.0 : this->IntervalMergeGap;
-  program->SetUniformf("in_bvhMergeGap", static_cast<float>(gap) + 2.0f * in.PadSteps);
+  program->SetUniformf("in_bvhMergeGap", in.MergeGap);
   program->SetUniformf("in_bvhDiagnosticScale", static_cast<float>(this->DiagnosticScale));
 }
 

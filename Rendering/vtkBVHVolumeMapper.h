@@ -335,16 +335,18 @@ private:
   void UpdateSkipping(vtkRenderer* ren, vtkVolume* vol);
   /// The region edge this frame renders with: RegionSize, the automatic
   /// size, or the cost model's choice (RegionSizeByCost).
+  /// `params`, `key`: this frame's makeActivityParams (null when the
+  /// property cannot be skipped over: the automatic size).
   int ChooseRegionSize(vtkRenderer* ren, vtkVolume* vol, vtkImageData* input,
-    const bvhv::VolumeView& view, vtkDataArray* scalars);
+    const bvhv::VolumeView& view, vtkDataArray* scalars, const bvhv::ActivityParams* params,
+    const std::string& key);
   /// Per volume: rebuilds the region min/max grid when the data or the
   /// region edge `size` changed. Returns whether tight boxes apply.
   bool UpdateRegionGrid(
     vtkVolume* vol, const bvhv::VolumeView& view, vtkDataArray* scalars, int size);
-  /// Per TF: activity, clusters and BVH when their inputs changed; empty on
-  /// success, else why the property cannot be skipped over.
-  std::string UpdateClusters(
-    vtkVolume* vol, vtkDataArray* scalars, bool tight, bvhv::ActivityParams& params);
+  /// Per TF: activity, clusters and BVH when their inputs changed (`key`
+  /// and `params` from makeActivityParams; the tables are filled here).
+  void UpdateClusters(vtkVolume* vol, bool tight, std::string key, bvhv::ActivityParams& params);
   /// Brings the node texture of this context up to date; false (skipping
   /// off, with a VTK error) when it cannot be created.
   bool UploadNodes(vtkRenderer* ren, vtkVolume* vol, vtkImageData* input);
