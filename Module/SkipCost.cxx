@@ -194,6 +194,12 @@ RegionChoice RegionSizeChooser::choose(const VolumeView& view, const ActivityPar
   return choice;
 }
 
+const RegionGrid* RegionSizeChooser::grid(int gridSize, int apron) const
+{
+  const auto it = this->Candidates.find(std::make_pair(gridSize, apron));
+  return it == this->Candidates.end() ? nullptr : &it->second.regionGrid();
+}
+
 std::size_t RegionSizeChooser::memoryBytes() const
 {
   std::size_t bytes = 0;

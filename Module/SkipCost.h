@@ -151,6 +151,10 @@ public:
   /// `params` must carry filled tables (as EmptySpaceSkipper::update needs).
   RegionChoice choose(const VolumeView& view, const ActivityParams& params,
     const std::vector<CostRay>& rays, const RegionChoiceConfig& config);
+  /// The candidate grid of region edge `gridSize` and `apron` (as built by
+  /// the last choose() calls since reset()), or null: the renderer's skipper
+  /// takes the chosen size's grid from here instead of building it again.
+  const RegionGrid* grid(int gridSize, int apron) const;
   /// Bytes held by the candidates' grids, bits, boxes and nodes.
   std::size_t memoryBytes() const;
 

@@ -167,6 +167,13 @@ void RegionSizeCost::clear()
   this->Chosen = 0;
 }
 
+const RegionGrid* RegionSizeCost::grid(vtkDataArray* scalars, int gridSize, int apron) const
+{
+  return scalars && this->Data == scalars && this->DataTime == scalars->GetMTime()
+    ? this->Chooser.grid(gridSize, apron)
+    : nullptr;
+}
+
 int RegionSizeCost::choose(vtkBVHVolumeMapper* mapper, vtkRenderer* ren, vtkVolume* vol,
   vtkImageData* input, const VolumeView& view, vtkDataArray* scalars, const ActivityParams& frame,
   const std::string& key, double sampleDistance, bool softwareGL)

@@ -88,6 +88,9 @@ public:
   /// RegionSizeByCost off: drops the candidates and the last choice.
   void clear();
   const Stats& stats() const { return this->Last; }
+  /// The candidates' grid of edge `gridSize` and `apron` when it was built
+  /// from `scalars` as they are now, else null.
+  const RegionGrid* grid(vtkDataArray* scalars, int gridSize, int apron) const;
   std::size_t memoryBytes() const { return this->Chooser.memoryBytes(); }
 
 private:

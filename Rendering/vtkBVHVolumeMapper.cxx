@@ -337,12 +337,19 @@ bool vtkBVHVolumeMapper::UpdateRegionGrid(
     return tight;
   }
   auto t0 = std::chrono::steady_clock::now();
-  bvhv::RegionGridConfig config;
-  config.regionSize = glm::ivec3(gridSize);
-  config.apron = apron;
-  in.Skipper.setRegionGrid(bvhv::RegionGrid::build(view, config, smpParallelFor()));
+  if (const bvhv::RegionGrid* chosen = in.Cost.grid(scalars, gridSize, apron))
+  {
+    in.Skipper.setRegionGrid(*chosen); // the cost model built it: a copy, not a build
+  }
+  else
+  {
+    bvhv::RegionGridConfig config;
+    config.regionSize = glm::ivec3(gridSize);
+    config.apron = apron;
+    in.Skipper.setRegionGrid(bvhv::RegionGrid::build(view, config, smpParallelFor()));
+    ++this->RegionGridBuilds;
+  }
   this->LastRegionGridTime = msSince(t0);
-  ++this->RegionGridBuilds;
   in.GridValid = true;
   in.GridScalars = scalars;
   in.GridDataTime = dataTime;

@@ -243,7 +243,9 @@ public:
   vtkGetMacro(LastClusteringTime, double);
   vtkGetMacro(LastBVHBuildTime, double);
   vtkGetMacro(LastUploadTime, double);
-  /// How many times each pass ran since the mapper was created.
+  /// How many times each pass ran since the mapper was created. A grid
+  /// RegionSizeByCost already built for the chosen size is copied, not
+  /// built again, and not counted.
   vtkGetMacro(RegionGridBuilds, vtkIdType);
   vtkGetMacro(ActivityPasses, vtkIdType);
   vtkGetMacro(ClusteringPasses, vtkIdType);

@@ -179,15 +179,18 @@ void variantSweep(Bench& bench, const std::vector<Loaded>& volumes,
       {
         // What the defaults chose on this GL (binade-run jumps need
         // GL_ARB_shader_bit_encoding; one-texel nodes need 16-bit bounds).
-        std::printf("(base: jump coding %d, node layout %d)\n", m->GetJumpCodingActive(),
-          m->GetNodeLayoutActive());
+        std::printf("(base: jump coding %d, node layout %d; region grid %.1f ms, %lld built)\n",
+          m->GetJumpCodingActive(), m->GetNodeLayoutActive(), m->GetLastRegionGridTime(),
+          static_cast<long long>(m->GetRegionGridBuilds()));
       }
       if (v.costModel && m->GetSkippingActive())
       {
         std::printf("(%s: the cost model chose %d^3 in %.1f ms; it estimated %.0f samples and "
-                    "%.0f node visits for the first view)\n",
+                    "%.0f node visits for the first view; the renderer's region grid %.1f ms, "
+                    "%lld built)\n",
           v.name.c_str(), m->GetEffectiveRegionSize()[0], m->GetLastRegionChoiceTime(),
-          m->GetEstimatedSamples(), m->GetEstimatedNodeVisits());
+          m->GetEstimatedSamples(), m->GetEstimatedNodeVisits(), m->GetLastRegionGridTime(),
+          static_cast<long long>(m->GetRegionGridBuilds()));
       }
       std::fflush(stdout);
       m->ReleaseGraphicsResources(bench.window);

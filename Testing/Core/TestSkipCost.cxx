@@ -196,9 +196,25 @@ TEST(SkipCost, ChooserPicksItsCheapestAndFollowsTheWeight)
   // Smaller regions: tighter boxes, fewer samples; larger: fewer nodes.
   EXPECT_LT(samplesAt[4], samplesAt[32]);
   EXPECT_GT(nodesAt[4], nodesAt[32]);
+  // The candidates' grids are the grids the renderer would build (it takes
+  // the chosen one instead of building it again).
+  for (int size : { 4, 8, 16, 32 })
+  {
+    const int gridSize = tightBoxesApply(dims, size) ? size / 2 : size;
+    const RegionGrid* held = chooser.grid(gridSize, 1);
+    ASSERT_NE(held, nullptr) << size;
+    RegionGridConfig gc;
+    gc.regionSize = glm::ivec3(gridSize);
+    const RegionGrid built = RegionGrid::build(view, gc);
+    EXPECT_EQ(held->regionCounts(), built.regionCounts());
+    EXPECT_EQ(held->ranges(), built.ranges()) << size;
+  }
+  EXPECT_EQ(chooser.grid(3, 1), nullptr);
+  EXPECT_EQ(chooser.grid(4, 2), nullptr); // another apron
   EXPECT_GT(chooser.memoryBytes(), 0u);
   chooser.reset();
   EXPECT_EQ(chooser.memoryBytes(), 0u);
+  EXPECT_EQ(chooser.grid(4, 1), nullptr);
 }
 
 TEST(SkipCost, ExtremeRaysEndAtTheCap)

@@ -355,6 +355,8 @@ class Api(unittest.TestCase):
             size = m.GetEffectiveRegionSize()[0]
             self.assertIn(size, (4, 8, 16, 32))
             self.assertGreater(m.GetLastRegionChoiceTime(), 0.0)
+            # The chosen size's grid is the cost model's, not built again.
+            self.assertEqual(m.GetRegionGridBuilds(), 0)
             samples = sum(pixel_counts(m, self.image, prop, m.DIAGNOSTIC_SAMPLES))
             nodes = sum(pixel_counts(m, self.image, prop, m.DIAGNOSTIC_BVH_NODES))
             est_s, est_n = m.GetEstimatedSamples(), m.GetEstimatedNodeVisits()
@@ -380,6 +382,9 @@ class Api(unittest.TestCase):
         scene.render()
         self.assertNotEqual(m.GetLastRegionChoiceTime(), t)
         self.assertEqual(m.GetEffectiveRegionSize()[0], 4)
+        self.assertEqual(m.GetRegionGridBuilds(), 0)  # 32^3 -> 4^3: the chooser's grid
+        self.assertEqual(max_diff(render(m, self.image, prop),
+                                  render(vtkOpenGLGPUVolumeRayCastMapper(), self.image, prop)), 0)
         # A fixed RegionSize is kept, and the candidates' grids are released.
         host = m.GetHostMemoryBytes()
         m.SetRegionSize(16)
