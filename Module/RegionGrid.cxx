@@ -218,6 +218,56 @@ void accumulateTyped(const VolumeView& part, const RegionGridConfig& config, glm
 
 } // namespace
 
+RegionGrid RegionGrid::coarsened(int factor, const ParallelFor& parallel) const
+{
+  if (factor < 1)
+  {
+    throw std::invalid_argument("RegionGrid::coarsened: factor must be >= 1");
+  }
+  RegionGridConfig config = this->Config;
+  config.regionSize *= factor;
+  RegionGrid coarse(this->VolumeDims, this->Components, config);
+  const glm::ivec3 fine = this->Counts;
+  const glm::ivec3 counts = coarse.Counts;
+  const int comps = this->Components;
+  const std::size_t rows = static_cast<std::size_t>(counts.y) * counts.z;
+  parallel(rows, 16, [&](std::size_t begin, std::size_t end) {
+    for (std::size_t t = begin; t < end; ++t)
+    {
+      const int ry = static_cast<int>(t % counts.y);
+      const int rz = static_cast<int>(t / counts.y);
+      for (int rx = 0; rx < counts.x; ++rx)
+      {
+        const std::size_t out = coarse.index(glm::ivec3(rx, ry, rz));
+        float* o = &coarse.Ranges[out * comps * 2];
+        std::uint8_t forced = 0;
+        for (int z = rz * factor; z < std::min(fine.z, (rz + 1) * factor); ++z)
+        {
+          for (int y = ry * factor; y < std::min(fine.y, (ry + 1) * factor); ++y)
+          {
+            for (int x = rx * factor; x < std::min(fine.x, (rx + 1) * factor); ++x)
+            {
+              const std::size_t in = this->index(glm::ivec3(x, y, z));
+              const float* r = &this->Ranges[in * comps * 2];
+              for (int c = 0; c < comps; ++c)
+              {
+                o[2 * c] = std::min(o[2 * c], r[2 * c]);
+                o[2 * c + 1] = std::max(o[2 * c + 1], r[2 * c + 1]);
+              }
+              forced |= this->Forced[in];
+            }
+          }
+        }
+        coarse.Forced[out] = forced;
+      }
+    }
+  });
+  coarse.ForcedCount =
+    static_cast<std::size_t>(std::count(coarse.Forced.begin(), coarse.Forced.end(), 1));
+  coarse.compact(parallel); // as build() does: coarse ranges can be exact where fine were not
+  return coarse;
+}
+
 void RegionGrid::accumulate(const VolumeView& part, const ParallelFor& parallel)
 {
   if (part.components != this->Components)

@@ -89,6 +89,13 @@ public:
   static RegionGrid build(const VolumeView& volume, const RegionGridConfig& config,
     const ParallelFor& parallel = threadParallelFor());
 
+  /// The grid of regions `factor` times larger on each axis (same volume,
+  /// apron and NaN policy), from this grid's ranges in O(regions): coarse
+  /// region R's apron box is exactly the union of the apron boxes of the fine
+  /// regions R*factor .. R*factor + factor - 1, so the result equals build()
+  /// at that size (its compact ranges included).
+  RegionGrid coarsened(int factor, const ParallelFor& parallel = threadParallelFor()) const;
+
   /// Widens the ranges of every region whose apron box meets `part` by the
   /// voxels of `part` (a sub-box of the volume, placed by `part.offset`).
   /// Feeding disjoint parts that tile the volume gives the same grid as

@@ -173,11 +173,31 @@ RegionChoice RegionSizeChooser::choose(const VolumeView& view, const ActivityPar
     auto it = this->Candidates.find(key);
     if (it == this->Candidates.end())
     {
-      RegionGridConfig gc;
-      gc.regionSize = glm::ivec3(gridSize);
-      gc.apron = config.apron;
+      // From the voxels once; the larger candidates by coarsening a held
+      // grid whose edge divides theirs (O(regions), the same grid).
+      const RegionGrid* finer = nullptr;
+      for (const auto& held : this->Candidates)
+      {
+        if (held.first.second == config.apron && gridSize % held.first.first == 0 &&
+          held.second.regionGrid().volumeDims() == view.dims)
+        {
+          finer = &held.second.regionGrid(); // ascending keys: the last is the coarsest
+        }
+      }
+      RegionGrid grid;
+      if (finer)
+      {
+        grid = finer->coarsened(gridSize / finer->regionSize().x, this->Parallel);
+      }
+      else
+      {
+        RegionGridConfig gc;
+        gc.regionSize = glm::ivec3(gridSize);
+        gc.apron = config.apron;
+        grid = RegionGrid::build(view, gc, this->Parallel);
+      }
       it = this->Candidates.emplace(key, EmptySpaceSkipper(this->Parallel)).first;
-      it->second.setRegionGrid(RegionGrid::build(view, gc, this->Parallel));
+      it->second.setRegionGrid(std::move(grid));
     }
     ClusteringConfig clustering = config.clustering;
     clustering.blockFactor = tight ? 2 : 1;

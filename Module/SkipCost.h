@@ -139,7 +139,8 @@ struct RegionChoice
 };
 
 /// The region size by the cost model: keeps a skipper per candidate size
-/// (its grid per volume, its activity, clusters and BVH per TF) and counts
+/// (its grid per volume: the first from the voxels, the larger ones
+/// coarsened from a held grid; its activity, clusters and BVH per TF) and counts
 /// each one's skipping loop on the cost rays.
 class RegionSizeChooser
 {

@@ -149,6 +149,80 @@ TEST(RegionGrid, SlabsEqualWholeVolume)
   EXPECT_EQ(whole.ranges(), parts.ranges());
 }
 
+TEST(RegionGrid, CoarsenedEqualsBuild)
+{
+  // coarsened(f) of a grid of edge S is build() at edge f*S: ranges, NaN
+  // flags and compact ranges; odd dims, non-cubic regions, 1-voxel axes,
+  // every apron, NaN under both policies, types with and without compact ranges.
+  std::mt19937 rng(11);
+  for (glm::ivec3 dims : { glm::ivec3(23, 17, 11), glm::ivec3(1, 37, 50), glm::ivec3(33, 2, 9) })
+  {
+    const std::size_t n = static_cast<std::size_t>(dims.x) * dims.y * dims.z;
+    std::vector<std::uint8_t> u8(n);
+    std::vector<std::int16_t> i16(n);
+    std::vector<double> f64(n);
+    std::uniform_int_distribution<int> byte(0, 255), word(-30000, 30000);
+    std::uniform_real_distribution<double> real(-1e3, 1e3);
+    for (std::size_t i = 0; i < n; ++i)
+    {
+      u8[i] = static_cast<std::uint8_t>(byte(rng));
+      i16[i] = static_cast<std::int16_t>(word(rng));
+      f64[i] = i % 97 == 5 ? std::numeric_limits<double>::quiet_NaN() : real(rng);
+    }
+    for (int t = 0; t < 3; ++t)
+    {
+      VolumeView view;
+      view.dims = dims;
+      view.components = 1;
+      view.type = t == 0 ? ScalarType::UInt8 : t == 1 ? ScalarType::Int16 : ScalarType::Float64;
+      view.data = t == 0 ? static_cast<const void*>(u8.data())
+        : t == 1         ? static_cast<const void*>(i16.data())
+                         : static_cast<const void*>(f64.data());
+      for (glm::ivec3 size : { glm::ivec3(1), glm::ivec3(4, 5, 3), glm::ivec3(2) })
+      {
+        for (int apron : { 0, 1, 2 })
+        {
+          for (NonFinitePolicy policy : { NonFinitePolicy::MarkActive, NonFinitePolicy::Ignore })
+          {
+            RegionGridConfig cfg;
+            cfg.regionSize = size;
+            cfg.apron = apron;
+            cfg.nanPolicy = policy;
+            const RegionGrid fine = RegionGrid::build(view, cfg);
+            for (int f : { 1, 2, 3, 4 })
+            {
+              RegionGridConfig big = cfg;
+              big.regionSize = size * f;
+              const RegionGrid want = RegionGrid::build(view, big);
+              const RegionGrid got = fine.coarsened(f);
+              const std::string where = std::string(scalarTypeName(view.type)) + " factor " +
+                std::to_string(f) + " apron " + std::to_string(apron);
+              ASSERT_EQ(got.regionCounts(), want.regionCounts()) << where;
+              ASSERT_EQ(got.regionSize(), want.regionSize()) << where;
+              EXPECT_EQ(got.ranges(), want.ranges()) << where;
+              EXPECT_EQ(got.forcedActiveCount(), want.forcedActiveCount()) << where;
+              for (std::size_t r = 0; r < want.regionCount(); ++r)
+              {
+                ASSERT_EQ(got.forcedActive(r), want.forcedActive(r)) << where;
+              }
+              EXPECT_EQ(got.compactRanges().base, want.compactRanges().base) << where;
+              EXPECT_EQ(got.compactRanges().span, want.compactRanges().span) << where;
+              EXPECT_EQ(got.compactRanges().values8, want.compactRanges().values8) << where;
+              EXPECT_EQ(got.compactRanges().values16, want.compactRanges().values16) << where;
+            }
+          }
+        }
+      }
+    }
+  }
+  EXPECT_GT(RegionGrid::build(test::floatView(std::vector<float>(8, 1.0f), glm::ivec3(2)),
+              RegionGridConfig{})
+              .coarsened(2)
+              .regionCount(),
+    0u);
+  EXPECT_THROW(RegionGrid(glm::ivec3(8), 1, RegionGridConfig{}).coarsened(0), std::invalid_argument);
+}
+
 TEST(RegionGrid, NaNForcesActiveOrIsIgnored)
 {
   const glm::ivec3 dims(16, 8, 8);
