@@ -31,12 +31,28 @@ uniform float in_bvhNever;
 int g_bvhFold = 0;
 int g_bvhMissed = 0;
 
-// Collects the intervals ahead of the sample at step `t0` (position `pos`).
+// Steps from `pos` to where the ray leaves VTK's texture box along its
+// direction of travel: VTK's sample loop stops there (its own exit test on
+// in_texMin/in_texMax), so no sample lies further.
+float bvhStepsToExit(vec3 pos)
+{
+  bvec3 moving = notEqual(g_dirStep, vec3(0.0));
+  vec3 face = mix(in_texMin[0], in_texMax[0], greaterThan(g_dirStep, vec3(0.0)));
+  vec3 t = mix(vec3(3.0e38), (face - pos) / mix(vec3(1.0), g_dirStep, moving), moving);
+  return max(0.0, min(t.x, min(t.y, t.z)));
+}
+
+// Collects the intervals ahead of the sample at step `t0` (position `pos`),
+// up to one step past the ray's last sample: g_terminatePointMax runs to the
+// depth buffer (the far plane when nothing opaque is drawn), and the nodes on
+// the volume's faces are widened to +-BVH_OUTSIDE, so a walk to it would
+// visit, and list, boxes beyond the volume that no sample reads.
 void bvhCollect(vec3 pos, float t0)
 {
   vec3 origin = pos * in_bvhTexToVoxel - 0.5;
   vec3 dir = g_dirStep * in_bvhTexToVoxel;
-  bvhFirstLeaves(origin, dir, 0.0, g_terminatePointMax - t0 + 1.0);
+  float tmax = min(g_terminatePointMax - t0, bvhStepsToExit(pos));
+  bvhFirstLeaves(origin, dir, 0.0, tmax + 1.0);
   g_bvhMore = g_bvhLeafCount == BVH_K;
   g_bvhIntervals = bvhMergeLeaves(in_bvhMergeGap);
   for (int i = 0; i < g_bvhIntervals; ++i)

@@ -51,3 +51,6 @@ if(BVHV_WRAP_PYTHON)
   set_tests_properties(Benchmarks.SuiteSmoke PROPERTIES LABELS "python;rendering;benchmark"
     TIMEOUT 300 ENVIRONMENT "${bench_env}")
 endif()
+add_executable(bvhv_cost_pixels CostPixels.cxx)
+target_link_libraries(bvhv_cost_pixels PRIVATE BVHVolume::Rendering BVHVolume::Core VTK::IOImage VTK::RenderingOpenGL2 VTK::RenderingVolumeOpenGL2)
+vtk_module_autoinit(TARGETS bvhv_cost_pixels MODULES VTK::RenderingOpenGL2 VTK::RenderingVolumeOpenGL2)

@@ -364,7 +364,10 @@ class Api(unittest.TestCase):
                   "estimated, %d exact" % (weight, size, m.GetLastRegionChoiceTime(), est_s,
                                            samples, est_n, nodes))
             self.assertLess(abs(est_s - samples), 0.05 * samples)
-            self.assertLess(abs(est_n - nodes), 0.25 * nodes)
+            # Within 5% (measured 0.3-0.7%): before the shader's queries
+            # stopped at the volume's exit they walked on to the far plane
+            # through the widened boundary boxes, 6-10% more nodes here.
+            self.assertLess(abs(est_n - nodes), 0.05 * nodes)
             chosen[weight] = size
         self.assertEqual(chosen[0.0], 4)
         self.assertEqual(chosen[1000.0], 32)
