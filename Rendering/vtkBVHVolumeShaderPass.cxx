@@ -41,6 +41,14 @@ int jumpMode()
   // glew's flag for the current context (the shader is built while it is current).
   return GLEW_ARB_shader_bit_encoding ? 3 : 0;
 }
+// Benchmark probe BVHV_QUERY_END (issue 7): 1 (the default) ends a BVH query
+// one step past the ray's exit from the texture box; 0 at
+// g_terminatePointMax (the depth buffer), as before 2026-12-19.
+int queryEnd()
+{
+  const char* v = std::getenv("BVHV_QUERY_END");
+  return v && std::atoi(v) == 0 ? 0 : 1;
+}
 // Inserts `code` after the first occurrence of `tag`, keeping the tag.
 bool insertAfter(std::string& source, const std::string& tag, const std::string& code)
 {
@@ -207,7 +215,8 @@ bool vtkBVHVolumeShaderPass::PreReplaceShaderValues(std::string&, std::string&,
       "\n#define BVH_ISOSURFACE " + (this->Isosurface ? "1" : "0") +
       "\n#define BVH_EXACT_POSITIONS " + (this->ExactPositions ? "1" : "0") +
       "\n#define BVH_JUMP_MODE " + std::to_string(this->JumpMode) +
-      "\n#define BVH_NODE_LAYOUT " + std::to_string(this->NodeLayout) + "\n" +
+      "\n#define BVH_NODE_LAYOUT " + std::to_string(this->NodeLayout) +
+      "\n#define BVH_QUERY_END " + std::to_string(queryEnd()) + "\n" +
       vtkBVHVolumeQueryFS + "\n" + vtkBVHVolumeDecFS;
     insertAfter(fs, "//VTK::Termination::Dec", dec);
     insertAfter(fs, "//VTK::Shading::Init", vtkBVHVolumeInitFS);

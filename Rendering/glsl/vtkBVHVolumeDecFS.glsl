@@ -51,7 +51,11 @@ void bvhCollect(vec3 pos, float t0)
 {
   vec3 origin = pos * in_bvhTexToVoxel - 0.5;
   vec3 dir = g_dirStep * in_bvhTexToVoxel;
+#if BVH_QUERY_END
   float tmax = min(g_terminatePointMax - t0, bvhStepsToExit(pos));
+#else
+  float tmax = g_terminatePointMax - t0; // the probe's old rule: BVHV_QUERY_END=0
+#endif
   bvhFirstLeaves(origin, dir, 0.0, tmax + 1.0);
   g_bvhMore = g_bvhLeafCount == BVH_K;
   g_bvhIntervals = bvhMergeLeaves(in_bvhMergeGap);

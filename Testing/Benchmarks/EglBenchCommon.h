@@ -163,6 +163,7 @@ struct VariantSpec
   bool empty = false;
   int jump = -1; // BVHV_JUMP_MODE for this variant (-1: unset)
   int layout = -1; // BVHV_NODE_LAYOUT for this variant (-1: unset)
+  int queryEnd = -1; // BVHV_QUERY_END for this variant (-1: unset)
   bool viewOrder = false; // BVHV_VIEW_ORDER=1
   bool costModel = false; // RegionSizeByCost
   double nodeWeight = -1.0; // CostModelNodeWeight (-1: the default)

@@ -14,7 +14,8 @@
 // successor prefetch, see vtkBVHVolumeQueryFS.glsl), vo (BVHV_VIEW_ORDER=1:
 // the node array re-laid near child first for each view), cm
 // (RegionSizeByCost: the cost model picks the region size per TF), wN
-// (CostModelNodeWeight N/100).
+// (CostModelNodeWeight N/100), qN (BVHV_QUERY_END=N: 0 = BVH queries run to
+// g_terminatePointMax, the rule before 2026-12-19; 1 = to the ray's exit).
 #include "EglBenchCommon.h"
 
 #include "vtkBVHVolumeMapper.h"
@@ -57,6 +58,7 @@ bool parseVariant(const std::string& text, VariantSpec& v)
     else if (t.size() > 1 && t[0] == 'w') { v.costModel = true; v.nodeWeight = std::atof(num) / 100.0; }
     else if (t.size() > 1 && t[0] == 'j') { v.jump = std::atoi(num); }
     else if (t.size() > 1 && t[0] == 'n') { v.layout = std::atoi(num); }
+    else if (t.size() > 1 && t[0] == 'q') { v.queryEnd = std::atoi(num); }
     else if (t.size() > 1 && t[0] == 'r') { v.region = std::atoi(num); }
     else if (t.size() > 1 && t[0] == 'k') { v.k = std::atoi(num); }
     else if (t.size() > 1 && t[0] == 'g') { v.gap = std::atof(num); }
@@ -134,6 +136,7 @@ void variantSweep(Bench& bench, const std::vector<Loaded>& volumes,
       setProbe("BVHV_JUMP_MODE", v.jump);
       setProbe("BVHV_VIEW_ORDER", v.viewOrder ? 1 : -1);
       setProbe("BVHV_NODE_LAYOUT", v.layout);
+      setProbe("BVHV_QUERY_END", v.queryEnd);
       vtkNew<vtkBVHVolumeMapper> m;
       m->SetEmptySpaceSkipping(v.ess);
       m->SetRegionSize(v.region);
@@ -194,7 +197,7 @@ void variantSweep(Bench& bench, const std::vector<Loaded>& volumes,
       }
       std::fflush(stdout);
       m->ReleaseGraphicsResources(bench.window);
-      for (const char* probe : { "BVHV_JUMP_MODE", "BVHV_VIEW_ORDER", "BVHV_NODE_LAYOUT" })
+      for (const char* probe : { "BVHV_JUMP_MODE", "BVHV_VIEW_ORDER", "BVHV_NODE_LAYOUT", "BVHV_QUERY_END" })
       {
         unsetenv(probe);
       }

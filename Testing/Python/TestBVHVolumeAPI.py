@@ -418,6 +418,28 @@ class Api(unittest.TestCase):
         render(m, self.image, prop)
         self.assertEqual(m.GetJumpCodingActive(), 0)
 
+    def test_query_end_probe(self):
+        # A BVH query ends one step past the ray's exit from the texture box
+        # (the default); BVHV_QUERY_END=0 runs it to g_terminatePointMax (the
+        # far plane here), through the widened nodes on the volume's faces:
+        # the same image and samples, more nodes and intervals (stent: its
+        # boxes touch the faces the rays leave through).
+        prop = make_property(self.lo, self.hi)
+        ref = render(vtkOpenGLGPUVolumeRayCastMapper(), self.image, prop)
+        figures = {}
+        for end in (None, "0"):
+            with probe_env("BVHV_QUERY_END", end):
+                m = bvhvolume.vtkBVHVolumeMapper()
+                self.assertEqual(max_diff(render(m, self.image, prop), ref), 0, "end %s" % end)
+                figures[end] = [sum(pixel_counts(m, self.image, prop, mode)) for mode in
+                                (m.DIAGNOSTIC_SAMPLES, m.DIAGNOSTIC_BVH_NODES,
+                                 m.DIAGNOSTIC_INTERVALS)]
+        print("query end: samples, nodes, intervals at the exit %s, at the far plane %s"
+              % (figures[None], figures["0"]))
+        self.assertEqual(figures[None][0], figures["0"][0])
+        self.assertLess(figures[None][1], figures["0"][1])
+        self.assertLess(figures[None][2], figures["0"][2])
+
     def test_node_layout_probe(self):
         # BVHV_NODE_LAYOUT (a benchmark probe, read per render): the one-texel
         # layouts take effect, give the stock image and the same samples and
