@@ -10,6 +10,7 @@ set(private_sources
   vtkBVHVolumeActivity.cxx
   vtkBVHVolumeCostModel.cxx
   vtkBVHVolumeLattice.cxx
+  vtkBVHVolumeMapperInput.cxx
   vtkBVHVolumeNodeTextures.cxx)
 set(private_headers
   vtkBVHVolumeActivity.h

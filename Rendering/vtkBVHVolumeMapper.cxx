@@ -7,13 +7,8 @@
 #include "vtkBVHVolumeNodeTextures.h"
 #include "vtkBVHVolumeShaderPass.h"
 
-#include "vtkAlgorithm.h"
 #include "vtkDataArray.h"
-#include "vtkDataObject.h"
 #include "vtkImageData.h"
-#include "vtkInformation.h"
-#include "vtkMatrix3x3.h"
-#include "vtkMultiVolume.h"
 #include "vtkNew.h"
 #include "vtkObjectFactory.h"
 #include "vtkOpenGLRenderWindow.h"
@@ -21,12 +16,9 @@
 #include "vtkRenderer.h"
 #include "vtkSMPTools.h"
 #include "vtkShaderProgram.h"
-#include "vtkStreamingDemandDrivenPipeline.h"
 #include "vtkTextureObject.h"
 #include "vtkVolume.h"
-#include "vtkVolumeInputHelper.h"
 #include "vtkVolumeProperty.h"
-#include "vtkVolumeTexture.h"
 #include "vtk_glew.h"
 
 #include "EmptySpaceSkipper.h"
@@ -35,10 +27,9 @@
 
 #include <algorithm>
 #include <chrono>
-#include <map>
 #include <set>
 #include <sstream>
-#include <vector>
+#include <string>
 
 vtkStandardNewMacro(vtkBVHVolumeMapper);
 
@@ -157,55 +148,6 @@ void vtkBVHVolumeMapper::WarnOnce(const std::string& reason)
     vtkWarningMacro(<< "Empty-space skipping is off: " << reason
                     << "; rendering as vtkOpenGLGPUVolumeRayCastMapper.");
   }
-}
-
-//------------------------------------------------------------------------------
-std::string vtkBVHVolumeMapper::UnsupportedReason(vtkVolume* vol)
-{
-  if (vol->IsA("vtkMultiVolume") || (this->GetNumberOfInputPorts() > 0 &&
-      this->GetNumberOfInputConnections(0) > 1))
-  {
-    return "vtkMultiVolume and several inputs are not covered";
-  }
-  if (this->GetMaskInput() && this->GetMaskType() == LabelMapMaskType)
-  {
-    return "label-map masks are not covered";
-  }
-  vtkVolumeProperty* prop = vol->GetProperty();
-  if (prop->GetTransferFunctionMode() != vtkVolumeProperty::TF_1D)
-  {
-    return "2D transfer functions are not covered";
-  }
-  if (this->GetBlendMode() == SLICE_BLEND)
-  {
-    return "slice blending samples one plane (nothing to skip)";
-  }
-  if (this->AutoPartitioned)
-  {
-    return "the volume exceeds the GPU's 3D texture limit and is rendered in blocks";
-  }
-  if (this->HasPartitionedTexture())
-  {
-    return "partitioned volume textures (SetPartitions) are not covered";
-  }
-  return std::string();
-}
-
-//------------------------------------------------------------------------------
-bool vtkBVHVolumeMapper::HasPartitionedTexture()
-{
-  for (auto& input : this->AssembledInputs)
-  {
-    if (input.second.Texture)
-    {
-      const auto& parts = input.second.Texture->GetPartitions();
-      if (parts[0] * parts[1] * parts[2] > 1)
-      {
-        return true;
-      }
-    }
-  }
-  return false;
 }
 
 //------------------------------------------------------------------------------
@@ -496,92 +438,27 @@ void vtkBVHVolumeMapper::SetShaderParameters(vtkShaderProgram* program)
 //------------------------------------------------------------------------------
 void vtkBVHVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
 {
-  // The ports accept any vtkDataSet (vtkVolumeMapper's rule, for the CPU
-  // mappers), but the GPU ray caster clones every input as vtkImageData and
-  // would dereference anything else.
-  for (int c = 0; c < this->GetNumberOfInputConnections(0); ++c)
-  {
-    vtkDataObject* input = this->GetInputDataObject(0, c);
-    if (input && !input->IsA("vtkImageData"))
-    {
-      this->SkippingActive = false;
-      this->SkippingStatus = std::string("off: the input is a ") + input->GetClassName();
-      vtkErrorMacro(<< "Input " << c << " is a " << input->GetClassName()
-                    << "; the GPU ray caster renders vtkImageData only (resample it, e.g. with "
-                       "vtkResampleToImage). Nothing rendered.");
-      return;
-    }
-  }
-  this->PartitionForTextureLimit(ren);
-  // GPURender overwrites this; it stays when the superclass refuses the input.
-  this->SkippingActive = false;
-  this->SkippingStatus = "off: nothing rendered (VTK refused the input: see its error)";
-  this->Superclass::Render(ren, vol);
-}
-
-//------------------------------------------------------------------------------
-void vtkBVHVolumeMapper::PartitionForTextureLimit(vtkRenderer* ren)
-{
-  vtkOpenGLRenderWindow* window = vtkOpenGLRenderWindow::SafeDownCast(ren->GetRenderWindow());
-  vtkAlgorithm* producer = this->GetNumberOfInputConnections(0) > 0 ? this->GetInputAlgorithm() : nullptr;
-  if (!window || !producer)
+  if (!this->InputsAreImages())
   {
     return;
   }
-  producer->UpdateInformation();
-  vtkInformation* info = this->GetInputInformation(0, 0);
-  int extent[6] = { 0, -1, 0, -1, 0, -1 };
-  if (info && info->Has(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT()))
-  {
-    info->Get(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT(), extent);
-  }
+  vtkOpenGLRenderWindow* window = vtkOpenGLRenderWindow::SafeDownCast(ren->GetRenderWindow());
   vtkInternals& in = *this->Internals;
-  if (in.LimitWindow != window || in.MaxTexture3D <= 0)
+  if (window && (in.LimitWindow != window || in.MaxTexture3D <= 0))
   {
     GLint queried = 0;
     glGetIntegerv(GL_MAX_3D_TEXTURE_SIZE, &queried);
     in.LimitWindow = window;
     in.MaxTexture3D = static_cast<int>(queried);
   }
-  const int limit = in.MaxTexture3D;
-  if (limit <= 0)
+  if (window)
   {
-    return;
+    this->PartitionForTextureLimit(in.MaxTexture3D);
   }
-  // Blocks overlap by one voxel; a little headroom keeps each within the limit.
-  const int usable = std::max(2, limit - 2);
-  unsigned short parts[3] = { 1, 1, 1 };
-  bool needed = false;
-  for (int a = 0; a < 3; ++a)
-  {
-    const int n = extent[2 * a + 1] - extent[2 * a] + 1;
-    if (n > limit)
-    {
-      parts[a] = static_cast<unsigned short>((n + usable - 1) / usable);
-      needed = true;
-    }
-  }
-  if (needed)
-  {
-    if (!this->AutoPartitioned || parts[0] != this->AutoPartitions[0] ||
-      parts[1] != this->AutoPartitions[1] || parts[2] != this->AutoPartitions[2])
-    {
-      vtkWarningMacro(<< "The volume (" << extent[1] - extent[0] + 1 << " x "
-                      << extent[3] - extent[2] + 1 << " x " << extent[5] - extent[4] + 1
-                      << " voxels) exceeds this GPU's 3D texture limit (GL_MAX_3D_TEXTURE_SIZE = "
-                      << limit << "): rendering it in " << parts[0] << " x " << parts[1] << " x "
-                      << parts[2] << " blocks (SetPartitions), without empty-space skipping.");
-      this->SetPartitions(parts[0], parts[1], parts[2]);
-      this->AutoPartitioned = true;
-      std::copy(parts, parts + 3, this->AutoPartitions);
-    }
-  }
-  else if (this->AutoPartitioned)
-  {
-    // The input shrank back within the limit: undo our partitions.
-    this->SetPartitions(1, 1, 1);
-    this->AutoPartitioned = false;
-  }
+  // GPURender overwrites this; it stays when the superclass refuses the input.
+  this->SkippingActive = false;
+  this->SkippingStatus = "off: nothing rendered (VTK refused the input: see its error)";
+  this->Superclass::Render(ren, vol);
 }
 
 //------------------------------------------------------------------------------

@@ -364,9 +364,11 @@ private:
   std::string UnsupportedReason(vtkVolume* vol);
   void SetShaderParameters(vtkShaderProgram* program);
   void WarnOnce(const std::string& reason);
-  /// Sets partitions when the input exceeds GL_MAX_3D_TEXTURE_SIZE (and
-  /// clears the ones it set when it no longer does).
-  void PartitionForTextureLimit(vtkRenderer* ren);
+  /// Sets partitions when the input exceeds `limit` (GL_MAX_3D_TEXTURE_SIZE)
+  /// voxels on an axis (and clears the ones it set when it no longer does).
+  void PartitionForTextureLimit(int limit);
+  /// False (with a VTK error) when an input is not vtkImageData.
+  bool InputsAreImages();
   bool AutoPartitioned = false;
   unsigned short AutoPartitions[3] = { 1, 1, 1 };
 

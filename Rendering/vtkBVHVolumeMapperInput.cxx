@@ -1,0 +1,141 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// vtkBVHVolumeMapper: what input it takes. The GPU ray caster renders
+// vtkImageData only; the paths skipping does not cover (several inputs,
+// label-map masks, 2D transfer functions, slice blending, partitioned
+// textures) render as the stock mapper; a volume past the GPU's 3D texture
+// limit is split into blocks (SetPartitions), without skipping.
+#include "vtkBVHVolumeMapper.h"
+
+#include "vtkAlgorithm.h"
+#include "vtkDataObject.h"
+#include "vtkInformation.h"
+#include "vtkStreamingDemandDrivenPipeline.h"
+#include "vtkVolume.h"
+#include "vtkVolumeInputHelper.h"
+#include "vtkVolumeProperty.h"
+#include "vtkVolumeTexture.h"
+
+#include <algorithm>
+#include <string>
+
+//------------------------------------------------------------------------------
+bool vtkBVHVolumeMapper::InputsAreImages()
+{
+  // The ports accept any vtkDataSet (vtkVolumeMapper's rule, for the CPU
+  // mappers), but the GPU ray caster clones every input as vtkImageData and
+  // would dereference anything else.
+  for (int c = 0; c < this->GetNumberOfInputConnections(0); ++c)
+  {
+    vtkDataObject* input = this->GetInputDataObject(0, c);
+    if (input && !input->IsA("vtkImageData"))
+    {
+      this->SkippingActive = false;
+      this->SkippingStatus = std::string("off: the input is a ") + input->GetClassName();
+      vtkErrorMacro(<< "Input " << c << " is a " << input->GetClassName()
+                    << "; the GPU ray caster renders vtkImageData only (resample it, e.g. with "
+                       "vtkResampleToImage). Nothing rendered.");
+      return false;
+    }
+  }
+  return true;
+}
+
+//------------------------------------------------------------------------------
+std::string vtkBVHVolumeMapper::UnsupportedReason(vtkVolume* vol)
+{
+  if (vol->IsA("vtkMultiVolume") || (this->GetNumberOfInputPorts() > 0 &&
+      this->GetNumberOfInputConnections(0) > 1))
+  {
+    return "vtkMultiVolume and several inputs are not covered";
+  }
+  if (this->GetMaskInput() && this->GetMaskType() == LabelMapMaskType)
+  {
+    return "label-map masks are not covered";
+  }
+  vtkVolumeProperty* prop = vol->GetProperty();
+  if (prop->GetTransferFunctionMode() != vtkVolumeProperty::TF_1D)
+  {
+    return "2D transfer functions are not covered";
+  }
+  if (this->GetBlendMode() == SLICE_BLEND)
+  {
+    return "slice blending samples one plane (nothing to skip)";
+  }
+  if (this->AutoPartitioned)
+  {
+    return "the volume exceeds the GPU's 3D texture limit and is rendered in blocks";
+  }
+  if (this->HasPartitionedTexture())
+  {
+    return "partitioned volume textures (SetPartitions) are not covered";
+  }
+  return std::string();
+}
+
+//------------------------------------------------------------------------------
+bool vtkBVHVolumeMapper::HasPartitionedTexture()
+{
+  for (auto& input : this->AssembledInputs)
+  {
+    if (input.second.Texture)
+    {
+      const auto& parts = input.second.Texture->GetPartitions();
+      if (parts[0] * parts[1] * parts[2] > 1)
+      {
+        return true;
+      }
+    }
+  }
+  return false;
+}
+
+//------------------------------------------------------------------------------
+void vtkBVHVolumeMapper::PartitionForTextureLimit(int limit)
+{
+  vtkAlgorithm* producer = this->GetNumberOfInputConnections(0) > 0 ? this->GetInputAlgorithm() : nullptr;
+  if (!producer || limit <= 0)
+  {
+    return;
+  }
+  producer->UpdateInformation();
+  vtkInformation* info = this->GetInputInformation(0, 0);
+  int extent[6] = { 0, -1, 0, -1, 0, -1 };
+  if (info && info->Has(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT()))
+  {
+    info->Get(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT(), extent);
+  }
+  // Blocks overlap by one voxel; a little headroom keeps each within the limit.
+  const int usable = std::max(2, limit - 2);
+  unsigned short parts[3] = { 1, 1, 1 };
+  bool needed = false;
+  for (int a = 0; a < 3; ++a)
+  {
+    const int n = extent[2 * a + 1] - extent[2 * a] + 1;
+    if (n > limit)
+    {
+      parts[a] = static_cast<unsigned short>((n + usable - 1) / usable);
+      needed = true;
+    }
+  }
+  if (needed)
+  {
+    if (!this->AutoPartitioned || parts[0] != this->AutoPartitions[0] ||
+      parts[1] != this->AutoPartitions[1] || parts[2] != this->AutoPartitions[2])
+    {
+      vtkWarningMacro(<< "The volume (" << extent[1] - extent[0] + 1 << " x "
+                      << extent[3] - extent[2] + 1 << " x " << extent[5] - extent[4] + 1
+                      << " voxels) exceeds this GPU's 3D texture limit (GL_MAX_3D_TEXTURE_SIZE = "
+                      << limit << "): rendering it in " << parts[0] << " x " << parts[1] << " x "
+                      << parts[2] << " blocks (SetPartitions), without empty-space skipping.");
+      this->SetPartitions(parts[0], parts[1], parts[2]);
+      this->AutoPartitioned = true;
+      std::copy(parts, parts + 3, this->AutoPartitions);
+    }
+  }
+  else if (this->AutoPartitioned)
+  {
+    // The input shrank back within the limit: undo our partitions.
+    this->SetPartitions(1, 1, 1);
+    this->AutoPartitioned = false;
+  }
+}
