@@ -13,6 +13,20 @@ target_link_libraries(bvhv_walk_order PRIVATE BVHVolume::Core BVHVolumeTestData)
 add_executable(bvhv_skip_cost SkipCostTool.cxx)
 target_link_libraries(bvhv_skip_cost PRIVATE BVHVolume::Core BVHVolumeTestData)
 
+# The same counts per pixel against the shader's exact diagnostic counts
+# (one CPU ray per pixel). Its test holds the node totals within 3% in the
+# views where the queries that ran to the far plane differed by 6-26%.
+add_executable(bvhv_cost_pixels CostPixels.cxx)
+target_link_libraries(bvhv_cost_pixels PRIVATE BVHVolume::Rendering BVHVolume::Core
+  VTK::IOImage VTK::RenderingOpenGL2 VTK::RenderingVolumeOpenGL2)
+vtk_module_autoinit(TARGETS bvhv_cost_pixels MODULES VTK::RenderingOpenGL2 VTK::RenderingVolumeOpenGL2)
+foreach(view IN ITEMS "4;0;0;0" "32;0;0;0" "4;30;20;0" "4;30;20;1")
+  string(REPLACE ";" "_" view_name "${view}")
+  add_test(NAME CostModel.PerPixel_${view_name}
+    COMMAND bvhv_cost_pixels "${BVHV_DATA_DIR}/stent.mha" ${view} 0.5 3)
+  set_tests_properties(CostModel.PerPixel_${view_name} PROPERTIES LABELS "rendering" TIMEOUT 120)
+endforeach()
+
 # bvhv_egl_bench: the mapper benchmark without X, through an EGL context of
 # its own (the GPU machine: scripts/gpu/). Only where EGL is found.
 find_package(OpenGL COMPONENTS EGL)
@@ -51,6 +65,3 @@ if(BVHV_WRAP_PYTHON)
   set_tests_properties(Benchmarks.SuiteSmoke PROPERTIES LABELS "python;rendering;benchmark"
     TIMEOUT 300 ENVIRONMENT "${bench_env}")
 endif()
-add_executable(bvhv_cost_pixels CostPixels.cxx)
-target_link_libraries(bvhv_cost_pixels PRIVATE BVHVolume::Rendering BVHVolume::Core VTK::IOImage VTK::RenderingOpenGL2 VTK::RenderingVolumeOpenGL2)
-vtk_module_autoinit(TARGETS bvhv_cost_pixels MODULES VTK::RenderingOpenGL2 VTK::RenderingVolumeOpenGL2)

@@ -6,7 +6,9 @@
 // prints the totals, the spread of the per-pixel node differences and the
 // pixels that differ most. PROBE=x,y prints one pixel's ray and walk.
 // OFFSET: where in the pixel the CPU ray goes (0.5, the centre, matches).
-//   bvhv_cost_pixels FILE.mha SIZE AZIMUTH ELEVATION PARALLEL [OFFSET]
+// MAXPCT: exit 1 when the CPU's node or sample total is further than that
+// many percent from the shader's (a test).
+//   bvhv_cost_pixels FILE.mha SIZE AZIMUTH ELEVATION PARALLEL [OFFSET [MAXPCT]]
 // It found that queries ran to the far plane (gpu-opt-notes-2026-12-18.md).
 #include "EmptySpaceSkipper.h"
 #include "SkipCost.h"
@@ -29,6 +31,7 @@
 #include <vtkVolumeProperty.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <map>
@@ -67,12 +70,18 @@ int main(int argc, char** argv)
 {
   if (argc < 6)
   {
-    std::fprintf(stderr, "usage: %s FILE.mha SIZE AZIMUTH ELEVATION PARALLEL [OFFSET]\n", argv[0]);
+    std::fprintf(stderr, "usage: %s FILE.mha SIZE AZIMUTH ELEVATION PARALLEL [OFFSET [MAXPCT]]\n", argv[0]);
     return 2;
   }
+  const double maxPct = argc > 7 ? std::atof(argv[7]) : -1.0;
   const int size = std::atoi(argv[2]);
   const double offset = argc > 6 ? std::atof(argv[6]) : 0.5;
   vtkNew<vtkMetaImageReader> reader;
+  if (!reader->CanReadFile(argv[1]))
+  {
+    std::fprintf(stderr, "cannot read %s\n", argv[1]);
+    return 2;
+  }
   reader->SetFileName(argv[1]);
   reader->Update();
   vtkImageData* image = reader->GetOutput();
@@ -254,6 +263,16 @@ int main(int argc, char** argv)
     }
     const GpuBvhNode& root = skipper.bvh().nodes[0];
     std::printf("  root box %u %u %u .. %u %u %u\n", root.lo[0], root.lo[1], root.lo[2], root.hi[0], root.hi[1], root.hi[2]);
+  }
+  if (maxPct >= 0.0)
+  {
+    const double nodes = 100.0 * std::abs(sum[1][0] - sum[0][0]) / std::max(1.0, sum[0][0]);
+    const double samples = 100.0 * std::abs(sum[1][1] - sum[0][1]) / std::max(1.0, sum[0][1]);
+    std::printf("CPU vs shader: nodes %.2f%%, samples %.2f%% apart (allowed %.2f%%)\n", nodes, samples, maxPct);
+    if (!(nodes <= maxPct && samples <= maxPct) || sum[0][0] <= 0.0)
+    {
+      return 1;
+    }
   }
   return 0;
 }
