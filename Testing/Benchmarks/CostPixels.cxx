@@ -131,10 +131,15 @@ int main(int argc, char** argv)
   // The CPU side, built as the mapper builds it.
   VolumeView view;
   vtkDataArray* scalars = image->GetPointData()->GetScalars();
-  rendering::makeVolumeView(image, scalars, 0, view);
   ActivityParams params;
   std::string key;
-  rendering::makeActivityParams(m, prop, scalars, params, key);
+  const std::string problem = rendering::makeVolumeView(image, scalars, 0, view) +
+    rendering::makeActivityParams(m, prop, scalars, params, key);
+  if (!problem.empty() || !m->GetSkippingActive())
+  {
+    std::fprintf(stderr, "no skipping to compare: %s %s\n", problem.c_str(), m->GetSkippingStatus());
+    return 2;
+  }
   rendering::fillOpacityTables(prop, params);
   const bool tight = tightBoxesApply(view.dims, size);
   RegionGridConfig gc;
@@ -269,7 +274,9 @@ int main(int argc, char** argv)
     const double nodes = 100.0 * std::abs(sum[1][0] - sum[0][0]) / std::max(1.0, sum[0][0]);
     const double samples = 100.0 * std::abs(sum[1][1] - sum[0][1]) / std::max(1.0, sum[0][1]);
     std::printf("CPU vs shader: nodes %.2f%%, samples %.2f%% apart (allowed %.2f%%)\n", nodes, samples, maxPct);
-    if (!(nodes <= maxPct && samples <= maxPct) || sum[0][0] <= 0.0)
+    // The CPU's BVH must be the mapper's, or the comparison says nothing.
+    if (!(nodes <= maxPct && samples <= maxPct) || sum[0][0] <= 0.0 ||
+      m->GetNumberOfBVHNodes() != static_cast<vtkIdType>(skipper.bvh().nodes.size()))
     {
       return 1;
     }
