@@ -4,6 +4,7 @@
 #include "vtkBVHVolumeActivity.h"
 #include "vtkBVHVolumeMapper.h"
 
+#include "vtkCamera.h"
 #include "vtkDataArray.h"
 #include "vtkImageData.h"
 #include "vtkMatrix4x4.h"
@@ -28,22 +29,49 @@ namespace
 // VTK's opacity tables have at least this many entries (vtkOpenGLVolumeLookupTable).
 constexpr int kShownEntries = 1024;
 
-/// Display point (x, y, depth) to the image's continuous index space.
-glm::dvec3 displayToIndex(vtkRenderer* ren, vtkMatrix4x4* toLocal, vtkImageData* input,
-  double x, double y, double depth)
+/// Display points (x, y, depth) to the image's continuous index space: what
+/// vtkRenderer::DisplayToWorld gives, then the volume's inverse matrix and the
+/// image's index transform. DisplayToWorld inverts the camera's composite
+/// projection matrix at every call (about 35% of a cost-model pass over 4096
+/// rays); here the inverse is taken once per pass and applied as
+/// vtkRenderer::ViewToWorld applies it.
+class DisplayToIndex
 {
-  ren->SetDisplayPoint(x, y, depth);
-  ren->DisplayToWorld();
-  double w[4];
-  ren->GetWorldPoint(w);
-  const double world[4] = { w[0] / w[3], w[1] / w[3], w[2] / w[3], 1.0 };
-  double local[4];
-  toLocal->MultiplyPoint(world, local);
-  const double p[3] = { local[0] / local[3], local[1] / local[3], local[2] / local[3] };
-  double ijk[3];
-  input->TransformPhysicalPointToContinuousIndex(p, ijk);
-  return glm::dvec3(ijk[0], ijk[1], ijk[2]);
-}
+public:
+  DisplayToIndex(vtkRenderer* ren, vtkMatrix4x4* toLocal, vtkImageData* input)
+    : Ren(ren)
+    , ToLocal(toLocal)
+    , Input(input)
+  {
+    vtkCamera* camera = ren->GetActiveCamera();
+    vtkMatrix4x4* projection =
+      camera->GetCompositeProjectionTransformMatrix(ren->GetTiledAspectRatio(), 0, 1);
+    vtkMatrix4x4::Invert(*projection->Element, this->ViewToWorld);
+  }
+
+  glm::dvec3 operator()(double x, double y, double depth) const
+  {
+    this->Ren->SetDisplayPoint(x, y, depth);
+    this->Ren->DisplayToView();
+    double v[3];
+    this->Ren->GetViewPoint(v);
+    double w[4] = { v[0], v[1], v[2], 1.0 };
+    vtkMatrix4x4::MultiplyPoint(this->ViewToWorld, w, w);
+    const double world[4] = { w[0] / w[3], w[1] / w[3], w[2] / w[3], 1.0 };
+    double local[4];
+    this->ToLocal->MultiplyPoint(world, local);
+    const double p[3] = { local[0] / local[3], local[1] / local[3], local[2] / local[3] };
+    double ijk[3];
+    this->Input->TransformPhysicalPointToContinuousIndex(p, ijk);
+    return glm::dvec3(ijk[0], ijk[1], ijk[2]);
+  }
+
+private:
+  vtkRenderer* Ren;
+  vtkMatrix4x4* ToLocal;
+  vtkImageData* Input;
+  double ViewToWorld[16];
+};
 
 /// The physical (local) point of a continuous index.
 glm::dvec3 indexToLocal(vtkImageData* input, glm::dvec3 ijk)
@@ -69,14 +97,15 @@ std::vector<CostRay> costRays(vtkRenderer* ren, vtkVolume* vol, vtkImageData* in
   const int* origin = ren->GetOrigin();
   const glm::vec3 hi = glm::vec3(dims - 1);
   rays.reserve(std::size_t(n) * n);
+  const DisplayToIndex displayToIndex(ren, toLocal, input);
   for (int py = 0; py < n; ++py)
   {
     for (int px = 0; px < n; ++px)
     {
       const double x = origin[0] + (px + 0.5) * size[0] / n;
       const double y = origin[1] + (py + 0.5) * size[1] / n;
-      const glm::dvec3 a = displayToIndex(ren, toLocal, input, x, y, 0.0);
-      const glm::dvec3 b = displayToIndex(ren, toLocal, input, x, y, 1.0);
+      const glm::dvec3 a = displayToIndex(x, y, 0.0);
+      const glm::dvec3 b = displayToIndex(x, y, 1.0);
       // One sample step in index space: sampleDistance along the ray in local units.
       const glm::dvec3 la = indexToLocal(input, a), lb = indexToLocal(input, b);
       const double length = glm::length(lb - la);
