@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 namespace bvhv
@@ -31,7 +32,8 @@ float opacityAt(const OpacityTable& t, double s)
 
 } // namespace
 
-float rayEnd(const VolumeView& volume, const OpacityTable& table, const Ray& ray, float lastStep)
+float rayEnd(const VolumeView& volume, const OpacityTable& table, const Ray& ray, float lastStep,
+  const LinearBvh* skip)
 {
   lastStep = std::isnan(lastStep) ? 0.0f : std::clamp(lastStep, 0.0f, kMaxCostSteps);
   if (!volume.data)
@@ -41,22 +43,72 @@ float rayEnd(const VolumeView& volume, const OpacityTable& table, const Ray& ray
   const glm::ivec3 hi = volume.dims - 1;
   float alpha = 0.0f;
   const int steps = static_cast<int>(lastStep);
-  for (int n = 0; n <= steps; ++n)
-  {
+  // Composites step n; true when the ray stops there.
+  auto sample = [&](int n, float& stop) {
     const float t = static_cast<float>(n);
     const glm::vec3 p = ray.origin + t * ray.direction;
     if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
     {
-      return t; // a ray no renderer could march: end it here
+      stop = t; // a ray no renderer could march: end it here
+      return true;
     }
     // Nearest voxel, clamped in float first (a float past int's range is UB to convert).
     const glm::ivec3 i(glm::clamp(glm::floor(p + 0.5f), glm::vec3(0.0f), glm::vec3(hi)));
     const std::size_t element = (std::size_t(i.z) * volume.dims.y + i.y) * volume.dims.x + i.x;
     const float a = opacityAt(table, scalarAt(volume, element));
     alpha += (1.0f - alpha) * a;
-    if (alpha > kTerminationOpacity)
+    stop = t;
+    return alpha > kTerminationOpacity;
+  };
+  float stop = 0.0f;
+  const glm::vec3 far = ray.origin + lastStep * ray.direction;
+  const bool finite = std::isfinite(far.x) && std::isfinite(far.y) && std::isfinite(far.z) &&
+    std::isfinite(ray.origin.x) && std::isfinite(ray.origin.y) && std::isfinite(ray.origin.z);
+  Interval inside;
+  if (skip && finite && !skip->nodes.empty() &&
+    intersectBox(ray, glm::vec3(0.0f), glm::vec3(hi), 0.0f, lastStep, inside))
+  {
+    // Inside the volume only the steps inside the boxes are read: a step
+    // outside every box lies in inactive regions, whose value ranges
+    // (aprons included) read zero opacity at the nearest voxel too, so it
+    // leaves alpha as it is. Every interval is padded by a step each side
+    // (float rounding of its ends), and so is the volume's box; steps
+    // outside the volume (clamped edge voxels) are all read.
+    const int inFirst = static_cast<int>(std::ceil(inside.enter)) + 1;
+    const int inLast = static_cast<int>(std::floor(inside.exit)) - 1;
+    std::vector<std::pair<int, int>> ranges;
+    ranges.emplace_back(0, std::min(steps, inFirst - 1));
+    // Every leaf in one stackless walk (not a query per interval: dense
+    // volumes have hundreds of small boxes per ray), merged across gaps of
+    // up to two steps (reading a step more costs less than a range).
+    std::vector<Interval> leaves;
+    firstLeaves(*skip, ray, 0.0f, lastStep, std::numeric_limits<int>::max(), leaves);
+    mergeIntervals(leaves, 2.0f);
+    for (const Interval& iv : leaves)
     {
-      return t;
+      ranges.emplace_back(std::max(inFirst, static_cast<int>(std::floor(iv.enter)) - 1),
+        std::min(inLast, static_cast<int>(std::ceil(iv.exit)) + 1));
+    }
+    ranges.emplace_back(std::max(0, inLast + 1), steps);
+    int next = 0; // ranges are in order; no step is read twice
+    for (const auto& range : ranges)
+    {
+      for (int n = std::max(next, range.first); n <= range.second; ++n)
+      {
+        if (sample(n, stop))
+        {
+          return stop;
+        }
+      }
+      next = std::max(next, range.second + 1);
+    }
+    return lastStep;
+  }
+  for (int n = 0; n <= steps; ++n)
+  {
+    if (sample(n, stop))
+    {
+      return stop;
     }
   }
   return lastStep;
@@ -120,13 +172,13 @@ SkipCounts walkLikeTheShader(const LinearBvh& bvh, const Ray& ray, float lastSte
 }
 
 void computeRayEnds(const VolumeView& volume, const OpacityTable* table, std::vector<CostRay>& rays,
-  const ParallelFor& parallel)
+  const ParallelFor& parallel, const LinearBvh* skip)
 {
   parallel(rays.size(), 64, [&](std::size_t begin, std::size_t end) {
     for (std::size_t i = begin; i < end; ++i)
     {
       CostRay& r = rays[i];
-      r.end = table ? rayEnd(volume, *table, r.ray, r.last) : r.last;
+      r.end = table ? rayEnd(volume, *table, r.ray, r.last, skip) : r.last;
     }
   });
 }
@@ -153,10 +205,11 @@ void RegionSizeChooser::reset()
 }
 
 RegionChoice RegionSizeChooser::choose(const VolumeView& view, const ActivityParams& params,
-  const std::vector<CostRay>& rays, const RegionChoiceConfig& config)
+  std::vector<CostRay>& rays, const RegionChoiceConfig& config, const OpacityTable* endTable)
 {
   RegionChoice choice;
   double best = 0.0;
+  bool endsSet = endTable == nullptr;
   for (int size : config.candidates)
   {
     if (size < 1)
@@ -199,9 +252,18 @@ RegionChoice RegionSizeChooser::choose(const VolumeView& view, const ActivityPar
       it = this->Candidates.emplace(key, EmptySpaceSkipper(this->Parallel)).first;
       it->second.setRegionGrid(std::move(grid));
     }
+    // Two candidates can share a grid (4^3 plain and 8^3 tight on the same
+    // 4^3 grid): each one's BVH is counted right after its own update.
     ClusteringConfig clustering = config.clustering;
     clustering.blockFactor = tight ? 2 : 1;
     it->second.update(params, clustering);
+    if (!endsSet)
+    {
+      // The first candidate's boxes (the finest, candidates ascending)
+      // bound the ray-end march; any candidate's give the same ends.
+      computeRayEnds(view, endTable, rays, this->Parallel, &it->second.bvh());
+      endsSet = true;
+    }
     RegionChoice::Candidate c{ size, tight, countRays(it->second.bvh(), rays, config.loop), 0.0 };
     c.cost = c.counts.samples + config.nodeWeight * c.counts.nodes;
     if (choice.size == 0 || c.cost < best)

@@ -78,8 +78,14 @@ constexpr float kTerminationOpacity = 1.0f - 1.0f / 255.0f;
 /// The last step index the stock ray takes: the first step at which the
 /// composited opacity exceeds kTerminationOpacity, else `lastStep`. `table`
 /// holds the per-sample opacity (already corrected for the sample distance)
-/// read at component 0 of `volume`, nearest voxel.
-float rayEnd(const VolumeView& volume, const OpacityTable& table, const Ray& ray, float lastStep);
+/// read at component 0 of `volume`, nearest voxel. With `skip` (a BVH over
+/// the boxes of an activity computed from the same opacity function, any
+/// region size) only the steps inside its boxes are read: a step outside
+/// every box lies in inactive regions, whose ranges with their aprons read
+/// zero opacity at the nearest voxel too, so the end is the same as the full
+/// march's (tested on the real volumes), at a fraction of the reads.
+float rayEnd(const VolumeView& volume, const OpacityTable& table, const Ray& ray, float lastStep,
+  const LinearBvh* skip = nullptr);
 
 /// The counts of the shader's skipping loop on `ray`, whose last step in the
 /// volume is `lastStep` and which stops after step `end` (rayEnd): jumps to
@@ -101,9 +107,9 @@ struct CostRay
 
 /// Sets every ray's `end` by rayEnd (table: the renderer's per-sample
 /// opacity of component 0), or to its `last` when `table` is null (blend
-/// modes without early termination).
+/// modes without early termination); `skip` as for rayEnd.
 void computeRayEnds(const VolumeView& volume, const OpacityTable* table, std::vector<CostRay>& rays,
-  const ParallelFor& parallel = threadParallelFor());
+  const ParallelFor& parallel = threadParallelFor(), const LinearBvh* skip = nullptr);
 
 /// Sums walkLikeTheShader over `rays`.
 SkipCounts countRays(const LinearBvh& bvh, const std::vector<CostRay>& rays,
@@ -148,10 +154,14 @@ public:
   explicit RegionSizeChooser(ParallelFor parallel = threadParallelFor());
   /// Per volume: drops the candidates' grids (the next choose() rebuilds them).
   void reset();
-  /// Per TF or view: the cheapest candidate for `rays` (ends set).
-  /// `params` must carry filled tables (as EmptySpaceSkipper::update needs).
+  /// Per TF or view: the cheapest candidate for `rays`. With `endTable`
+  /// (the per-sample opacity, as for rayEnd) it first sets the rays' ends,
+  /// marching only inside the boxes of the finest candidate; without, the
+  /// ends must be set. `params` must carry filled tables (as
+  /// EmptySpaceSkipper::update needs) of the opacity `endTable` was made from.
   RegionChoice choose(const VolumeView& view, const ActivityParams& params,
-    const std::vector<CostRay>& rays, const RegionChoiceConfig& config);
+    std::vector<CostRay>& rays, const RegionChoiceConfig& config,
+    const OpacityTable* endTable = nullptr);
   /// The candidate grid of region edge `gridSize` and `apron` (as built by
   /// the last choose() calls since reset()), or null: the renderer's skipper
   /// takes the chosen size's grid from here instead of building it again.

@@ -255,8 +255,14 @@ int RegionSizeCost::choose(vtkBVHVolumeMapper* mapper, vtkRenderer* ren, vtkVolu
   const bool terminates = params.blend == BlendMode::Composite && view.components == 1;
   const OpacityTable shown =
     terminates ? shownOpacity(prop, params, 0, sampleDistance) : OpacityTable();
-  computeRayEnds(view, terminates ? &shown : nullptr, rays, this->Parallel);
-  const RegionChoice choice = this->Chooser.choose(view, params, rays, config);
+  if (!terminates)
+  {
+    computeRayEnds(view, nullptr, rays, this->Parallel); // every ray to its last step
+  }
+  // With a table, the chooser sets the ends, marching inside the finest
+  // candidate's boxes only (the same ends as a full march, a fraction of it).
+  const RegionChoice choice =
+    this->Chooser.choose(view, params, rays, config, terminates ? &shown : nullptr);
   this->Chosen = choice.size;
   this->Key = k.str();
   const int* viewport = ren->GetSize();

@@ -2,9 +2,11 @@
 // The whole core on the real volumes of shared/DATA.md: activity is
 // conservative voxel by voxel, both clusterings cover the active regions, ours
 // needs no more boxes than the paper's, and the BVH traversal equals brute
-// force. Prints tightness and sizes per volume.
+// force. Prints tightness and sizes per volume. The cost model's ray-end
+// march over the boxes only equals the full march.
 #include "EmptySpaceSkipper.h"
 #include "RayTraversal.h"
+#include "SkipCost.h"
 #include "TestVolumes.h"
 
 #include <gtest/gtest.h>
@@ -121,6 +123,77 @@ TEST_P(RealVolume, CoreInvariantsHold)
       GetParam().c_str(), size, g.regionCount(), m.activeCount(),
       100.0 * m.activeCount() / g.regionCount(), holding,
       holding ? double(m.activeCount()) / holding : 0.0, greedy.size(), sat.size(), positive);
+  }
+}
+
+TEST_P(RealVolume, RayEndsOverTheBoxesEqualTheFullMarch)
+{
+  // The cost model marches each ray's opacity only inside the boxes of an
+  // activity made from the same opacity function (rayEnd with `skip`); the
+  // end must be the full march's, bit for bit: for plain and tight boxes,
+  // rays from outside the volume and rays starting on its faces (as the
+  // mapper's cost rays do), opaque and faint TFs.
+  const test::OwnedVolume vol = test::loadVolume(GetParam());
+  const glm::ivec3 d = vol.view.dims;
+  const double lo = vol.scalarMin, hi = vol.scalarMax;
+  const double t0 = lo + 0.15 * (hi - lo);
+  for (double peak : { 0.8, 0.02 })
+  {
+    const OpacityTable table =
+      samplePiecewiseLinear({ { t0, 0.0 }, { t0 + 0.1 * (hi - lo), peak } }, lo, hi, 1024);
+    ActivityParams params;
+    params.transfers.push_back({ 0, table });
+    for (int blockFactor : { 1, 2 })
+    {
+      RegionGridConfig cfg;
+      cfg.regionSize = glm::ivec3(4);
+      EmptySpaceSkipper ess;
+      ess.setRegionGrid(RegionGrid::build(vol.view, cfg));
+      ClusteringConfig clustering;
+      clustering.blockFactor = blockFactor;
+      ess.update(params, clustering);
+      ASSERT_FALSE(ess.bvh().empty()) << GetParam();
+      std::mt19937 rng(blockFactor * 7 + (peak > 0.5 ? 1 : 0));
+      std::uniform_real_distribution<float> u(0.0f, 1.0f);
+      const glm::vec3 ext = glm::vec3(d - 1);
+      int mismatches = 0, stopped = 0, rays = 0;
+      for (int r = 0; r < 600; ++r)
+      {
+        Ray ray;
+        ray.origin = glm::vec3(u(rng), u(rng), u(rng)) * ext * 3.0f - ext;
+        ray.direction = 0.5f *
+          glm::normalize(ext * 0.5f - ray.origin + (glm::vec3(u(rng), u(rng), u(rng)) - 0.5f) * ext);
+        Interval box;
+        if (!intersectBox(ray, glm::vec3(0.0f), ext, 0.0f, 3.0e38f, box))
+        {
+          continue;
+        }
+        float last = std::floor(box.exit);
+        if (r % 2 == 1) // on the entry face, as the mapper's cost rays start
+        {
+          ray.origin += box.enter * ray.direction;
+          last = std::floor(box.exit - box.enter);
+        }
+        const float full = rayEnd(vol.view, table, ray, last);
+        const float skipped = rayEnd(vol.view, table, ray, last, &ess.bvh());
+        mismatches += full != skipped;
+        stopped += full < last;
+        ++rays;
+        if (full != skipped && mismatches <= 3)
+        {
+          ADD_FAILURE() << GetParam() << " peak " << peak << " blockFactor " << blockFactor
+                        << " ray " << r << ": full march ends at " << full << ", over the boxes "
+                        << skipped << " (last " << last << ")";
+        }
+      }
+      EXPECT_EQ(mismatches, 0);
+      std::printf("%-10s ray ends, peak %.2f, %s boxes: %d rays, %d stop early, %d differ\n",
+        GetParam().c_str(), peak, blockFactor == 2 ? "tight" : "plain", rays, stopped, mismatches);
+      if (peak > 0.5)
+      {
+        EXPECT_GT(stopped, rays / 10) << "too few rays reach the opacity limit to test the ends";
+      }
+    }
   }
 }
 

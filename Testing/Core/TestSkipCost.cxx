@@ -217,6 +217,71 @@ TEST(SkipCost, ChooserPicksItsCheapestAndFollowsTheWeight)
   EXPECT_EQ(chooser.grid(4, 1), nullptr);
 }
 
+TEST(SkipCost, ChooserCountsAreEachCandidatesOwn)
+{
+  // A volume whose half-edge grid at 4^3 passes kTightRegionLimit: 4^3
+  // runs plain on the 4^3 grid and 8^3 tight on the same grid, one shared
+  // skipper. Each candidate's counts must be those of its own boxes (a
+  // skipper of its own), and the ends the chooser sets (marching inside the
+  // first candidate's boxes) those of the full march.
+  const glm::ivec3 dims(330, 330, 160);
+  ASSERT_FALSE(tightBoxesApply(dims, 4));
+  ASSERT_TRUE(tightBoxesApply(dims, 8));
+  std::mt19937 rng(11);
+  std::vector<float> v = test::blobVolume(dims, rng, 5);
+  const VolumeView view = test::floatView(v, dims);
+  const std::vector<std::pair<double, double>> f = { { 0.0, 0.0 }, { 150.0, 0.0 }, { 255.0, 0.3 } };
+  ActivityParams params;
+  params.transfers.push_back({ 0, conservativeTable(f, true, 0.0, 255.0, 1024) });
+  const OpacityTable shown = samplePiecewiseLinear(f, 0.0, 255.0, 1024);
+  std::uniform_real_distribution<float> u(0.0f, 1.0f);
+  const glm::vec3 ext = glm::vec3(dims - 1);
+  std::vector<CostRay> rays;
+  for (int i = 0; i < 300; ++i)
+  {
+    CostRay r;
+    r.ray.origin = glm::vec3(u(rng), u(rng), u(rng)) * ext * 3.0f - ext;
+    r.ray.direction = 0.5f *
+      glm::normalize(ext * 0.5f - r.ray.origin + (glm::vec3(u(rng), u(rng), u(rng)) - 0.5f) * ext);
+    Interval box;
+    if (!intersectBox(r.ray, glm::vec3(0.0f), ext, 0.0f, 3.0e38f, box))
+    {
+      continue;
+    }
+    r.ray.origin += box.enter * r.ray.direction;
+    r.last = std::floor(box.exit - box.enter);
+    rays.push_back(r);
+  }
+  std::vector<CostRay> marched = rays;
+  computeRayEnds(view, &shown, marched);
+  RegionChoiceConfig config;
+  config.candidates = { 4, 8, 16 };
+  RegionSizeChooser chooser;
+  const RegionChoice choice = chooser.choose(view, params, rays, config, &shown);
+  int stopped = 0;
+  for (std::size_t i = 0; i < rays.size(); ++i)
+  {
+    EXPECT_EQ(rays[i].end, marched[i].end) << i;
+    stopped += marched[i].end < marched[i].last;
+  }
+  EXPECT_GT(stopped, 10) << "too few rays stop early to test the ends";
+  ASSERT_EQ(choice.candidates.size(), 3u);
+  for (const auto& c : choice.candidates)
+  {
+    const int gridSize = c.tight ? c.size / 2 : c.size;
+    RegionGridConfig gc;
+    gc.regionSize = glm::ivec3(gridSize);
+    EmptySpaceSkipper own;
+    own.setRegionGrid(RegionGrid::build(view, gc));
+    ClusteringConfig clustering = config.clustering;
+    clustering.blockFactor = c.tight ? 2 : 1;
+    own.update(params, clustering);
+    const SkipCounts want = countRays(own.bvh(), marched, config.loop);
+    EXPECT_EQ(c.counts.samples, want.samples) << c.size;
+    EXPECT_EQ(c.counts.nodes, want.nodes) << c.size;
+  }
+}
+
 TEST(SkipCost, ExtremeRaysEndAtTheCap)
 {
   // A degenerate sample distance (rays of 1e30 steps), NaN and negative

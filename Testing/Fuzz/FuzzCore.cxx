@@ -218,6 +218,7 @@ CaseStats runCase(const std::uint8_t* data, std::size_t size)
     for (const RayCase& r : rays)
     {
       checkRay(lin, voxelBoxes, r);
+      checkRayEnd(s, lin, r);
     }
     checkSkipper(s, grid, mask, boxes, lin);
     checkJumps(src);

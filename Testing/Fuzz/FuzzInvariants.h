@@ -88,5 +88,8 @@ void checkActivity(
 void checkClusters(const FuzzScene& s, const ActivityMask& mask, const std::vector<RegionBox>& boxes);
 void checkBvh(const Bvh& bvh, const LinearBvh& lin, const std::vector<VoxelBox>& boxes);
 void checkRay(const LinearBvh& lin, const std::vector<VoxelBox>& boxes, const RayCase& r);
+/// The cost model's ray end marched over the boxes only equals the full
+/// march (composite, one component: where rayEnd applies).
+void checkRayEnd(const FuzzScene& s, const LinearBvh& lin, const RayCase& r);
 
 } // namespace bvhv::fuzz

@@ -296,4 +296,25 @@ void checkRay(const LinearBvh& lin, const std::vector<VoxelBox>& boxes, const Ra
   }
 }
 
+void checkRayEnd(const FuzzScene& s, const LinearBvh& lin, const RayCase& r)
+{
+  if (s.params.blend != BlendMode::Composite || s.components != 1 || s.readTables.empty() ||
+    s.params.transfers.size() != 1 || s.params.transfers[0].component != 0)
+  {
+    return;
+  }
+  const float span = r.tmax - r.tmin;
+  if (!std::isfinite(r.tmin) || !(span >= 0.0f) || span > 4096.0f)
+  {
+    return;
+  }
+  const Ray from{ r.ray.origin + r.tmin * r.ray.direction, r.ray.direction };
+  const float last = std::floor(span);
+  const VolumeView view = s.view();
+  const float full = rayEnd(view, s.readTables[0], from, last);
+  const float over = rayEnd(view, s.readTables[0], from, last, &lin);
+  FUZZ_CHECK(full == over || (std::isnan(full) && std::isnan(over)),
+    "rayEnd over the boxes ends at " << over << ", the full march at " << full << "; " << describe(r));
+}
+
 } // namespace bvhv::fuzz
