@@ -21,7 +21,14 @@ float opacityAt(const OpacityTable& t, double s)
   {
     return 0.0f;
   }
-  const double p = (s - t.rangeMin) / (t.rangeMax - t.rangeMin) * double(n) - 0.5;
+  double p = (s - t.rangeMin) / (t.rangeMax - t.rangeMin) * double(n) - 0.5;
+  if (std::isnan(p))
+  {
+    return 0.0f; // a range double arithmetic cannot scale (inf - -inf, inf / inf)
+  }
+  // Past either end the edge entry is read (clamp to edge); clamped here
+  // first, since a double past long's range is UB to convert.
+  p = std::clamp(p, -1.0, double(n));
   const double f = std::floor(p);
   const double w = p - f;
   const long last = static_cast<long>(n) - 1;

@@ -305,4 +305,19 @@ TEST(SkipCost, ExtremeRaysEndAtTheCap)
   EXPECT_EQ(rayEnd(view, none, ray, std::nanf("")), 0.0f);
   const Ray wild{ glm::vec3(1e30f), glm::vec3(1e30f) };
   EXPECT_LE(rayEnd(view, none, wild, 100.0f), 100.0f);
+  // Table ranges double arithmetic cannot scale (found by the fuzzer under
+  // UBSan: a NaN or 5e19 table position converted to long): a NaN position
+  // reads nothing, one far past the end reads the edge entry.
+  const Ray inside{ glm::vec3(0.0f, 3.0f, 3.0f), glm::vec3(0.5f, 0.0f, 0.0f) };
+  OpacityTable nanRange;
+  nanRange.values.assign(16, 0.5f);
+  nanRange.rangeMin = -std::numeric_limits<double>::infinity(); // (s - min) / (max - min) = inf / inf
+  nanRange.rangeMax = 0.0;
+  EXPECT_EQ(rayEnd(view, nanRange, inside, 12.0f), 12.0f);
+  OpacityTable tiny;
+  tiny.values.assign(16, 0.0f);
+  tiny.values.back() = 0.9f;
+  tiny.rangeMin = 0.0;
+  tiny.rangeMax = 1e-300; // the data (1.0) sits 1e300 ranges past the end
+  EXPECT_EQ(rayEnd(view, tiny, inside, 12.0f), 2.0f); // 0.9, 0.99, 0.999 > 1 - 1/255
 }
