@@ -124,6 +124,20 @@ inline VolumeView floatView(const std::vector<float>& v, glm::ivec3 dims)
   return view;
 }
 
+/// A random ray aimed through a volume of `dims` (voxel index space): origin
+/// within three times its extent around it, aimed at its centre give or
+/// take half the extent, one step 0.5 voxel. False when it misses the box
+/// [0, dims-1]; else `box` is its interval through that box.
+inline bool rayThroughVolume(std::mt19937& rng, glm::ivec3 dims, Ray& ray, Interval& box)
+{
+  std::uniform_real_distribution<float> u(0.0f, 1.0f);
+  const glm::vec3 ext = glm::vec3(dims - 1);
+  ray.origin = glm::vec3(u(rng), u(rng), u(rng)) * ext * 3.0f - ext;
+  ray.direction = 0.5f *
+    glm::normalize(ext * 0.5f - ray.origin + (glm::vec3(u(rng), u(rng), u(rng)) - 0.5f) * ext);
+  return intersectBox(ray, glm::vec3(0.0f), ext, 0.0f, 3.0e38f, box);
+}
+
 /// Brute force of the cost model's sample count (SkipCost.h
 /// walkLikeTheShader with every leaf in one query): the integer steps t in
 /// [0, min(end, last)] inside the union of the box intervals over

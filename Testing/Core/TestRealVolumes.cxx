@@ -7,6 +7,7 @@
 #include "EmptySpaceSkipper.h"
 #include "RayTraversal.h"
 #include "SkipCost.h"
+#include "TestHelpers.h"
 #include "TestVolumes.h"
 
 #include <gtest/gtest.h>
@@ -154,17 +155,12 @@ TEST_P(RealVolume, RayEndsOverTheBoxesEqualTheFullMarch)
       ess.update(params, clustering);
       ASSERT_FALSE(ess.bvh().empty()) << GetParam();
       std::mt19937 rng(blockFactor * 7 + (peak > 0.5 ? 1 : 0));
-      std::uniform_real_distribution<float> u(0.0f, 1.0f);
-      const glm::vec3 ext = glm::vec3(d - 1);
       int mismatches = 0, stopped = 0, rays = 0;
       for (int r = 0; r < 600; ++r)
       {
         Ray ray;
-        ray.origin = glm::vec3(u(rng), u(rng), u(rng)) * ext * 3.0f - ext;
-        ray.direction = 0.5f *
-          glm::normalize(ext * 0.5f - ray.origin + (glm::vec3(u(rng), u(rng), u(rng)) - 0.5f) * ext);
         Interval box;
-        if (!intersectBox(ray, glm::vec3(0.0f), ext, 0.0f, 3.0e38f, box))
+        if (!test::rayThroughVolume(rng, d, ray, box))
         {
           continue;
         }

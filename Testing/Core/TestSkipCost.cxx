@@ -234,17 +234,12 @@ TEST(SkipCost, ChooserCountsAreEachCandidatesOwn)
   ActivityParams params;
   params.transfers.push_back({ 0, conservativeTable(f, true, 0.0, 255.0, 1024) });
   const OpacityTable shown = samplePiecewiseLinear(f, 0.0, 255.0, 1024);
-  std::uniform_real_distribution<float> u(0.0f, 1.0f);
-  const glm::vec3 ext = glm::vec3(dims - 1);
   std::vector<CostRay> rays;
   for (int i = 0; i < 300; ++i)
   {
     CostRay r;
-    r.ray.origin = glm::vec3(u(rng), u(rng), u(rng)) * ext * 3.0f - ext;
-    r.ray.direction = 0.5f *
-      glm::normalize(ext * 0.5f - r.ray.origin + (glm::vec3(u(rng), u(rng), u(rng)) - 0.5f) * ext);
     Interval box;
-    if (!intersectBox(r.ray, glm::vec3(0.0f), ext, 0.0f, 3.0e38f, box))
+    if (!test::rayThroughVolume(rng, dims, r.ray, box))
     {
       continue;
     }
