@@ -68,6 +68,18 @@ float rayEnd(const VolumeView& volume, const OpacityTable& table, const Ray& ray
     return alpha > kTerminationOpacity;
   };
   float stop = 0.0f;
+  int next = 0; // ranges come in order; no step is read twice
+  auto march = [&](int first, int last) {
+    for (int n = std::max(next, first); n <= last; ++n)
+    {
+      if (sample(n, stop))
+      {
+        return true;
+      }
+    }
+    next = std::max(next, last + 1);
+    return false;
+  };
   const glm::vec3 far = ray.origin + lastStep * ray.direction;
   const bool finite = std::isfinite(far.x) && std::isfinite(far.y) && std::isfinite(far.z) &&
     std::isfinite(ray.origin.x) && std::isfinite(ray.origin.y) && std::isfinite(ray.origin.z);
@@ -83,8 +95,10 @@ float rayEnd(const VolumeView& volume, const OpacityTable& table, const Ray& ray
     // outside the volume (clamped edge voxels) are all read.
     const int inFirst = static_cast<int>(std::ceil(inside.enter)) + 1;
     const int inLast = static_cast<int>(std::floor(inside.exit)) - 1;
-    std::vector<std::pair<int, int>> ranges;
-    ranges.emplace_back(0, std::min(steps, inFirst - 1));
+    if (march(0, std::min(steps, inFirst - 1)))
+    {
+      return stop;
+    }
     // Every leaf in one stackless walk (not a query per interval: dense
     // volumes have hundreds of small boxes per ray), merged across gaps of
     // up to two steps (reading a step more costs less than a range).
@@ -93,32 +107,19 @@ float rayEnd(const VolumeView& volume, const OpacityTable& table, const Ray& ray
     mergeIntervals(leaves, 2.0f);
     for (const Interval& iv : leaves)
     {
-      ranges.emplace_back(std::max(inFirst, static_cast<int>(std::floor(iv.enter)) - 1),
-        std::min(inLast, static_cast<int>(std::ceil(iv.exit)) + 1));
-    }
-    ranges.emplace_back(std::max(0, inLast + 1), steps);
-    int next = 0; // ranges are in order; no step is read twice
-    for (const auto& range : ranges)
-    {
-      for (int n = std::max(next, range.first); n <= range.second; ++n)
+      if (march(std::max(inFirst, static_cast<int>(std::floor(iv.enter)) - 1),
+            std::min(inLast, static_cast<int>(std::ceil(iv.exit)) + 1)))
       {
-        if (sample(n, stop))
-        {
-          return stop;
-        }
+        return stop;
       }
-      next = std::max(next, range.second + 1);
     }
-    return lastStep;
-  }
-  for (int n = 0; n <= steps; ++n)
-  {
-    if (sample(n, stop))
+    if (march(std::max(0, inLast + 1), steps))
     {
       return stop;
     }
+    return lastStep;
   }
-  return lastStep;
+  return march(0, steps) ? stop : lastStep;
 }
 
 SkipCounts walkLikeTheShader(const LinearBvh& bvh, const Ray& ray, float lastStep, float end,
