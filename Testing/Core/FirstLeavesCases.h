@@ -1,0 +1,277 @@
+// SPDX-License-Identifier: BSD-3-Clause
+/// @file FirstLeavesCases.h
+/// @brief The BVHs and rays of TestFirstLeaves.cxx and TestFirstLeavesMerge.cxx:
+/// disjoint boxes of random masks and blob volumes through the real
+/// clustering (greedy and SAT), a single box, rows of touching unit boxes;
+/// rays general, axis-parallel from lattice points, along diagonals, inside
+/// boxes, grazing faces, with t = 0, negative, integer, and short tmax.
+#pragma once
+
+#include "Bvh.h"
+#include "Clustering.h"
+#include "EmptySpaceSkipper.h"
+#include "LinearBvh.h"
+#include "RayTraversal.h"
+#include "TestHelpers.h"
+
+#include <glm/glm.hpp>
+
+#include <algorithm>
+#include <cstdio>
+#include <random>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace bvhv::test
+{
+
+
+struct Case
+{
+  std::string name;
+  glm::ivec3 dims;
+  std::vector<VoxelBox> boxes;
+  LinearBvh bvh;
+};
+
+/// Disjoint region boxes of a random mask, through the real clustering (as
+/// Testing/Core/TestBvh.cxx builds them).
+inline Case maskCase(const std::string& name, std::mt19937& rng, glm::ivec3 regions, glm::ivec3 size,
+  glm::ivec3 dims, double density, const ClusteringConfig& clustering)
+{
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  ActivityMask m(regions);
+  for (std::size_t i = 0; i < m.size(); ++i)
+    m.set(i, u(rng) < density);
+  Case c;
+  c.name = name;
+  c.dims = dims;
+  for (const RegionBox& b : clusterRegions(m, clustering))
+    c.boxes.push_back(voxelBounds(b, size, dims));
+  c.bvh = linearize(buildBvh(c.boxes));
+  return c;
+}
+
+/// A blob volume through the whole pipeline (TestHelpers.h's volume and
+/// transfer functions with zero gaps).
+inline Case blobCase(const std::string& name, std::mt19937& rng, glm::ivec3 dims, glm::ivec3 regionSize,
+  const ClusteringConfig& clustering)
+{
+  const std::vector<float> v = test::blobVolume(dims, rng, 8);
+  RegionGridConfig cfg;
+  cfg.regionSize = regionSize;
+  EmptySpaceSkipper ess;
+  ess.setRegionGrid(RegionGrid::build(test::floatView(v, dims), cfg));
+  for (int attempt = 0; attempt < 20; ++attempt)
+  {
+    ActivityParams p;
+    p.transfers.push_back(
+      { 0, samplePiecewiseLinear(test::randomTransfer(0.0, 260.0, rng), 0.0, 260.0, 1024) });
+    ess.update(p, clustering);
+    const std::size_t n = ess.regionGrid().regionCount();
+    if (ess.activeRegions() > n / 10 && ess.activeRegions() < n * 8 / 10)
+      break;
+  }
+  Case c;
+  c.name = name;
+  c.dims = dims;
+  c.boxes = ess.voxelBoxes();
+  c.bvh = ess.bvh();
+  return c;
+}
+
+inline std::vector<Case> makeCases()
+{
+  std::mt19937 rng(2718);
+  ClusteringConfig greedy;
+  ClusteringConfig loose;
+  loose.maxEmptyFraction = 0.3;
+  ClusteringConfig sat;
+  sat.method = ClusteringMethod::SatCubes;
+  std::vector<Case> cases;
+  cases.push_back(maskCase("mask 10x12x9 of 3x5x7", rng, { 10, 12, 9 }, { 3, 5, 7 },
+    glm::ivec3(10, 12, 9) * glm::ivec3(3, 5, 7), 0.3, greedy));
+  cases.push_back(maskCase("mask 16^3 of 8^3 ragged, SAT", rng, { 16, 16, 16 }, glm::ivec3(8),
+    glm::ivec3(16 * 8 - 2), 0.5, sat));
+  cases.push_back(maskCase("mask 30x7x20 of 4x16x2, 30% empty", rng, { 30, 7, 20 },
+    { 4, 16, 2 }, glm::ivec3(30 * 4, 7 * 16, 20 * 2 - 1), 0.15, loose));
+  cases.push_back(maskCase("mask 24^3 of 1^3", rng, { 24, 24, 24 }, glm::ivec3(1),
+    glm::ivec3(25), 0.2, greedy));
+  cases.push_back(maskCase("mask 32^3 of 2^3, 50%, SAT", rng, { 32, 32, 32 }, glm::ivec3(2),
+    glm::ivec3(64), 0.5, sat));
+  cases.push_back(maskCase("mask 20x1x20 of 4^3 (flat)", rng, { 20, 1, 20 }, glm::ivec3(4),
+    glm::ivec3(80, 1, 80), 0.4, greedy));
+  {
+    Case one;
+    one.name = "single box";
+    one.dims = glm::ivec3(40, 30, 20);
+    one.boxes = { VoxelBox{ glm::ivec3(8, 0, 5), glm::ivec3(24, 29, 12) } };
+    one.bvh = linearize(buildBvh(one.boxes));
+    cases.push_back(one);
+  }
+  {
+    // touching unit boxes in a row, and a second row of overlapping-enter
+    // boxes: many equal enters (ties) and touching intervals
+    Case row;
+    row.name = "rows of unit boxes";
+    row.dims = glm::ivec3(64, 4, 4);
+    for (int i = 0; i < 30; ++i)
+    {
+      row.boxes.push_back({ glm::ivec3(2 * i, 0, 0), glm::ivec3(2 * i + 2, 1, 1) });
+      row.boxes.push_back({ glm::ivec3(2 * i, 2, 2), glm::ivec3(2 * i + 1, 3, 3) });
+    }
+    row.bvh = linearize(buildBvh(row.boxes));
+    cases.push_back(row);
+  }
+  cases.push_back(blobCase("blobs 64x48x40, regions 8", rng, { 64, 48, 40 }, glm::ivec3(8), greedy));
+  cases.push_back(blobCase("blobs 97x80x71, regions 16x8x4, SAT", rng, { 97, 80, 71 },
+    { 16, 8, 4 }, sat));
+  return cases;
+}
+
+struct RayCase
+{
+  Ray ray;
+  float tmin;
+  float tmax;
+};
+
+inline RayCase makeRay(int r, std::mt19937& rng, const Case& c)
+{
+  std::uniform_real_distribution<float> u(0.0f, 1.0f);
+  const glm::vec3 ext = glm::vec3(c.dims - 1);
+  const float diag = std::max(1.0f, glm::length(ext));
+  auto rnd3 = [&]() { return glm::vec3(u(rng), u(rng), u(rng)); };
+  auto randomDir = [&]() {
+    glm::vec3 d = rnd3() * 2.0f - 1.0f;
+    return glm::length(d) > 1e-3f ? glm::normalize(d) : glm::vec3(0.0f, 0.0f, -1.0f);
+  };
+  auto sign = [&]() { return u(rng) < 0.5f ? -1.0f : 1.0f; };
+  auto lattice = [&](float pad) { return glm::floor(rnd3() * (ext + 2.0f * pad + 1.0f) - pad); };
+  auto pickBox = [&]() -> const VoxelBox& {
+    return c.boxes[std::uniform_int_distribution<std::size_t>(0, c.boxes.size() - 1)(rng)];
+  };
+  auto boxCoord = [&](const VoxelBox& b, int a) {
+    const float k = u(rng);
+    if (k < 0.3f)
+      return float(b.lo[a]);
+    if (k < 0.6f)
+      return float(b.hi[a]);
+    if (k < 0.8f)
+      return std::floor(glm::mix(float(b.lo[a]), float(b.hi[a]) + 1.0f, u(rng)));
+    return glm::mix(float(b.lo[a]), float(b.hi[a]), u(rng));
+  };
+  RayCase rc{ Ray{}, 0.0f, 1e4f };
+  Ray& ray = rc.ray;
+  const int axis = std::uniform_int_distribution<int>(0, 2)(rng);
+  switch (r % 10)
+  {
+    case 0: // from anywhere around the volume, half of them aimed through it
+      ray.origin = rnd3() * ext * 3.0f - ext;
+      ray.direction = randomDir();
+      if (u(rng) < 0.5f && glm::length(rnd3() * ext - ray.origin) > 1e-3f)
+        ray.direction = glm::normalize(rnd3() * ext - ray.origin);
+      break;
+    case 1: // axis-parallel from a lattice point (on faces, edges, corners)
+      ray.origin = lattice(3.0f);
+      ray.direction = glm::vec3(0.0f);
+      ray.direction[axis] = sign() * (u(rng) < 0.5f ? 1.0f : 2.5f);
+      break;
+    case 2: // diagonal through lattice corners
+      ray.origin = lattice(2.0f);
+      ray.direction = glm::normalize(glm::vec3(sign(), sign(), sign()));
+      break;
+    case 3: // one zero component, origin on a lattice plane
+      ray.origin = lattice(2.0f);
+      ray.direction = randomDir();
+      ray.direction[axis] = 0.0f;
+      break;
+    case 4: // starting inside a box (or on its boundary)
+    {
+      const VoxelBox& b = pickBox();
+      ray.origin = glm::mix(glm::vec3(b.lo), glm::vec3(b.hi), rnd3());
+      ray.direction = randomDir();
+      break;
+    }
+    case 5: // grazing: in a box's face plane, moving within that plane
+    {
+      const VoxelBox& b = pickBox();
+      for (int a = 0; a < 3; ++a)
+        ray.origin[a] = boxCoord(b, a);
+      ray.origin[axis] = u(rng) < 0.5f ? float(b.lo[axis]) : float(b.hi[axis]);
+      ray.direction = randomDir();
+      ray.direction[axis] = 0.0f;
+      ray.origin -= 10.0f * ray.direction;
+      break;
+    }
+    case 6: // along a box edge (two coordinates on the box's planes)
+    {
+      const VoxelBox& b = pickBox();
+      for (int a = 0; a < 3; ++a)
+        ray.origin[a] = u(rng) < 0.5f ? float(b.lo[a]) : float(b.hi[a]);
+      ray.origin[axis] = sign() < 0.0f ? float(b.lo[axis]) - 4.0f : float(b.hi[axis]) + 4.0f;
+      ray.direction = glm::vec3(0.0f);
+      ray.direction[axis] = ray.origin[axis] < float(b.lo[axis]) ? 1.0f : -1.0f;
+      if (u(rng) < 0.3f)
+        ray.direction = -ray.direction;
+      break;
+    }
+    case 7: // origin exactly on a box face, moving across it
+    {
+      const VoxelBox& b = pickBox();
+      for (int a = 0; a < 3; ++a)
+        ray.origin[a] = boxCoord(b, a);
+      ray.origin[axis] = u(rng) < 0.5f ? float(b.lo[axis]) : float(b.hi[axis]);
+      ray.direction = u(rng) < 0.5f ? glm::vec3(0.0f) : randomDir();
+      ray.direction[axis] = sign();
+      break;
+    }
+    case 8: // on the grid's outer faces, axis-parallel or within the face
+      ray.origin = lattice(0.0f);
+      ray.origin[axis] = u(rng) < 0.5f ? 0.0f : ext[axis];
+      ray.direction = randomDir();
+      if (u(rng) < 0.5f)
+        ray.direction[axis] = 0.0f;
+      else
+        ray.direction[(axis + 1) % 3] = 0.0f;
+      break;
+    default: // inside the volume, negative-heavy direction
+      ray.origin = rnd3() * ext;
+      ray.direction = -glm::abs(randomDir());
+      ray.direction[axis] = -ray.direction[axis];
+      break;
+  }
+  if (ray.direction == glm::vec3(0.0f))
+    ray.direction = glm::vec3(0.0f, 0.0f, 1.0f);
+  switch ((r / 10) % 6)
+  {
+    case 0: rc.tmin = 0.0f; break;
+    case 1: rc.tmin = -1e4f; break;
+    case 2: rc.tmin = u(rng) * diag; break;
+    case 3: rc.tmin = std::floor(u(rng) * diag); break;
+    case 4: rc.tmin = 0.0f; rc.tmax = u(rng) * diag; break;
+    default: rc.tmin = 0.5f * u(rng); rc.tmax = 2.0f * diag; break;
+  }
+  return rc;
+}
+
+inline std::string describe(const Case& c, const RayCase& rc, float t)
+{
+  char s[320];
+  std::snprintf(s, sizeof(s), "%s: o=(%.9g, %.9g, %.9g) d=(%.9g, %.9g, %.9g) t=%.9g tmax=%.9g",
+    c.name.c_str(), rc.ray.origin.x, rc.ray.origin.y, rc.ray.origin.z, rc.ray.direction.x,
+    rc.ray.direction.y, rc.ray.direction.z, t, rc.tmax);
+  return s;
+}
+
+inline std::string show(const std::vector<Interval>& v)
+{
+  std::ostringstream s;
+  s.precision(9);
+  for (const Interval& iv : v)
+    s << " [" << iv.enter << ", " << iv.exit << "]";
+  return s.str();
+}
+
+} // namespace bvhv::test
