@@ -31,7 +31,7 @@ else()
 endif()
 
 add_library(BVHVolumeFuzzCore OBJECT
-  FuzzCore.cxx FuzzScene.cxx FuzzGridChecks.cxx FuzzTreeChecks.cxx
+  FuzzCore.cxx FuzzScene.cxx FuzzTransfer.cxx FuzzGridChecks.cxx FuzzTreeChecks.cxx
   FuzzInput.h FuzzScene.h FuzzInvariants.h)
 target_include_directories(BVHVolumeFuzzCore PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}/../Core")
 target_link_libraries(BVHVolumeFuzzCore PUBLIC BVHVolume::Core)

@@ -93,6 +93,12 @@ struct FuzzScene
 
 FuzzScene decodeScene(ByteSource& src);
 
+/// decodeScene's parts in FuzzTransfer.cxx: the transfer function of one
+/// component (its table range, nodes, clamping and the table the renderer
+/// reads), and the blend mode with its settings.
+void pickTransfer(ByteSource& src, FuzzScene& s, int component, bool mapperMode);
+void pickBlend(ByteSource& src, FuzzScene& s);
+
 /// Rays for the boxes of a scene (voxel index space).
 std::vector<RayCase> decodeRays(
   ByteSource& src, const std::vector<VoxelBox>& boxes, glm::ivec3 dims);
