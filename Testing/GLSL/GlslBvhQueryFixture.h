@@ -27,6 +27,7 @@
 #include "Bvh.h"
 #include "LinearBvh.h"
 #include "RayTraversal.h"
+#include "TestRays.h"
 
 #include <gtest/gtest.h>
 
@@ -55,17 +56,10 @@ struct BvhCase
 /// through the whole pipeline.
 std::vector<BvhCase> makeCases();
 
-struct RayCase
-{
-  Ray ray;
-  float tmin;
-  float tmax;
-};
+using test::RayCase;
 
-/// Ray `r` of a case: r % 10 picks the kind (general, axis-parallel from a
-/// lattice point, diagonal, in a lattice plane, inside a box, grazing a face,
-/// along an edge, across a face, on the grid's faces, negative-heavy),
-/// (r / 10) % 6 the [tmin, tmax].
+/// Ray `r` of a case (Testing/Core/TestRays.h: the rays TestFirstLeaves casts
+/// at the CPU walk).
 RayCase makeRay(int r, std::mt19937& rng, const BvhCase& c);
 
 /// 1e-4 * max(1, |v|).
