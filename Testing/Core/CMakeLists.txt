@@ -19,6 +19,6 @@ foreach(t IN LISTS tests)
   # Real volumes take a while on 2 cores; the others run in seconds.
   gtest_discover_tests(${t} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 LABELS core)
 endforeach()
-target_sources(TestFirstLeaves PRIVATE FirstLeavesCases.h TestRays.h)
+target_sources(TestFirstLeaves PRIVATE BvhTestCases.h TestRays.h)
 # The reference is n plain float additions: no fused multiply-adds.
 target_compile_options(TestExactSteps PRIVATE $<$<CXX_COMPILER_ID:GNU,Clang>:-ffp-contract=off>)

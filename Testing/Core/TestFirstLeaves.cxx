@@ -22,8 +22,8 @@
 // faces, edges, corners), lattice diagonals, one zero component, starting
 // inside boxes, grazing faces, along edges, on box faces, on the grid's
 // outer faces; t = 0, t = -1e4, t > 0, integer t, short tmax (the BVHs and
-// rays are made in FirstLeavesCases.h).
-#include "FirstLeavesCases.h"
+// rays are made in BvhTestCases.h).
+#include "BvhTestCases.h"
 
 #include <gtest/gtest.h>
 

@@ -2,13 +2,12 @@
 // The GlslBvhQuery fixture's BVH cases, rays and brute-force leaves.
 #include "GlslBvhQueryFixture.h"
 
-#include "Clustering.h"
-#include "EmptySpaceSkipper.h"
 #include "TestHelpers.h"
 
 #include <algorithm>
 #include <cmath>
 #include <sstream>
+#include <utility>
 
 namespace bvhv::glsl
 {
@@ -19,54 +18,27 @@ std::vector<BvhCase> GlslBvhQuery::Cases;
 namespace
 {
 
-/// Disjoint region boxes of a random mask, through the real clustering
-/// (as Testing/Core/TestBvh.cxx builds them).
+/// test::maskCase and test::blobCase (Testing/Core/BvhTestCases.h) with a
+/// node texture width.
+BvhCase withTexWidth(test::Case c, int texWidth)
+{
+  BvhCase b;
+  static_cast<test::Case&>(b) = std::move(c);
+  b.texWidth = texWidth;
+  return b;
+}
+
 BvhCase randomMaskCase(const std::string& name, std::mt19937& rng, glm::ivec3 regions,
   glm::ivec3 size, glm::ivec3 dims, double density, const ClusteringConfig& clustering,
   int texWidth)
 {
-  std::uniform_real_distribution<double> u(0.0, 1.0);
-  ActivityMask m(regions);
-  for (std::size_t i = 0; i < m.size(); ++i)
-    m.set(i, u(rng) < density);
-  BvhCase c;
-  c.name = name;
-  c.dims = dims;
-  for (const RegionBox& b : clusterRegions(m, clustering))
-    c.boxes.push_back(voxelBounds(b, size, dims));
-  c.bvh = linearize(buildBvh(c.boxes));
-  c.texWidth = texWidth;
-  return c;
+  return withTexWidth(test::maskCase(name, rng, regions, size, dims, density, clustering), texWidth);
 }
 
-/// A blob volume through the whole pipeline (region grid, activity under a
-/// random transfer function with zero gaps, clustering, BVH).
 BvhCase blobCase(const std::string& name, std::mt19937& rng, glm::ivec3 dims,
   glm::ivec3 regionSize, const ClusteringConfig& clustering, int texWidth)
 {
-  const std::vector<float> v = test::blobVolume(dims, rng, 8);
-  RegionGridConfig cfg;
-  cfg.regionSize = regionSize;
-  EmptySpaceSkipper ess;
-  ess.setRegionGrid(RegionGrid::build(test::floatView(v, dims), cfg));
-  BvhCase c;
-  c.name = name;
-  c.dims = dims;
-  for (int attempt = 0; attempt < 20; ++attempt)
-  {
-    ActivityParams p;
-    p.transfers.push_back(
-      { 0, samplePiecewiseLinear(test::randomTransfer(0.0, 260.0, rng), 0.0, 260.0, 1024) });
-    ess.update(p, clustering);
-    // want a mix: neither (almost) nothing nor everything active
-    const std::size_t n = ess.regionGrid().regionCount();
-    if (ess.activeRegions() > n / 10 && ess.activeRegions() < n * 8 / 10)
-      break;
-  }
-  c.boxes = ess.voxelBoxes();
-  c.bvh = ess.bvh();
-  c.texWidth = texWidth;
-  return c;
+  return withTexWidth(test::blobCase(name, rng, dims, regionSize, clustering), texWidth);
 }
 
 /// The shader's BVH_OUTSIDE: where boundary faces of widened nodes move.

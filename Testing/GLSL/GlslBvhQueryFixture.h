@@ -27,6 +27,7 @@
 #include "Bvh.h"
 #include "LinearBvh.h"
 #include "RayTraversal.h"
+#include "BvhTestCases.h"
 #include "TestRays.h"
 
 #include <gtest/gtest.h>
@@ -42,12 +43,9 @@
 namespace bvhv::glsl
 {
 
-struct BvhCase
+/// A test::Case (name, grid dims, boxes, BVH) and the width of its node texture.
+struct BvhCase : test::Case
 {
-  std::string name;
-  glm::ivec3 dims;
-  std::vector<VoxelBox> boxes;
-  LinearBvh bvh;
   int texWidth = 1024;
 };
 

@@ -1,10 +1,10 @@
 // SPDX-License-Identifier: BSD-3-Clause
-/// @file FirstLeavesCases.h
-/// @brief The BVHs and rays of TestFirstLeaves.cxx and TestFirstLeavesMerge.cxx:
-/// disjoint boxes of random masks and blob volumes through the real
-/// clustering (greedy and SAT), a single box, rows of touching unit boxes;
-/// rays general, axis-parallel from lattice points, along diagonals, inside
-/// boxes, grazing faces, with t = 0, negative, integer, and short tmax.
+/// @file BvhTestCases.h
+/// @brief BVHs to walk: disjoint boxes of a random mask or of a blob volume
+/// through the real clustering (maskCase, blobCase; TestFirstLeaves and
+/// TestGlslBvhQuery build their sets from them), and TestFirstLeaves' set
+/// (makeCases: greedy and SAT, a single box, rows of touching unit boxes)
+/// with its ray maker (TestRays.h) and failure printers.
 #pragma once
 
 #include "Bvh.h"
