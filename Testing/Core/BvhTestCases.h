@@ -17,16 +17,12 @@
 
 #include <glm/glm.hpp>
 
-#include <algorithm>
-#include <cstdio>
 #include <random>
-#include <sstream>
 #include <string>
 #include <vector>
 
 namespace bvhv::test
 {
-
 
 struct Case
 {
@@ -138,20 +134,7 @@ inline RayCase makeRay(int r, std::mt19937& rng, const Case& c)
 
 inline std::string describe(const Case& c, const RayCase& rc, float t)
 {
-  char s[320];
-  std::snprintf(s, sizeof(s), "%s: o=(%.9g, %.9g, %.9g) d=(%.9g, %.9g, %.9g) t=%.9g tmax=%.9g",
-    c.name.c_str(), rc.ray.origin.x, rc.ray.origin.y, rc.ray.origin.z, rc.ray.direction.x,
-    rc.ray.direction.y, rc.ray.direction.z, t, rc.tmax);
-  return s;
-}
-
-inline std::string show(const std::vector<Interval>& v)
-{
-  std::ostringstream s;
-  s.precision(9);
-  for (const Interval& iv : v)
-    s << " [" << iv.enter << ", " << iv.exit << "]";
-  return s.str();
+  return c.name + ": " + describe(rc, t);
 }
 
 } // namespace bvhv::test

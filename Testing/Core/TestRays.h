@@ -16,7 +16,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <random>
+#include <sstream>
+#include <string>
 #include <vector>
 
 namespace bvhv::test
@@ -147,6 +150,26 @@ inline RayCase makeRay(
     default: rc.tmin = 0.5f * u(rng); rc.tmax = 2.0f * diag; break;
   }
   return rc;
+}
+
+/// A ray and its start t, for failure reports.
+inline std::string describe(const RayCase& rc, float t)
+{
+  char s[256];
+  std::snprintf(s, sizeof(s), "o=(%.9g, %.9g, %.9g) d=(%.9g, %.9g, %.9g) t=%.9g tmax=%.9g",
+    rc.ray.origin.x, rc.ray.origin.y, rc.ray.origin.z, rc.ray.direction.x, rc.ray.direction.y,
+    rc.ray.direction.z, t, rc.tmax);
+  return s;
+}
+
+/// Intervals as " [enter, exit]..." for failure reports.
+inline std::string show(const std::vector<Interval>& v)
+{
+  std::ostringstream s;
+  s.precision(9);
+  for (const Interval& iv : v)
+    s << " [" << iv.enter << ", " << iv.exit << "]";
+  return s.str();
 }
 
 } // namespace bvhv::test

@@ -28,19 +28,6 @@ BvhCase withTexWidth(test::Case c, int texWidth)
   return b;
 }
 
-BvhCase randomMaskCase(const std::string& name, std::mt19937& rng, glm::ivec3 regions,
-  glm::ivec3 size, glm::ivec3 dims, double density, const ClusteringConfig& clustering,
-  int texWidth)
-{
-  return withTexWidth(test::maskCase(name, rng, regions, size, dims, density, clustering), texWidth);
-}
-
-BvhCase blobCase(const std::string& name, std::mt19937& rng, glm::ivec3 dims,
-  glm::ivec3 regionSize, const ClusteringConfig& clustering, int texWidth)
-{
-  return withTexWidth(test::blobCase(name, rng, dims, regionSize, clustering), texWidth);
-}
-
 /// The shader's BVH_OUTSIDE: where boundary faces of widened nodes move.
 constexpr float kBvhOutside = 1.0e6f;
 
@@ -55,14 +42,15 @@ std::vector<BvhCase> makeCases()
   ClusteringConfig sat;
   sat.method = ClusteringMethod::SatCubes;
   std::vector<BvhCase> cases;
-  cases.push_back(randomMaskCase("mask 10x12x9 of 3x5x7", rng, { 10, 12, 9 }, { 3, 5, 7 },
-    glm::ivec3(10, 12, 9) * glm::ivec3(3, 5, 7), 0.3, greedy, 1024));
-  cases.push_back(randomMaskCase("mask 16^3 of 8^3 ragged, SAT cubes", rng, { 16, 16, 16 },
-    glm::ivec3(8), glm::ivec3(16 * 8 - 2), 0.5, sat, 37)); // odd width: nodes straddle rows
-  cases.push_back(randomMaskCase("mask 30x7x20 of 4x16x2, 30% empty", rng, { 30, 7, 20 },
-    { 4, 16, 2 }, glm::ivec3(30 * 4, 7 * 16, 20 * 2 - 1), 0.15, greedyLoose, 2));
-  cases.push_back(randomMaskCase("mask 24x24x24 of 1^3", rng, { 24, 24, 24 }, glm::ivec3(1),
-    glm::ivec3(25), 0.2, greedy, 4096));
+  cases.push_back(withTexWidth(test::maskCase("mask 10x12x9 of 3x5x7", rng, { 10, 12, 9 },
+    { 3, 5, 7 }, glm::ivec3(10, 12, 9) * glm::ivec3(3, 5, 7), 0.3, greedy), 1024));
+  cases.push_back(withTexWidth(test::maskCase("mask 16^3 of 8^3 ragged, SAT cubes", rng,
+    { 16, 16, 16 }, glm::ivec3(8), glm::ivec3(16 * 8 - 2), 0.5, sat),
+    37)); // odd width: nodes straddle rows
+  cases.push_back(withTexWidth(test::maskCase("mask 30x7x20 of 4x16x2, 30% empty", rng,
+    { 30, 7, 20 }, { 4, 16, 2 }, glm::ivec3(30 * 4, 7 * 16, 20 * 2 - 1), 0.15, greedyLoose), 2));
+  cases.push_back(withTexWidth(test::maskCase("mask 24x24x24 of 1^3", rng, { 24, 24, 24 },
+    glm::ivec3(1), glm::ivec3(25), 0.2, greedy), 4096));
   {
     BvhCase one;
     one.name = "single box";
@@ -71,9 +59,10 @@ std::vector<BvhCase> makeCases()
     one.bvh = linearize(buildBvh(one.boxes));
     cases.push_back(one);
   }
-  cases.push_back(blobCase("blobs 64x48x40, regions 8", rng, { 64, 48, 40 }, glm::ivec3(8), greedy, 1024));
-  cases.push_back(blobCase("blobs 97x80x71, regions 16x8x4, SAT", rng, { 97, 80, 71 },
-    { 16, 8, 4 }, sat, 1000));
+  cases.push_back(withTexWidth(
+    test::blobCase("blobs 64x48x40, regions 8", rng, { 64, 48, 40 }, glm::ivec3(8), greedy), 1024));
+  cases.push_back(withTexWidth(test::blobCase("blobs 97x80x71, regions 16x8x4, SAT", rng,
+    { 97, 80, 71 }, { 16, 8, 4 }, sat), 1000));
   return cases;
 }
 
@@ -85,24 +74,6 @@ RayCase makeRay(int r, std::mt19937& rng, const BvhCase& c)
 float tolerance(float v)
 {
   return 1e-4f * std::max(1.0f, std::fabs(v));
-}
-
-std::string describe(const RayCase& rc, float t)
-{
-  char s[256];
-  std::snprintf(s, sizeof(s), "o=(%.9g, %.9g, %.9g) d=(%.9g, %.9g, %.9g) t=%.9g tmax=%.9g",
-    rc.ray.origin.x, rc.ray.origin.y, rc.ray.origin.z, rc.ray.direction.x, rc.ray.direction.y,
-    rc.ray.direction.z, t, rc.tmax);
-  return s;
-}
-
-std::string showIntervals(const std::vector<Interval>& v)
-{
-  std::ostringstream s;
-  s.precision(9);
-  for (const Interval& iv : v)
-    s << " [" << iv.enter << ", " << iv.exit << "]";
-  return s.str();
 }
 
 std::vector<Leaf> leaves(const LinearBvh& bvh, glm::vec3 gridMax, float margin)

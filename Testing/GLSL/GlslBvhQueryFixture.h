@@ -63,10 +63,9 @@ RayCase makeRay(int r, std::mt19937& rng, const BvhCase& c);
 /// 1e-4 * max(1, |v|).
 float tolerance(float v);
 
-std::string describe(const RayCase& rc, float t);
-
-/// " [enter, exit]" per interval.
-std::string showIntervals(const std::vector<Interval>& v);
+/// Failure reports (TestRays.h): a ray and its t; " [enter, exit]" per interval.
+using test::describe;
+using test::show;
 
 /// Leaves (widened or not) for the brute-force cross-checks.
 struct Leaf

@@ -77,7 +77,7 @@ TEST_F(GlslBvhQuery, EmptyDummyBvhHasNoLeaves)
                             << ", gridMax " << w.gridMax.x << ", margin " << w.margin
                             << ", K=" << std::abs(k) << " layout " << layout << ": "
                             << describe(rc, rc.tmin) << "\n  GLSL "
-                            << gpu[q].found << " leaves:" << showIntervals(gpu[q].leaves)
+                            << gpu[q].found << " leaves:" << show(gpu[q].leaves)
                             << ", nodes " << gpu[q].nodes;
             }
           }

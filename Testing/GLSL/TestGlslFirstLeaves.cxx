@@ -198,11 +198,11 @@ TEST_F(GlslBvhQuery, FirstLeavesEqualsCpu)
           ADD_FAILURE() << c.name << " K=" << v.k << " gap=" << v.gap << " layout " << v.layout
                         << ": " << describe(rc, t)
                         << "\n  " << why << "\n  CPU  " << cpuLeaves.size() << " leaves"
-                        << (full ? " (full)" : "") << ":" << showIntervals(cpuLeaves)
-                        << "\n       merged:" << showIntervals(merged) << "\n       nodes "
+                        << (full ? " (full)" : "") << ":" << show(cpuLeaves)
+                        << "\n       merged:" << show(merged) << "\n       nodes "
                         << counters.nodesVisited << "\n  GLSL " << gpu[q].found
-                        << " leaves:" << showIntervals(gpu[q].leaves)
-                        << "\n       merged:" << showIntervals(gpu[q].intervals)
+                        << " leaves:" << show(gpu[q].leaves)
+                        << "\n       merged:" << show(gpu[q].intervals)
                         << "\n       nodes " << gpu[q].nodes;
       }
       s.rays = static_cast<long>(rays.size());
@@ -322,8 +322,8 @@ TEST_F(GlslBvhQuery, FirstLeavesWidenedEqualBruteForce)
             ADD_FAILURE() << c.name << " (widened, margin " << margin << ") K=" << k << " layout "
                           << v.layout << ": "
                           << describe(rc, t) << "\n  " << why << "\n  brute force "
-                          << ref.size() << ":" << showIntervals(ref) << "\n  GLSL "
-                          << gpu[q].found << ":" << showIntervals(gpu[q].leaves);
+                          << ref.size() << ":" << show(ref) << "\n  GLSL "
+                          << gpu[q].found << ":" << show(gpu[q].leaves);
         }
         s.rays = static_cast<long>(rays.size());
         all.add(s);
