@@ -65,3 +65,11 @@ if(BVHV_WRAP_PYTHON)
   set_tests_properties(Benchmarks.SuiteSmoke PROPERTIES LABELS "python;rendering;benchmark"
     TIMEOUT 300 ENVIRONMENT "${bench_env}")
 endif()
+
+# floor.py (the floor table of a GPU variants run) on a table worked out by
+# hand: pure Python, no VTK, no display.
+if(Python3_EXECUTABLE)
+  add_test(NAME Benchmarks.Floor
+    COMMAND "${Python3_EXECUTABLE}" "${CMAKE_CURRENT_SOURCE_DIR}/test_floor.py")
+  set_tests_properties(Benchmarks.Floor PROPERTIES LABELS "python;benchmark" TIMEOUT 60)
+endif()

@@ -16,6 +16,9 @@
 // (RegionSizeByCost: the cost model picks the region size per TF), wN
 // (CostModelNodeWeight N/100), qN (BVHV_QUERY_END=N: 0 = BVH queries run to
 // g_terminatePointMax, the rule before 2026-12-19; 1 = to the ray's exit).
+// With counts, the stock row carries the stock loop's samples and the
+// useful ones (positive opacity) of the first view: Testing/Benchmarks/floor.py
+// turns a table into each variant's distance from its sample floor.
 #include "EglBenchCommon.h"
 
 #include "vtkBVHVolumeMapper.h"
@@ -105,8 +108,8 @@ void variantSweep(Bench& bench, const std::vector<Loaded>& volumes,
     bench.size, views);
   std::printf("| volume | size | variant | first | median | min | speedup | maxdiff | region | "
               "active | clusters | nodes | samples | nodes visited | nodes needed | intervals | "
-              "rebuild ms |\n");
-  std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+              "rebuild ms | useful |\n");
+  std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
   std::fflush(stdout);
   for (const auto& l : volumes)
   {
@@ -116,8 +119,23 @@ void variantSweep(Bench& bench, const std::vector<Loaded>& volumes,
     vtkNew<vtkOpenGLGPUVolumeRayCastMapper> stock;
     Run ref = bench.run(stock, l.image, l.prop, views, true);
     stock->ReleaseGraphicsResources(bench.window);
-    std::printf("| %s | %d | stock | %.1f | %.2f | %.2f | 1.00 | 0 | | | | | | | | | |\n",
-      l.name.c_str(), bench.size, ref.first, ref.median, ref.min);
+    // The stock row's samples: the stock loop's (our mapper, ESS off, runs
+    // the stock shader), and those that read a positive opacity: what the
+    // floor of each variant is figured from (floor.py).
+    std::string stockSamples, useful;
+    if (counts)
+    {
+      vtkNew<vtkBVHVolumeMapper> off;
+      off->SetEmptySpaceSkipping(false);
+      stockSamples =
+        std::to_string(bench.count(off, l.image, l.prop, vtkBVHVolumeMapper::DIAGNOSTIC_SAMPLES));
+      useful = std::to_string(
+        bench.count(off, l.image, l.prop, vtkBVHVolumeMapper::DIAGNOSTIC_USEFUL_SAMPLES));
+      off->ReleaseGraphicsResources(bench.window);
+    }
+    std::printf("| %s | %d | stock | %.1f | %.2f | %.2f | 1.00 | 0 | | | | | %s | | | | | %s |\n",
+      l.name.c_str(), bench.size, ref.first, ref.median, ref.min, stockSamples.c_str(),
+      useful.c_str());
     Run refEmpty;
     bool haveEmpty = false;
     for (const VariantSpec& v : variants)
@@ -127,7 +145,7 @@ void variantSweep(Bench& bench, const std::vector<Loaded>& volumes,
         vtkNew<vtkOpenGLGPUVolumeRayCastMapper> s2;
         refEmpty = bench.run(s2, l.image, emptyProp, views, true);
         s2->ReleaseGraphicsResources(bench.window);
-        std::printf("| %s | %d | stock, empty TF | %.1f | %.2f | %.2f | 1.00 | 0 | | | | | | | | | |\n",
+        std::printf("| %s | %d | stock, empty TF | %.1f | %.2f | %.2f | 1.00 | 0 | | | | | | | | | | |\n",
           l.name.c_str(), bench.size, refEmpty.first, refEmpty.median, refEmpty.min);
         haveEmpty = true;
       }
@@ -165,7 +183,7 @@ void variantSweep(Bench& bench, const std::vector<Loaded>& volumes,
         intervals = std::to_string(bench.count(m, l.image, prop, vtkBVHVolumeMapper::DIAGNOSTIC_INTERVALS));
       }
       std::printf("| %s | %d | %s | %.1f | %.2f | %.2f | %.2f | %d | %d | %.1f%% | %lld | %lld | %s | %s | "
-                  "%s | %s | %.2f |\n",
+                  "%s | %s | %.2f | |\n",
         l.name.c_str(), bench.size, v.name.c_str(), r.first, r.median, r.min, speed, diff.max,
         m->GetEffectiveRegionSize()[0],
         m->GetNumberOfRegions() ? 100.0 * m->GetNumberOfActiveRegions() / m->GetNumberOfRegions() : 0.0,
