@@ -97,6 +97,55 @@ void setProbe(const char* name, int value)
   }
 }
 
+/// The stock mapper's orbit and its row. With counts, the row carries the
+/// stock loop's samples (our mapper with ESS off runs the stock shader) and
+/// those that read a positive opacity, first view: what floor.py figures
+/// each variant's floor from.
+Run stockRow(Bench& bench, const Loaded& l, int views, bool counts)
+{
+  vtkNew<vtkOpenGLGPUVolumeRayCastMapper> stock;
+  Run ref = bench.run(stock, l.image, l.prop, views, true);
+  stock->ReleaseGraphicsResources(bench.window);
+  std::string samples, useful;
+  if (counts)
+  {
+    vtkNew<vtkBVHVolumeMapper> off;
+    off->SetEmptySpaceSkipping(false);
+    samples =
+      std::to_string(bench.count(off, l.image, l.prop, vtkBVHVolumeMapper::DIAGNOSTIC_SAMPLES));
+    useful = std::to_string(
+      bench.count(off, l.image, l.prop, vtkBVHVolumeMapper::DIAGNOSTIC_USEFUL_SAMPLES));
+    off->ReleaseGraphicsResources(bench.window);
+  }
+  std::printf("| %s | %d | stock | %.1f | %.2f | %.2f | 1.00 | 0 | | | | | %s | | | | | %s |\n",
+    l.name.c_str(), bench.size, ref.first, ref.median, ref.min, samples.c_str(), useful.c_str());
+  return ref;
+}
+
+/// The variant's settings on a fresh mapper, and its probes' environment.
+void configure(vtkBVHVolumeMapper* m, const VariantSpec& v)
+{
+  setProbe("BVHV_JUMP_MODE", v.jump);
+  setProbe("BVHV_VIEW_ORDER", v.viewOrder ? 1 : -1);
+  setProbe("BVHV_NODE_LAYOUT", v.layout);
+  setProbe("BVHV_QUERY_END", v.queryEnd);
+  m->SetEmptySpaceSkipping(v.ess);
+  m->SetRegionSize(v.region);
+  m->SetIntervalsPerQuery(v.k);
+  m->SetIntervalMergeGap(v.gap);
+  m->SetMaxEmptyFraction(v.emptyFraction);
+  m->SetClusteringMethod(v.sat ? vtkBVHVolumeMapper::SAT_CUBES : vtkBVHVolumeMapper::GREEDY_BOXES);
+  m->SetTightBoxes(v.tight);
+  m->SetRegionSizeByCost(v.costModel);
+  if (v.nodeWeight >= 0.0)
+  {
+    m->SetCostModelNodeWeight(v.nodeWeight);
+  }
+  m->SetExactSamplePositions(v.exact);
+  m->SetInLoopRequery(v.requery);
+  m->SetDiagnosticMode(v.walk ? vtkBVHVolumeMapper::DIAGNOSTIC_WALK_ONLY : 0);
+}
+
 void variantSweep(Bench& bench, const std::vector<Loaded>& volumes,
   const std::vector<VariantSpec>& variants, int views, bool counts,
   std::map<std::string, std::vector<double>>& sparseSpeed,
@@ -116,26 +165,7 @@ void variantSweep(Bench& bench, const std::vector<Loaded>& volumes,
     double range[2];
     l.image->GetScalarRange(range);
     auto emptyProp = transfer(range[0], range[1], 0.0, 0.0, 0.0);
-    vtkNew<vtkOpenGLGPUVolumeRayCastMapper> stock;
-    Run ref = bench.run(stock, l.image, l.prop, views, true);
-    stock->ReleaseGraphicsResources(bench.window);
-    // The stock row's samples: the stock loop's (our mapper, ESS off, runs
-    // the stock shader), and those that read a positive opacity: what the
-    // floor of each variant is figured from (floor.py).
-    std::string stockSamples, useful;
-    if (counts)
-    {
-      vtkNew<vtkBVHVolumeMapper> off;
-      off->SetEmptySpaceSkipping(false);
-      stockSamples =
-        std::to_string(bench.count(off, l.image, l.prop, vtkBVHVolumeMapper::DIAGNOSTIC_SAMPLES));
-      useful = std::to_string(
-        bench.count(off, l.image, l.prop, vtkBVHVolumeMapper::DIAGNOSTIC_USEFUL_SAMPLES));
-      off->ReleaseGraphicsResources(bench.window);
-    }
-    std::printf("| %s | %d | stock | %.1f | %.2f | %.2f | 1.00 | 0 | | | | | %s | | | | | %s |\n",
-      l.name.c_str(), bench.size, ref.first, ref.median, ref.min, stockSamples.c_str(),
-      useful.c_str());
+    const Run ref = stockRow(bench, l, views, counts);
     Run refEmpty;
     bool haveEmpty = false;
     for (const VariantSpec& v : variants)
@@ -151,26 +181,8 @@ void variantSweep(Bench& bench, const std::vector<Loaded>& volumes,
       }
       vtkVolumeProperty* prop = v.empty ? emptyProp.Get() : l.prop.Get();
       const Run& base = v.empty ? refEmpty : ref;
-      setProbe("BVHV_JUMP_MODE", v.jump);
-      setProbe("BVHV_VIEW_ORDER", v.viewOrder ? 1 : -1);
-      setProbe("BVHV_NODE_LAYOUT", v.layout);
-      setProbe("BVHV_QUERY_END", v.queryEnd);
       vtkNew<vtkBVHVolumeMapper> m;
-      m->SetEmptySpaceSkipping(v.ess);
-      m->SetRegionSize(v.region);
-      m->SetIntervalsPerQuery(v.k);
-      m->SetIntervalMergeGap(v.gap);
-      m->SetMaxEmptyFraction(v.emptyFraction);
-      m->SetClusteringMethod(v.sat ? vtkBVHVolumeMapper::SAT_CUBES : vtkBVHVolumeMapper::GREEDY_BOXES);
-      m->SetTightBoxes(v.tight);
-      m->SetRegionSizeByCost(v.costModel);
-      if (v.nodeWeight >= 0.0)
-      {
-        m->SetCostModelNodeWeight(v.nodeWeight);
-      }
-      m->SetExactSamplePositions(v.exact);
-      m->SetInLoopRequery(v.requery);
-      m->SetDiagnosticMode(v.walk ? vtkBVHVolumeMapper::DIAGNOSTIC_WALK_ONLY : 0);
+      configure(m, v);
       Run r = bench.run(m, l.image, prop, views, true);
       const Diff diff = diffImages(r.frames, base.frames);
       const double speed = base.median / r.median;
