@@ -21,7 +21,7 @@ targets of issue 7 (>= 4x sparse, <= 3% slower dense).
   python3 Testing/Benchmarks/floor.py OUT/a/bench.md OUT/b/bench.md [--variants base,r4]
 """
 import argparse
-import math
+import statistics
 import sys
 
 DENSE = "ch2better"
@@ -57,11 +57,8 @@ def number(row, column):
 
 def median_ms(rows):
     """A variant listed more than once (base,q0,base,q0): the median of its medians."""
-    values = sorted(v for v in (number(r, "median") for r in rows) if v is not None)
-    n = len(values)
-    if not n:
-        return None
-    return values[n // 2] if n % 2 else 0.5 * (values[n // 2 - 1] + values[n // 2])
+    values = [v for v in (number(r, "median") for r in rows) if v is not None]
+    return statistics.median(values) if values else None
 
 
 def floors(groups, wanted=None):
@@ -97,7 +94,7 @@ def fmt(x, spec, suffix=""):
 
 def geomean(values):
     values = [v for v in values if v]
-    return math.exp(sum(math.log(v) for v in values) / len(values)) if values else None
+    return statistics.geometric_mean(values) if values else None
 
 
 def report(rows, out=sys.stdout):
