@@ -3,6 +3,8 @@
 
 #include <algorithm>
 #include <atomic>
+#include <exception>
+#include <mutex>
 #include <thread>
 #include <vector>
 
@@ -35,13 +37,30 @@ ParallelFor threadParallelFor(unsigned threads)
       serialFor()(n, grain, body);
       return;
     }
-    // Chunks are handed out dynamically so uneven regions balance.
+    // Chunks are handed out dynamically so uneven regions balance. The
+    // first exception a chunk throws stops the handing out and is rethrown
+    // on the calling thread once every worker has joined (an exception
+    // escaping a std::thread would end the process).
     std::atomic<std::size_t> next{ 0 };
+    std::exception_ptr failure;
+    std::mutex failureMutex;
     auto work = [&]() {
       for (std::size_t c = next++; c < chunks; c = next++)
       {
         const std::size_t b = c * grain;
-        body(b, std::min(n, b + grain));
+        try
+        {
+          body(b, std::min(n, b + grain));
+        }
+        catch (...)
+        {
+          const std::lock_guard<std::mutex> lock(failureMutex);
+          if (!failure)
+          {
+            failure = std::current_exception();
+          }
+          next = chunks;
+        }
       }
     };
     std::vector<std::thread> pool;
@@ -54,6 +73,10 @@ ParallelFor threadParallelFor(unsigned threads)
     for (auto& t : pool)
     {
       t.join();
+    }
+    if (failure)
+    {
+      std::rethrow_exception(failure);
     }
   };
 }

@@ -4,7 +4,9 @@
 ///
 /// The core never creates VTK objects, so it cannot call vtkSMPTools itself.
 /// Every multi-threaded pass takes a `ParallelFor`; the Rendering module hands
-/// in one built on vtkSMPTools, tests and benchmarks use `threadParallelFor()`.
+/// in one built on vtkSMPTools (or on `threadParallelFor()` where vtkSMPTools
+/// is sequential: vtkBVHVolumeMapper::Threading), tests and benchmarks use
+/// `threadParallelFor()`.
 #pragma once
 
 #include <cstddef>
@@ -24,6 +26,8 @@ using ParallelFor = std::function<void(std::size_t n, std::size_t grain, const R
 ParallelFor serialFor();
 
 /// std::thread based loop using `threads` workers (0 = hardware concurrency).
+/// An exception thrown by a chunk stops the loop (chunks not yet started do
+/// not run) and is rethrown by the call, after every worker has joined.
 ParallelFor threadParallelFor(unsigned threads = 0);
 
 } // namespace bvhv

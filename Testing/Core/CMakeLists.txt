@@ -2,6 +2,7 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 
 set(tests
+  TestParallel
   TestRegionGrid
   TestOpacityTable
   TestActivity
