@@ -192,12 +192,21 @@ void computeRayEnds(const VolumeView& volume, const OpacityTable* table, std::ve
 }
 
 SkipCounts countRays(const LinearBvh& bvh, const std::vector<CostRay>& rays,
-  const SkipLoopConfig& config)
+  const SkipLoopConfig& config, const ParallelFor& parallel)
 {
+  // One slot per ray: any chunking (vtkSMPTools' TBB backend splits as it
+  // likes) writes disjoint slots.
+  std::vector<SkipCounts> perRay(rays.size());
+  parallel(rays.size(), 64, [&](std::size_t begin, std::size_t end) {
+    for (std::size_t i = begin; i < end; ++i)
+    {
+      perRay[i] = walkLikeTheShader(bvh, rays[i].ray, rays[i].last, rays[i].end, config);
+    }
+  });
   SkipCounts total;
-  for (const CostRay& r : rays)
+  for (const SkipCounts& c : perRay)
   {
-    total += walkLikeTheShader(bvh, r.ray, r.last, r.end, config);
+    total += c;
   }
   return total;
 }
@@ -272,7 +281,8 @@ RegionChoice RegionSizeChooser::choose(const VolumeView& view, const ActivityPar
       computeRayEnds(view, endTable, rays, this->Parallel, &it->second.bvh());
       endsSet = true;
     }
-    RegionChoice::Candidate c{ size, tight, countRays(it->second.bvh(), rays, config.loop), 0.0 };
+    RegionChoice::Candidate c{ size, tight,
+      countRays(it->second.bvh(), rays, config.loop, this->Parallel), 0.0 };
     c.cost = c.counts.samples + config.nodeWeight * c.counts.nodes;
     if (choice.size == 0 || c.cost < best)
     {

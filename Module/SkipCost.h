@@ -111,9 +111,10 @@ struct CostRay
 void computeRayEnds(const VolumeView& volume, const OpacityTable* table, std::vector<CostRay>& rays,
   const ParallelFor& parallel = threadParallelFor(), const LinearBvh* skip = nullptr);
 
-/// Sums walkLikeTheShader over `rays`.
+/// Sums walkLikeTheShader over `rays` (the rays run by `parallel`; the sum
+/// is over whole numbers, so it does not depend on the threads).
 SkipCounts countRays(const LinearBvh& bvh, const std::vector<CostRay>& rays,
-  const SkipLoopConfig& config);
+  const SkipLoopConfig& config, const ParallelFor& parallel = serialFor());
 
 /// What the region-size cost model weighs.
 struct RegionChoiceConfig

@@ -11,12 +11,14 @@ set(private_sources
   vtkBVHVolumeCostModel.cxx
   vtkBVHVolumeLattice.cxx
   vtkBVHVolumeMapperInput.cxx
-  vtkBVHVolumeNodeTextures.cxx)
+  vtkBVHVolumeNodeTextures.cxx
+  vtkBVHVolumeThreads.cxx)
 set(private_headers
   vtkBVHVolumeActivity.h
   vtkBVHVolumeCostModel.h
   vtkBVHVolumeLattice.h
-  vtkBVHVolumeNodeTextures.h)
+  vtkBVHVolumeNodeTextures.h
+  vtkBVHVolumeThreads.h)
 
 # GLSL snippets become C strings (vtkBVHVolumeQueryFS etc.).
 set(shader_files

@@ -6,6 +6,7 @@
 #include "vtkBVHVolumeLattice.h"
 #include "vtkBVHVolumeNodeTextures.h"
 #include "vtkBVHVolumeShaderPass.h"
+#include "vtkBVHVolumeThreads.h"
 
 #include "vtkDataArray.h"
 #include "vtkImageData.h"
@@ -14,7 +15,6 @@
 #include "vtkOpenGLRenderWindow.h"
 #include "vtkPointData.h"
 #include "vtkRenderer.h"
-#include "vtkSMPTools.h"
 #include "vtkShaderProgram.h"
 #include "vtkTextureObject.h"
 #include "vtkVolume.h"
@@ -41,26 +41,19 @@ double msSince(std::chrono::steady_clock::time_point t0)
     .count();
 }
 
-/// The core's parallel loops, run by vtkSMPTools.
-bvhv::ParallelFor smpParallelFor()
-{
-  return [](std::size_t n, std::size_t grain, const bvhv::RangeBody& body) {
-    vtkSMPTools::For(0, static_cast<vtkIdType>(n), static_cast<vtkIdType>(std::max<std::size_t>(grain, 1)),
-      [&body](vtkIdType begin, vtkIdType end) {
-        body(static_cast<std::size_t>(begin), static_cast<std::size_t>(end));
-      });
-  };
-}
-
 } // namespace
 
 class vtkBVHVolumeMapper::vtkInternals
 {
 public:
-  vtkInternals()
-    : Skipper(smpParallelFor())
+  explicit vtkInternals(const int* threading)
+    : Parallel(bvhv::rendering::mapperParallelFor(threading))
+    , Skipper(Parallel)
+    , Cost{ Parallel }
   {
   }
+
+  bvhv::ParallelFor Parallel; // Threading's loop
 
   bvhv::EmptySpaceSkipper Skipper;
   vtkNew<vtkBVHVolumeShaderPass> Pass;
@@ -77,7 +70,7 @@ public:
   std::string ActivityKey;
 
   // The region-size cost model (RegionSizeByCost).
-  bvhv::rendering::RegionSizeCost Cost{ smpParallelFor() };
+  bvhv::rendering::RegionSizeCost Cost;
 
   // The node texture of each GL context (a mapper shown in several
   // windows); NodeTexture is this frame's.
@@ -114,7 +107,7 @@ public:
 
 //------------------------------------------------------------------------------
 vtkBVHVolumeMapper::vtkBVHVolumeMapper()
-  : Internals(new vtkInternals)
+  : Internals(new vtkInternals(&this->Threading))
 {
   this->Internals->Pass->SetOwner(this);
 }
@@ -288,7 +281,7 @@ bool vtkBVHVolumeMapper::UpdateRegionGrid(
     bvhv::RegionGridConfig config;
     config.regionSize = glm::ivec3(gridSize);
     config.apron = apron;
-    in.Skipper.setRegionGrid(bvhv::RegionGrid::build(view, config, smpParallelFor()));
+    in.Skipper.setRegionGrid(bvhv::RegionGrid::build(view, config, in.Parallel));
     ++this->RegionGridBuilds;
   }
   this->LastRegionGridTime = msSince(t0);
@@ -539,6 +532,13 @@ void vtkBVHVolumeMapper::GPURender(vtkRenderer* ren, vtkVolume* vol)
 }
 
 //------------------------------------------------------------------------------
+const char* vtkBVHVolumeMapper::GetThreadingDescription()
+{
+  this->ThreadingDescription = bvhv::rendering::threadingDescription(this->Threading);
+  return this->ThreadingDescription.c_str();
+}
+
+//------------------------------------------------------------------------------
 void vtkBVHVolumeMapper::PrintSelf(ostream& os, vtkIndent indent)
 {
   this->Superclass::PrintSelf(os, indent);
@@ -556,6 +556,8 @@ void vtkBVHVolumeMapper::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "TightBoxes: " << this->TightBoxes << " (active " << this->TightBoxesActive
      << ")\n";
   os << indent << "MaxActiveFraction: " << this->MaxActiveFraction << "\n";
+  os << indent << "Threading: " << (this->Threading == THREADING_AUTO ? "AUTO" : "VTK_SMP")
+     << " (" << this->GetThreadingDescription() << ")\n";
   os << indent << "DiagnosticMode: " << this->DiagnosticMode << "\n";
   os << indent << "InLoopRequery: " << this->InLoopRequery << "\n";
   os << indent << "IntervalsPerQuery: " << this->IntervalsPerQuery << "\n";

@@ -56,6 +56,12 @@ public:
     GREEDY_BOXES = 1 ///< ours: greedy non-cubic boxes (fewer, built faster)
   };
 
+  enum ThreadingModes
+  {
+    THREADING_AUTO = 0,   ///< vtkSMPTools unless its backend is Sequential; then own std::threads
+    THREADING_VTK_SMP = 1 ///< always vtkSMPTools, whatever its backend (Sequential: one thread)
+  };
+
   enum DiagnosticModes
   {
     DIAGNOSTIC_OFF = 0,
@@ -148,6 +154,23 @@ public:
   /// this fraction of the regions active (default 0.9).
   vtkSetClampMacro(MaxActiveFraction, double, 0.0, 1.0);
   vtkGetMacro(MaxActiveFraction, double);
+  ///@}
+
+  ///@{
+  /// What runs the CPU passes (region grid, activity, clustering, BVH, the
+  /// cost model's counts). THREADING_AUTO (default): vtkSMPTools when its
+  /// backend is a parallel one (STDThread, TBB, OpenMP, with its thread
+  /// count); when it is Sequential, the default of VTK's own builds
+  /// (Debian's VTK, ParaView's, the Python wheels), a std::thread loop over
+  /// the hardware's threads, so a TF edit does not rebuild on one core.
+  /// THREADING_VTK_SMP: always vtkSMPTools (Sequential: one thread). The
+  /// backend is looked up at every pass; the results are the same either
+  /// way. ThreadingDescription says what runs them now.
+  vtkSetClampMacro(Threading, int, THREADING_AUTO, THREADING_VTK_SMP);
+  vtkGetMacro(Threading, int);
+  void SetThreadingToAuto() { this->SetThreading(THREADING_AUTO); }
+  void SetThreadingToVTKSMP() { this->SetThreading(THREADING_VTK_SMP); }
+  const char* GetThreadingDescription();
   ///@}
 
   ///@{
@@ -306,6 +329,8 @@ protected:
   int WholeVolumeExtent[6] = { 0, -1, 0, -1, 0, -1 };
   bool WholeVolumeLatticeActive = false;
 
+  int Threading = THREADING_AUTO;
+  std::string ThreadingDescription;
   bool SkippingActive = false;
   std::string SkippingStatus = "not rendered yet";
   int EffectiveRegionSize[3] = { 0, 0, 0 };

@@ -29,9 +29,10 @@ set_tests_properties(LosslessStepJumps PROPERTIES LABELS rendering TIMEOUT 900
   ENVIRONMENT "BVHV_JUMP_MODE=0;BVHV_LOSSLESS_BOUND=0")
 
 # Stiff and extreme cases, bad input and lifecycle (issue 6): ESS on = ESS off
-# = stock on each, clear errors on bad input. One program; the test files are
-# listed in the order their tests run (Stiff, BadInput, Lifecycle).
-add_executable(TestStiffCases TestStiffCases.cxx TestBadInput.cxx TestLifecycle.cxx
+# = stock on each, clear errors on bad input; the Threading setting's loop.
+# One program; the test files are listed in the order their tests run
+# (Stiff, BadInput, Lifecycle, Threading).
+add_executable(TestStiffCases TestStiffCases.cxx TestBadInput.cxx TestLifecycle.cxx TestThreading.cxx
   StiffCaseHelpers.cxx StiffCaseHelpers.h RenderHelpers.h)
 target_link_libraries(TestStiffCases PRIVATE
   BVHVolume::Rendering BVHVolumeTestData GTest::gtest GTest::gtest_main
