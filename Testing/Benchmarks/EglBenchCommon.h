@@ -167,6 +167,7 @@ struct VariantSpec
   bool viewOrder = false; // BVHV_VIEW_ORDER=1
   bool costModel = false; // RegionSizeByCost
   double nodeWeight = -1.0; // CostModelNodeWeight (-1: the default)
+  bool vtkSmp = false; // Threading THREADING_VTK_SMP (the default is AUTO)
 };
 
 /// false for an unknown setting.

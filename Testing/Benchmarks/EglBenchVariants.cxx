@@ -15,7 +15,9 @@
 // the node array re-laid near child first for each view), cm
 // (RegionSizeByCost: the cost model picks the region size per TF), wN
 // (CostModelNodeWeight N/100), qN (BVHV_QUERY_END=N: 0 = BVH queries run to
-// g_terminatePointMax, the rule before 2026-12-19; 1 = to the ray's exit).
+// g_terminatePointMax, the rule before 2026-12-19; 1 = to the ray's exit),
+// smp (Threading THREADING_VTK_SMP: the CPU passes on vtkSMPTools whatever
+// its backend; against base, what the own threads buy where it is Sequential).
 // With counts, the stock row carries the stock loop's samples and the
 // useful ones (positive opacity) of the first view: Testing/Benchmarks/floor.py
 // turns a table into each variant's distance from its sample floor.
@@ -58,6 +60,7 @@ bool parseVariant(const std::string& text, VariantSpec& v)
     else if (t == "walk") { v.walk = true; }
     else if (t == "empty") { v.empty = true; }
     else if (t == "cm") { v.costModel = true; }
+    else if (t == "smp") { v.vtkSmp = true; }
     else if (t.size() > 1 && t[0] == 'w') { v.costModel = true; v.nodeWeight = std::atof(num) / 100.0; }
     else if (t.size() > 1 && t[0] == 'j') { v.jump = std::atoi(num); }
     else if (t.size() > 1 && t[0] == 'n') { v.layout = std::atoi(num); }
@@ -144,6 +147,41 @@ void configure(vtkBVHVolumeMapper* m, const VariantSpec& v)
   m->SetExactSamplePositions(v.exact);
   m->SetInLoopRequery(v.requery);
   m->SetDiagnosticMode(v.walk ? vtkBVHVolumeMapper::DIAGNOSTIC_WALK_ONLY : 0);
+  m->SetThreading(v.vtkSmp ? vtkBVHVolumeMapper::THREADING_VTK_SMP : vtkBVHVolumeMapper::THREADING_AUTO);
+}
+
+/// The lines under a variant's row: what the mapper chose on this GL and host.
+void printNotes(vtkBVHVolumeMapper* m, const VariantSpec& v)
+{
+  if (v.layout > 0 && m->GetSkippingActive() && m->GetNodeLayoutActive() != v.layout)
+  {
+    std::printf("(%s: node layout %d asked, %d used)\n", v.name.c_str(), v.layout,
+      m->GetNodeLayoutActive());
+  }
+  if (v.name == "base" && m->GetSkippingActive())
+  {
+    // What the defaults chose on this GL (binade-run jumps need
+    // GL_ARB_shader_bit_encoding; one-texel nodes need 16-bit bounds).
+    std::printf("(base: jump coding %d, node layout %d; region grid %.1f ms, %lld built; "
+                "CPU passes on %s)\n",
+      m->GetJumpCodingActive(), m->GetNodeLayoutActive(), m->GetLastRegionGridTime(),
+      static_cast<long long>(m->GetRegionGridBuilds()), m->GetThreadingDescription());
+  }
+  if (v.vtkSmp && m->GetSkippingActive())
+  {
+    std::printf("(%s: region grid %.1f ms, %lld built; CPU passes on %s)\n", v.name.c_str(),
+      m->GetLastRegionGridTime(), static_cast<long long>(m->GetRegionGridBuilds()),
+      m->GetThreadingDescription());
+  }
+  if (v.costModel && m->GetSkippingActive())
+  {
+    std::printf("(%s: the cost model chose %d^3 in %.1f ms; it estimated %.0f samples and "
+                "%.0f node visits for the first view; the renderer's region grid %.1f ms, "
+                "%lld built)\n",
+      v.name.c_str(), m->GetEffectiveRegionSize()[0], m->GetLastRegionChoiceTime(),
+      m->GetEstimatedSamples(), m->GetEstimatedNodeVisits(), m->GetLastRegionGridTime(),
+      static_cast<long long>(m->GetRegionGridBuilds()));
+  }
 }
 
 void variantSweep(Bench& bench, const std::vector<Loaded>& volumes,
@@ -203,28 +241,7 @@ void variantSweep(Bench& bench, const std::vector<Loaded>& volumes,
         visited.c_str(), needed.c_str(), intervals.c_str(),
         m->GetLastActivityTime() + m->GetLastClusteringTime() + m->GetLastBVHBuildTime() +
           m->GetLastUploadTime());
-      if (v.layout > 0 && m->GetSkippingActive() && m->GetNodeLayoutActive() != v.layout)
-      {
-        std::printf("(%s: node layout %d asked, %d used)\n", v.name.c_str(), v.layout,
-          m->GetNodeLayoutActive());
-      }
-      if (v.name == "base" && m->GetSkippingActive())
-      {
-        // What the defaults chose on this GL (binade-run jumps need
-        // GL_ARB_shader_bit_encoding; one-texel nodes need 16-bit bounds).
-        std::printf("(base: jump coding %d, node layout %d; region grid %.1f ms, %lld built)\n",
-          m->GetJumpCodingActive(), m->GetNodeLayoutActive(), m->GetLastRegionGridTime(),
-          static_cast<long long>(m->GetRegionGridBuilds()));
-      }
-      if (v.costModel && m->GetSkippingActive())
-      {
-        std::printf("(%s: the cost model chose %d^3 in %.1f ms; it estimated %.0f samples and "
-                    "%.0f node visits for the first view; the renderer's region grid %.1f ms, "
-                    "%lld built)\n",
-          v.name.c_str(), m->GetEffectiveRegionSize()[0], m->GetLastRegionChoiceTime(),
-          m->GetEstimatedSamples(), m->GetEstimatedNodeVisits(), m->GetLastRegionGridTime(),
-          static_cast<long long>(m->GetRegionGridBuilds()));
-      }
+      printNotes(m, v);
       std::fflush(stdout);
       m->ReleaseGraphicsResources(bench.window);
       for (const char* probe : { "BVHV_JUMP_MODE", "BVHV_VIEW_ORDER", "BVHV_NODE_LAYOUT", "BVHV_QUERY_END" })
