@@ -283,6 +283,7 @@ def mapper_stats(m):
         "times (ms)      : region grid %.3f, activity %.3f, clustering %.3f, BVH %.3f, upload %.3f" % (
             m.GetLastRegionGridTime(), m.GetLastActivityTime(), m.GetLastClusteringTime(),
             m.GetLastBVHBuildTime(), m.GetLastUploadTime()),
+        "CPU passes on   : %s" % m.GetThreadingDescription(),
         "passes          : region grid %d, activity %d, clustering %d, BVH %d, uploads %d" % (
             m.GetRegionGridBuilds(), m.GetActivityPasses(), m.GetClusteringPasses(),
             m.GetBVHBuilds(), m.GetBVHUploads()),
