@@ -20,15 +20,12 @@ import statistics
 import sys
 import time
 
-from vtkmodules.vtkRenderingCore import vtkRenderer, vtkRenderWindow, vtkVolume
 import vtkmodules.vtkRenderingOpenGL2  # noqa: F401
 import vtkmodules.vtkRenderingVolumeOpenGL2  # noqa: F401
 
-import bvhvolume
-
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from bvhv_bench_lib.common import DATA, EDIT_SHIFT, VOLUMES  # noqa: E402
-from bench_mapper import read, transfer  # noqa: E402
+from bench_mapper import edit_scene, read, transfer  # noqa: E402
 
 
 def main():
@@ -49,27 +46,8 @@ def main():
         fname, start, full, alpha = VOLUMES[name]
         image = read(os.path.join(DATA, fname))
         lo, hi = image.GetScalarRange()
-        window = vtkRenderWindow()
-        window.SetOffScreenRendering(1)
-        window.SetMultiSamples(0)
-        window.SetSize(args.size, args.size)
-        ren = vtkRenderer()
-        window.AddRenderer(ren)
-        runs = {}
-        for cost in (False, True):
-            m = bvhvolume.vtkBVHVolumeMapper()
-            m.SetInputData(image)
-            m.SetRegionSize(0)
-            m.SetRegionSizeByCost(cost)
-            v = vtkVolume()
-            v.SetMapper(m)
-            v.SetProperty(transfer(lo, hi, start, full, alpha))
-            v.VisibilityOff()
-            ren.AddVolume(v)
-            runs[cost] = (m, v, [], [])
-        ren.ResetCamera(image.GetBounds())  # the volumes are hidden: bounds of none
-        ren.GetActiveCamera().Azimuth(30)
-        ren.GetActiveCamera().Elevation(20)
+        window, pair = edit_scene(image, args.size, transfer(lo, hi, start, full, alpha))
+        runs = {cost: (m, v, [], []) for cost, (m, v) in pair.items()}
         for cost in (False, True):
             m, v, _, _ = runs[cost]
             v.VisibilityOn()

@@ -130,6 +130,37 @@ class Bench:
         return total
 
 
+def edit_scene(image, size, prop):
+    """The edit benchmarks' scene: an offscreen `size`² window whose renderer
+    holds two hidden vtkVolumes of `image` with property `prop`, rendered by
+    a vtkBVHVolumeMapper with the automatic region size (False) and one with
+    the cost model on (True); the camera on the image's bounds at azimuth
+    30, elevation 20. Returns the window and {cost: (mapper, volume)}; show
+    one volume at a time to render it."""
+    window = vtkRenderWindow()
+    window.SetOffScreenRendering(1)
+    window.SetMultiSamples(0)
+    window.SetSize(size, size)
+    ren = vtkRenderer()
+    window.AddRenderer(ren)
+    pair = {}
+    for cost in (False, True):
+        m = bvhvolume.vtkBVHVolumeMapper()
+        m.SetInputData(image)
+        m.SetRegionSize(0)
+        m.SetRegionSizeByCost(cost)
+        v = vtkVolume()
+        v.SetMapper(m)
+        v.SetProperty(prop)
+        v.VisibilityOff()
+        ren.AddVolume(v)
+        pair[cost] = (m, v)
+    ren.ResetCamera(image.GetBounds())  # the volumes are hidden: bounds of none
+    ren.GetActiveCamera().Azimuth(30)
+    ren.GetActiveCamera().Elevation(20)
+    return window, pair
+
+
 def max_diff(a, b):
     return max((abs(x - y) for x, y in zip(a, b)), default=0)
 

@@ -25,7 +25,6 @@ import statistics
 import sys
 
 from vtkmodules.vtkCommonCore import vtkSMPTools
-from vtkmodules.vtkRenderingCore import vtkRenderer, vtkRenderWindow, vtkVolume
 import vtkmodules.vtkRenderingOpenGL2  # noqa: F401
 import vtkmodules.vtkRenderingVolumeOpenGL2  # noqa: F401
 
@@ -33,7 +32,7 @@ import bvhvolume
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from bvhv_bench_lib.common import DATA, EDIT_SHIFT, VOLUMES  # noqa: E402
-from bench_mapper import read, transfer  # noqa: E402
+from bench_mapper import edit_scene, read, transfer  # noqa: E402
 
 MODES = (("auto", bvhvolume.vtkBVHVolumeMapper.THREADING_AUTO),
          ("vtk_smp", bvhvolume.vtkBVHVolumeMapper.THREADING_VTK_SMP))
@@ -43,29 +42,9 @@ def run_volume(name, args):
     fname, start, full, alpha = VOLUMES[name]
     image = read(os.path.join(DATA, fname))
     lo, hi = image.GetScalarRange()
-    window = vtkRenderWindow()
-    window.SetOffScreenRendering(1)
-    window.SetMultiSamples(0)
-    window.SetSize(args.size, args.size)
-    ren = vtkRenderer()
-    window.AddRenderer(ren)
     # "plain": the automatic region size (its own grid pass, rebuild);
     # "cost": the cost model on (its choice). One shown at a time.
-    pair = {}
-    for cost in (False, True):
-        m = bvhvolume.vtkBVHVolumeMapper()
-        m.SetInputData(image)
-        m.SetRegionSize(0)
-        m.SetRegionSizeByCost(cost)
-        v = vtkVolume()
-        v.SetMapper(m)
-        v.SetProperty(transfer(lo, hi, start, full, alpha))
-        v.VisibilityOff()
-        ren.AddVolume(v)
-        pair[cost] = (m, v)
-    ren.ResetCamera(image.GetBounds())
-    ren.GetActiveCamera().Azimuth(30)
-    ren.GetActiveCamera().Elevation(20)
+    window, pair = edit_scene(image, args.size, transfer(lo, hi, start, full, alpha))
 
     def render(cost, shift):
         m, v = pair[cost]
