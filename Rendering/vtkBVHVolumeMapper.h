@@ -165,7 +165,10 @@ public:
   /// the hardware's threads, so a TF edit does not rebuild on one core.
   /// THREADING_VTK_SMP: always vtkSMPTools (Sequential: one thread). The
   /// backend is looked up at every pass; the results are the same either
-  /// way. ThreadingDescription says what runs them now.
+  /// way. ThreadingDescription says what runs them now. Several MPI ranks
+  /// on one host (pvserver) each use all its hardware threads in AUTO, as
+  /// vtkSMPTools' STDThread backend does; THREADING_VTK_SMP with a
+  /// Sequential backend keeps each rank on one.
   vtkSetClampMacro(Threading, int, THREADING_AUTO, THREADING_VTK_SMP);
   vtkGetMacro(Threading, int);
   void SetThreadingToAuto() { this->SetThreading(THREADING_AUTO); }
