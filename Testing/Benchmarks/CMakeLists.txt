@@ -51,19 +51,11 @@ endif()
 # shown to catch a corrupted CSV. Needs matplotlib and scikit-image
 # (scripts/setup.sh installs them) and a display (scripts/test.sh: xvfb-run).
 if(BVHV_WRAP_PYTHON)
-  set(bench_pythonpath "${CMAKE_BINARY_DIR}/${BVHV_PYTHON_DESTINATION}")
-  if(BVHV_VTK_PYTHONPATH)
-    string(APPEND bench_pythonpath ":${BVHV_VTK_PYTHONPATH}")
-  endif()
-  set(bench_env "PYTHONPATH=${bench_pythonpath}" "BVHV_DATA_DIR=${BVHV_DATA_DIR}")
-  if(BVHV_VTK_LIBRARY_PATH)
-    list(APPEND bench_env "LD_LIBRARY_PATH=${BVHV_VTK_LIBRARY_PATH}")
-  endif()
   add_test(NAME Benchmarks.SuiteSmoke
     COMMAND "${Python3_EXECUTABLE}" "${CMAKE_CURRENT_SOURCE_DIR}/bvhv_bench_smoke.py"
       "${CMAKE_CURRENT_BINARY_DIR}/bench_smoke" --core-table "$<TARGET_FILE:bvhv_core_table>")
   set_tests_properties(Benchmarks.SuiteSmoke PROPERTIES LABELS "python;rendering;benchmark"
-    TIMEOUT 300 ENVIRONMENT "${bench_env}")
+    TIMEOUT 300 ENVIRONMENT "${BVHV_PYTHON_TEST_ENV}")
 endif()
 
 # floor.py (the floor table of a GPU variants run) on a table worked out by

@@ -8,17 +8,9 @@ if(TARGET bvhv_example)
   set_tests_properties(Examples.Cxx PROPERTIES LABELS "rendering" TIMEOUT 300)
 endif()
 if(BVHV_WRAP_PYTHON AND BVHV_BUILD_EXAMPLES)
-  set(pythonpath "${CMAKE_BINARY_DIR}/${BVHV_PYTHON_DESTINATION}")
-  if(BVHV_VTK_PYTHONPATH)
-    string(APPEND pythonpath ":${BVHV_VTK_PYTHONPATH}")
-  endif()
-  set(env "PYTHONPATH=${pythonpath}")
-  if(BVHV_VTK_LIBRARY_PATH)
-    list(APPEND env "LD_LIBRARY_PATH=${BVHV_VTK_LIBRARY_PATH}")
-  endif()
   add_test(NAME Examples.RenderPng COMMAND "${Python3_EXECUTABLE}"
     "${PROJECT_SOURCE_DIR}/Examples/render_png.py" --volume "${BVHV_DATA_DIR}/stent.mha"
     --size 128 --frames 2 --out "${out}/render_png" --max-diff 0)
   set_tests_properties(Examples.RenderPng PROPERTIES LABELS "python;rendering" TIMEOUT 300
-    ENVIRONMENT "${env}")
+    ENVIRONMENT "${BVHV_PYTHON_TEST_ENV}")
 endif()

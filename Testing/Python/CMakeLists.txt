@@ -3,16 +3,7 @@
 if(NOT BVHV_WRAP_PYTHON)
   return()
 endif()
-set(BVHV_VTK_PYTHONPATH "" CACHE PATH "Extra PYTHONPATH for VTK's Python modules (a private VTK prefix)")
-set(BVHV_VTK_LIBRARY_PATH "" CACHE PATH "Extra LD_LIBRARY_PATH for VTK's libraries (a private VTK prefix)")
-set(pythonpath "${CMAKE_BINARY_DIR}/${BVHV_PYTHON_DESTINATION}")
-if(BVHV_VTK_PYTHONPATH)
-  string(APPEND pythonpath ":${BVHV_VTK_PYTHONPATH}")
-endif()
-set(env "PYTHONPATH=${pythonpath}" "BVHV_DATA_DIR=${BVHV_DATA_DIR}")
-if(BVHV_VTK_LIBRARY_PATH)
-  list(APPEND env "LD_LIBRARY_PATH=${BVHV_VTK_LIBRARY_PATH}")
-endif()
+set(env ${BVHV_PYTHON_TEST_ENV}) # Testing/CMakeLists.txt
 add_test(NAME Python.API COMMAND "${Python3_EXECUTABLE}" "${CMAKE_CURRENT_SOURCE_DIR}/TestBVHVolumeAPI.py")
 set_tests_properties(Python.API PROPERTIES LABELS "python;rendering" TIMEOUT 600 ENVIRONMENT "${env}")
 # WholeVolumeExtent: two pieces rendered apart and composited = the whole volume.
