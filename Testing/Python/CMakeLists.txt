@@ -6,6 +6,9 @@ endif()
 set(env ${BVHV_PYTHON_TEST_ENV}) # Testing/CMakeLists.txt
 add_test(NAME Python.API COMMAND "${Python3_EXECUTABLE}" "${CMAKE_CURRENT_SOURCE_DIR}/TestBVHVolumeAPI.py")
 set_tests_properties(Python.API PROPERTIES LABELS "python;rendering" TIMEOUT 600 ENVIRONMENT "${env}")
+# Threading: the CPU passes under vtkSMPTools' Sequential and STDThread backends.
+add_test(NAME Python.Threading COMMAND "${Python3_EXECUTABLE}" "${CMAKE_CURRENT_SOURCE_DIR}/TestBVHVolumeThreading.py")
+set_tests_properties(Python.Threading PROPERTIES LABELS "python;rendering" TIMEOUT 600 ENVIRONMENT "${env}")
 # WholeVolumeExtent: two pieces rendered apart and composited = the whole volume.
 add_test(NAME Python.WholeVolumeLattice
   COMMAND "${Python3_EXECUTABLE}" "${CMAKE_CURRENT_SOURCE_DIR}/TestWholeVolumeLattice.py")

@@ -12,7 +12,7 @@ import os
 import sys
 import unittest
 
-from vtkmodules.vtkCommonCore import vtkFloatArray, vtkLongLongArray, vtkObject, vtkSMPTools
+from vtkmodules.vtkCommonCore import vtkFloatArray, vtkLongLongArray, vtkObject
 from vtkmodules.vtkCommonDataModel import vtkImageData, vtkPiecewiseFunction
 from vtkmodules.vtkIOImage import vtkMetaImageReader
 from vtkmodules.vtkRenderingCore import (vtkCamera, vtkColorTransferFunction,
@@ -394,53 +394,6 @@ class Api(unittest.TestCase):
         scene.render()
         self.assertEqual(m.GetEffectiveRegionSize()[0], 16)
         self.assertLess(m.GetHostMemoryBytes(), host / 2)
-
-    def test_threading(self):
-        # Threading: AUTO (default) runs the CPU passes on the core's own
-        # threads where vtkSMPTools is Sequential (ParaView 5.11's VTK, the
-        # one this is most often built against) and on vtkSMPTools where its
-        # backend is parallel; VTK_SMP always on vtkSMPTools. Whatever runs
-        # them, the boxes, the BVH, the cost model's counts and the image are
-        # the same.
-        M = bvhvolume.vtkBVHVolumeMapper
-        self.assertEqual(M().GetThreading(), M.THREADING_AUTO)
-        before = vtkSMPTools.GetBackend()
-        prop = make_property(self.lo, self.hi)
-        ref = render(vtkOpenGLGPUVolumeRayCastMapper(), self.image, prop)
-        seen = {}
-        try:
-            for backend in ("Sequential", "STDThread"):
-                vtkSMPTools.SetBackend(backend)
-                if vtkSMPTools.GetBackend() != backend:
-                    continue  # not built into this VTK
-                for mode in (M.THREADING_AUTO, M.THREADING_VTK_SMP):
-                    for cost in (False, True):
-                        m = M()
-                        m.SetThreading(mode)
-                        m.SetRegionSize(0 if cost else 4)
-                        m.SetRegionSizeByCost(cost)
-                        text = m.GetThreadingDescription()
-                        own = mode == M.THREADING_AUTO and backend == "Sequential"
-                        self.assertEqual(text.startswith("own std::thread loop"), own, text)
-                        if not own:
-                            self.assertIn("vtkSMPTools (%s" % backend, text)
-                        scene = Scene(m, self.image, prop)
-                        im = scene.render()
-                        self.assertEqual(max_diff(im, ref), 0, text)
-                        # A data edit: the region grid again, on the same threads.
-                        self.image.GetPointData().GetScalars().Modified()
-                        self.assertEqual(max_diff(scene.render(), ref), 0, text)
-                        shape = (m.GetEffectiveRegionSize()[0], m.GetNumberOfActiveRegions(),
-                                 m.GetNumberOfClusters(), m.GetNumberOfBVHNodes(),
-                                 m.GetEstimatedSamples(), m.GetEstimatedNodeVisits())
-                        seen.setdefault(cost, set()).add(shape)
-                        print("threading %s, cost model %s: %s" % (
-                            "AUTO" if mode == M.THREADING_AUTO else "VTK_SMP", cost, text))
-        finally:
-            vtkSMPTools.SetBackend(before)
-        for cost, shapes in seen.items():
-            self.assertEqual(len(shapes), 1, "cost model %s: %s" % (cost, shapes))
-        self.assertIn("Threading: AUTO", str(M()))
 
     def test_jump_coding(self):
         # Exact jumps in whole-binade runs are the default where the context
