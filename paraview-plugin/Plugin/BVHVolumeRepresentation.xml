@@ -193,6 +193,35 @@
           value gives the same image.
         </Documentation>
       </IntVectorProperty>
+      <IntVectorProperty name="Threading"
+                         label="CPU Threading"
+                         command="SetThreading"
+                         number_of_elements="1"
+                         default_values="0"
+                         panel_visibility="advanced">
+        <EnumerationDomain name="enum">
+          <Entry value="0" text="Auto" />
+          <Entry value="1" text="VTK SMP" />
+        </EnumerationDomain>
+        <Documentation>
+          What runs the CPU passes (region grid, activity, clustering, BVH,
+          the cost model's counts). Auto (default): vtkSMPTools when its
+          backend is parallel, else the mapper's own threads over all the
+          hardware threads (ParaView's VTK ships the Sequential backend).
+          VTK SMP: always vtkSMPTools, so with the Sequential backend each
+          process uses one core (several pvserver ranks on one host). The
+          same image either way; Threading Description says what runs.
+        </Documentation>
+      </IntVectorProperty>
+      <StringVectorProperty name="ThreadingDescription"
+                            label="Threading Description"
+                            command="GetThreadingDescription"
+                            information_only="1"
+                            panel_visibility="advanced">
+        <Documentation>
+          What runs the mapper's CPU passes on the rendering process.
+        </Documentation>
+      </StringVectorProperty>
       <IntVectorProperty name="WholeVolumeLattice"
                          label="Whole-Volume Sample Lattice"
                          command="SetWholeVolumeLattice"
@@ -465,6 +494,8 @@
             <Property name="DiagnosticScale" />
             <Property name="InLoopRequery" />
             <Property name="IntervalsPerQuery" />
+            <Property name="Threading" />
+            <Property name="ThreadingDescription" />
             <Property name="WholeVolumeLattice" />
             <Property name="PrintStatistics" />
             <Hints>

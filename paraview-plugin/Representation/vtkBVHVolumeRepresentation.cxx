@@ -263,6 +263,7 @@ BVHV_FORWARD(int, DiagnosticMode)
 BVHV_FORWARD(double, DiagnosticScale)
 BVHV_FORWARD(int, InLoopRequery)
 BVHV_FORWARD(int, IntervalsPerQuery)
+BVHV_FORWARD(int, Threading)
 #undef BVHV_FORWARD
 
 //------------------------------------------------------------------------------
@@ -319,6 +320,13 @@ const char* vtkBVHVolumeRepresentation::GetSkippingStatus()
 {
   auto mapper = this->GetBVHMapper();
   return mapper ? mapper->GetSkippingStatus() : "";
+}
+
+//------------------------------------------------------------------------------
+const char* vtkBVHVolumeRepresentation::GetThreadingDescription()
+{
+  auto mapper = this->GetBVHMapper();
+  return mapper ? mapper->GetThreadingDescription() : "";
 }
 
 //------------------------------------------------------------------------------

@@ -62,6 +62,8 @@ public:
   int GetInLoopRequery();
   void SetIntervalsPerQuery(int value);
   int GetIntervalsPerQuery();
+  void SetThreading(int value);
+  int GetThreading();
   ///@}
 
   ///@{
@@ -97,6 +99,10 @@ public:
   /// root when pulled by a client).
   int GetSkippingActive();
   const char* GetSkippingStatus();
+  /// What runs the mapper's CPU passes on this process (its Threading
+  /// setting and vtkSMPTools' backend, e.g. "own std::thread loop (16
+  /// threads; vtkSMPTools is Sequential)").
+  const char* GetThreadingDescription();
   int* GetEffectiveRegionSize() VTK_SIZEHINT(3);
   vtkIdType GetNumberOfRegions();
   vtkIdType GetNumberOfActiveRegions();

@@ -5,7 +5,10 @@ same vtkVolumeProperty inputs (ParaView's own colour and opacity transfer
 function objects) through a standalone vtkBVHVolumeMapper (the bvhvolume
 Python package, no ParaView) and requires the same regions, active regions,
 clusters and BVH nodes. Also checks LastRebuildTime = activity + clustering
-+ BVH build and that the counters move with renders.
++ BVH build and that the counters move with renders, and that the Threading
+property reaches the mapper: ThreadingDescription names the mapper's own
+threads in Auto under a Sequential vtkSMPTools backend (ParaView's) and
+vtkSMPTools in VTK SMP, with the same boxes either way.
 """
 import os
 import sys
@@ -91,4 +94,48 @@ c.check(s2["NumberOfRenders"] > s["NumberOfRenders"], "NumberOfRenders %s -> %s"
 c.check(s2["ActivityPasses"] == s["ActivityPasses"] and s2["ClusteringPasses"] == s["ClusteringPasses"],
         "re-render of an unchanged scene runs no pass (%s/%s)" % (s2["ActivityPasses"], s2["ClusteringPasses"]))
 
+# Threading: the property reaches the mapper; the boxes do not change.
+from vtkmodules.vtkCommonCore import vtkSMPTools  # noqa: E402
+backend = vtkSMPTools.GetBackend()
+
+
+def threading_description():
+    display.UpdatePropertyInformation()
+    return display.GetPropertyValue("ThreadingDescription")
+
+
+auto = threading_description()
+print("vtkSMPTools backend %s; Threading %s: %s" % (backend, display.Threading, auto))
+c.check(display.Threading == "Auto", "Threading is Auto by default (%s)" % display.Threading)
+expect_own = backend == "Sequential"
+c.check(auto.startswith("own std::thread loop") == expect_own,
+        "Auto under the %s backend: '%s'" % (backend, auto))
+
+
+def ramp(start):
+    """An opacity ramp from start (fraction of the range): an edit reruns every pass."""
+    return [rng[0], 0.0, 0.5, 0.0, rng[0] + start * (rng[1] - rng[0]), 0.0, 0.5, 0.0,
+            rng[1], 0.8, 0.5, 0.0]
+
+
+def render_ramp(start):
+    before = T.stats(display)["ActivityPasses"]
+    pwf.Points = ramp(start)
+    simple.Render(view)
+    after = T.stats(display)
+    c.check(after["ActivityPasses"] > before, "the opacity edit to %.2f ran the passes" % start)
+    return after
+
+
+display.Threading = "VTK SMP"
+s3 = render_ramp(0.3)
+smp = threading_description()
+print("Threading VTK SMP: %s;" % smp, T.format_stats(s3))
+c.check(smp.startswith("vtkSMPTools (%s" % backend), "VTK SMP: '%s'" % smp)
+display.Threading = "Auto"
+render_ramp(0.5)
+s4 = render_ramp(0.3)
+print("Threading Auto: %s;" % threading_description(), T.format_stats(s4))
+for key in ("NumberOfActiveRegions", "NumberOfClusters", "NumberOfBVHNodes"):
+    c.check(s3[key] == s4[key], "%s: VTK SMP %s, Auto %s" % (key, s3[key], s4[key]))
 c.finish()
