@@ -23,6 +23,7 @@ A=np.array(A)/1e6; y=np.array(y)
 coef=np.linalg.lstsq(A,y,rcond=None)[0]
 print("3-param ms per M samples / M nodes / M intervals:", np.round(coef,2))
 c2=np.linalg.lstsq(A[:,:2],y,rcond=None)[0]; print("2-param ms per M samples / M nodes:", np.round(c2,2))
+print("node weight in samples (CostModelNodeWeight) = %.2f" % (c2[1]/c2[0]))
 for (v,var),yy,p3,p2 in zip(lab,y,A@coef,A[:,:2]@c2):
     print(f"  {v:10s} {var:4s} measured {yy:7.1f} ms vs 8^3; 3-param {p3:7.1f}; 2-param {p2:7.1f}")
 for v in vols:
