@@ -112,15 +112,11 @@ c.check(auto.startswith("own std::thread loop") == expect_own,
         "Auto under the %s backend: '%s'" % (backend, auto))
 
 
-def ramp(start):
-    """An opacity ramp from start (fraction of the range): an edit reruns every pass."""
-    return [rng[0], 0.0, 0.5, 0.0, rng[0] + start * (rng[1] - rng[0]), 0.0, 0.5, 0.0,
-            rng[1], 0.8, 0.5, 0.0]
-
-
 def render_ramp(start):
+    """An opacity ramp from start (fraction of the range) to 0.8 at the top:
+    an edit that reruns every pass."""
     before = T.stats(display)["ActivityPasses"]
-    pwf.Points = ramp(start)
+    T.set_tf(display, name, start, 1.0, scalar_range=rng)
     simple.Render(view)
     after = T.stats(display)
     c.check(after["ActivityPasses"] > before, "the opacity edit to %.2f ran the passes" % start)
