@@ -5,7 +5,10 @@
 #include "vtkSMPTools.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cstring>
+#include <exception>
+#include <mutex>
 #include <thread>
 
 namespace bvhv
@@ -42,11 +45,38 @@ ParallelFor mapperParallelFor(const int* threading)
       own(n, grain, body);
       return;
     }
+    // vtkSMPTools' STDThread and OpenMP backends end the process when an
+    // exception leaves a chunk on a worker thread. So each chunk catches;
+    // the first exception stops the chunks that start after it and is
+    // rethrown here, on the calling thread, as threadParallelFor() does.
+    std::atomic<bool> failed{ false };
+    std::exception_ptr failure;
+    std::mutex failureMutex;
     vtkSMPTools::For(0, static_cast<vtkIdType>(n),
       static_cast<vtkIdType>(std::max<std::size_t>(grain, 1)),
-      [&body](vtkIdType begin, vtkIdType end) {
-        body(static_cast<std::size_t>(begin), static_cast<std::size_t>(end));
+      [&](vtkIdType begin, vtkIdType end) {
+        if (failed)
+        {
+          return;
+        }
+        try
+        {
+          body(static_cast<std::size_t>(begin), static_cast<std::size_t>(end));
+        }
+        catch (...)
+        {
+          const std::lock_guard<std::mutex> lock(failureMutex);
+          if (!failure)
+          {
+            failure = std::current_exception();
+          }
+          failed = true;
+        }
       });
+    if (failure)
+    {
+      std::rethrow_exception(failure);
+    }
   };
 }
 
@@ -59,8 +89,9 @@ std::string threadingDescription(int threading)
     return "own std::thread loop (" + std::to_string(ownThreadCount()) +
       " threads; vtkSMPTools is " + smp + ")";
   }
-  return "vtkSMPTools (" + smp + ", " +
-    std::to_string(vtkSMPTools::GetEstimatedNumberOfThreads()) + " threads)";
+  const int threads = vtkSMPTools::GetEstimatedNumberOfThreads();
+  return "vtkSMPTools (" + smp + ", " + std::to_string(threads) +
+    (threads == 1 ? " thread)" : " threads)");
 }
 
 } // namespace rendering

@@ -9,9 +9,12 @@
 
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <chrono>
+#include <iostream>
 #include <mutex>
 #include <set>
+#include <stdexcept>
 #include <string>
 #include <thread>
 
@@ -59,6 +62,59 @@ TEST(Threading, AutoUsesOwnThreadsWhereVTKSMPIsSequential)
       mode = m;
       EXPECT_GT(threadsUsed(loop), 1u);
       EXPECT_EQ(bvhv::rendering::threadingDescription(mode).rfind("vtkSMPTools (STDThread", 0), 0u);
+    }
+  }
+  vtkSMPTools::SetBackend(before.c_str());
+}
+
+// A chunk that throws ends the loop with that exception on the calling
+// thread, on every backend and in both modes; the process lives on (an
+// exception escaping a worker thread of vtkSMPTools' STDThread or OpenMP
+// backend would end it). Chunks not yet started when it is caught may be
+// skipped; the loop then returns without running the rest.
+TEST(Threading, AChunkExceptionReachesTheCaller)
+{
+  const std::string before = vtkSMPTools::GetBackend();
+  int mode = vtkBVHVolumeMapper::THREADING_AUTO;
+  const bvhv::ParallelFor loop = bvhv::rendering::mapperParallelFor(&mode);
+  for (const char* backend : { "Sequential", "STDThread", "TBB" })
+  {
+    vtkSMPTools::SetBackend(backend);
+    if (std::string(vtkSMPTools::GetBackend()) != backend)
+    {
+      continue; // not built into this VTK
+    }
+    std::cout << "backend " << backend << "\n";
+    for (int m : { vtkBVHVolumeMapper::THREADING_AUTO, vtkBVHVolumeMapper::THREADING_VTK_SMP })
+    {
+      mode = m;
+      std::atomic<int> ran{ 0 };
+      try
+      {
+        loop(64, 1, [&](std::size_t begin, std::size_t) {
+          ++ran;
+          std::this_thread::sleep_for(std::chrono::milliseconds(1));
+          if (begin == 5)
+          {
+            throw std::runtime_error("chunk 5");
+          }
+        });
+        ADD_FAILURE() << backend << " mode " << m << ": no exception reached the caller";
+      }
+      catch (const std::runtime_error& e)
+      {
+        EXPECT_STREQ(e.what(), "chunk 5") << backend << " mode " << m;
+      }
+      EXPECT_GE(ran.load(), 1) << backend << " mode " << m;
+      // The loop still works after a failure.
+      std::atomic<std::size_t> sum{ 0 };
+      loop(100, 7, [&](std::size_t begin, std::size_t end) {
+        for (std::size_t i = begin; i < end; ++i)
+        {
+          sum += i;
+        }
+      });
+      EXPECT_EQ(sum.load(), 4950u) << backend << " mode " << m;
     }
   }
   vtkSMPTools::SetBackend(before.c_str());
