@@ -135,11 +135,16 @@ def counters(m):
                 upload=m.GetBVHUploads())
 
 
-class Api(unittest.TestCase):
+class StentCase(unittest.TestCase):
+    """Tests on the stent volume: `image`, its scalar range `lo`, `hi`."""
+
     @classmethod
     def setUpClass(cls):
         cls.image = read_stent()
         cls.lo, cls.hi = cls.image.GetScalarRange()
+
+
+class Api(StentCase):
 
     def test_defaults_and_printself(self):
         m = bvhvolume.vtkBVHVolumeMapper()

@@ -12,14 +12,10 @@ from vtkmodules.vtkRenderingVolumeOpenGL2 import vtkOpenGLGPUVolumeRayCastMapper
 
 import bvhvolume
 
-from TestBVHVolumeAPI import Scene, make_property, max_diff, read_stent, render
+from TestBVHVolumeAPI import Scene, StentCase, make_property, max_diff, render
 
 
-class Threading(unittest.TestCase):
-    @classmethod
-    def setUpClass(cls):
-        cls.image = read_stent()
-        cls.lo, cls.hi = cls.image.GetScalarRange()
+class Threading(StentCase):
 
     def test_threading(self):
         # Threading: AUTO (default) runs the CPU passes on the core's own
