@@ -9,6 +9,9 @@ set_tests_properties(Python.API PROPERTIES LABELS "python;rendering" TIMEOUT 600
 # Threading: the CPU passes under vtkSMPTools' Sequential and STDThread backends.
 add_test(NAME Python.Threading COMMAND "${Python3_EXECUTABLE}" "${CMAKE_CURRENT_SOURCE_DIR}/TestBVHVolumeThreading.py")
 set_tests_properties(Python.Threading PROPERTIES LABELS "python;rendering" TIMEOUT 600 ENVIRONMENT "${env}")
+# Arrays: point and cell data, arrays picked by name and index, switched between renders.
+add_test(NAME Python.Arrays COMMAND "${Python3_EXECUTABLE}" "${CMAKE_CURRENT_SOURCE_DIR}/TestBVHVolumeArrays.py")
+set_tests_properties(Python.Arrays PROPERTIES LABELS "python;rendering" TIMEOUT 600 ENVIRONMENT "${env}")
 # WholeVolumeExtent: two pieces rendered apart and composited = the whole volume.
 add_test(NAME Python.WholeVolumeLattice
   COMMAND "${Python3_EXECUTABLE}" "${CMAKE_CURRENT_SOURCE_DIR}/TestWholeVolumeLattice.py")
