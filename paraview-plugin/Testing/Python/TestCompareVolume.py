@@ -2,7 +2,8 @@
 
 Real CT volume (cthead.mha, MetaImage reader), a transfer function that hides
 the air, composite blending with and without shading, isosurface blending,
-cropping, slice blending (no skipping there), and skipping off.
+cropping, slice blending (no skipping there), and skipping off; then a
+second point array and cell data, each coloured by name.
 """
 import os
 import time
@@ -69,5 +70,33 @@ display.SliceFunction.Normal = [0.0, 1.0, 0.3]
 ref, _ = render("Volume", BlendMode="Slice")
 bvh, _ = render("BVH Volume", BlendMode="Slice")
 c.image_equal("slice plane moved: BVH Volume vs Volume", bvh, ref)
+simple.Hide(reader, view)
+
+# Other arrays than the reader's one point array: a second point array
+# (Calculator: 2 x scalars + 5000, another range, so reading the first
+# array under its TF would show another image) and
+# cell data (Point Data to Cell Data: ParaView's volume mappers render cell
+# scalars in a texture of the cell dimensions). Each is coloured by name
+# (SelectScalarArray), with its own TF hiding the low values.
+calc = simple.Calculator(Input=reader, ResultArrayName="scaled", Function="2*%s+5000" % name)
+p2c = simple.PointDatatoCellData(Input=reader)
+for label, source, assoc, array in (("second point array", calc, "POINTS", "scaled"),
+                                    ("cell data", p2c, "CELLS", name)):
+    source.UpdatePipeline()
+    info = (source.PointData if assoc == "POINTS" else source.CellData)[array]
+    arange = info.GetRange()
+    display = simple.Show(source, view)
+    display.Representation = "Volume"
+    simple.ColorBy(display, (assoc, array))
+    T.set_tf(display, array, 0.15, 0.25, scalar_range=arange)
+    ref, _ = render("Volume", BlendMode="Composite", Shade=1)
+    bvh, _ = render("BVH Volume", EmptySpaceSkipping=1)
+    s = T.stats(display)
+    print("%s (%s '%s', range %s): %s" % (label, assoc, array, arange, T.format_stats(s)))
+    T.save_png(bvh, os.path.join(args.out, "cthead_%s_bvh.png" % label.replace(" ", "_")))
+    c.check(T.nonblack(ref) > 0.05, "%s: the reference image shows the volume" % label)
+    c.check(s["SkippingActive"] == 1, "%s: skipping active (%s)" % (label, s["SkippingStatus"]))
+    c.image_equal("%s: BVH Volume vs Volume" % label, bvh, ref)
+    simple.Hide(source, view)
 
 c.finish()
