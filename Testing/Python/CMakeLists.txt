@@ -12,6 +12,9 @@ set_tests_properties(Python.Threading PROPERTIES LABELS "python;rendering" TIMEO
 # Arrays: point and cell data, arrays picked by name and index, switched between renders.
 add_test(NAME Python.Arrays COMMAND "${Python3_EXECUTABLE}" "${CMAKE_CURRENT_SOURCE_DIR}/TestBVHVolumeArrays.py")
 set_tests_properties(Python.Arrays PROPERTIES LABELS "python;rendering" TIMEOUT 600 ENVIRONMENT "${env}")
+# Scenes: two volumes in one renderer (own / shared mapper, shared property, beside a stock mapper).
+add_test(NAME Python.Scenes COMMAND "${Python3_EXECUTABLE}" "${CMAKE_CURRENT_SOURCE_DIR}/TestBVHVolumeScenes.py")
+set_tests_properties(Python.Scenes PROPERTIES LABELS "python;rendering" TIMEOUT 600 ENVIRONMENT "${env}")
 # WholeVolumeExtent: two pieces rendered apart and composited = the whole volume.
 add_test(NAME Python.WholeVolumeLattice
   COMMAND "${Python3_EXECUTABLE}" "${CMAKE_CURRENT_SOURCE_DIR}/TestWholeVolumeLattice.py")
