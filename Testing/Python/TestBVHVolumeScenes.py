@@ -1,16 +1,24 @@
 # SPDX-License-Identifier: BSD-3-Clause
-"""Several volumes in one renderer: apart and overlapping, each with its own
-mapper or one mapper shared by two vtkVolumes with different transfer
-functions, one vtkVolumeProperty shared by both, and our mapper beside a
-stock one. Every frame equals the same scene drawn with stock mappers only
-(max diff 0, printed), and skipping is on.
+"""Scenes around the volume. Several volumes in one renderer: apart and
+overlapping, each with its own mapper or one mapper shared by two vtkVolumes
+with different transfer functions, one vtkVolumeProperty shared by both, and
+our mapper beside a stock one. A volume with a translucent sphere through it,
+with and without depth peeling for volumes (ParaView's render view peels by
+default; VTK's dual depth peeling pass then adds its own code to the volume
+shader). Inputs whose extent does not start at 0 (vtkExtractVOI's output, a
+shifted extent). Every frame equals the same scene drawn with stock mappers
+only (max diff 0, printed), and skipping is on.
 
   PYTHONPATH=build/vtk92/python xvfb-run -a /usr/bin/python3 Testing/Python/TestBVHVolumeScenes.py
 """
 import unittest
 
 from vtkmodules.vtkCommonCore import vtkUnsignedCharArray
-from vtkmodules.vtkRenderingCore import vtkRenderer, vtkRenderWindow, vtkVolume
+from vtkmodules.vtkCommonDataModel import vtkImageData
+from vtkmodules.vtkFiltersSources import vtkSphereSource
+from vtkmodules.vtkImagingCore import vtkExtractVOI
+from vtkmodules.vtkRenderingCore import (vtkActor, vtkPolyDataMapper, vtkRenderer,
+                                         vtkRenderWindow, vtkVolume)
 from vtkmodules.vtkRenderingVolumeOpenGL2 import vtkOpenGLGPUVolumeRayCastMapper
 
 import bvhvolume
@@ -33,9 +41,9 @@ class Scenes(StentCase):
         cls.renderer = vtkRenderer()
         cls.window.AddRenderer(cls.renderer)
 
-    def mapper(self, kind):
+    def mapper(self, kind, image=None):
         m = kind()
-        m.SetInputData(self.image)
+        m.SetInputData(image or self.image)
         m.SetAutoAdjustSampleDistances(0)
         m.SetSampleDistance(0.8)
         return m
@@ -45,6 +53,7 @@ class Scenes(StentCase):
         `kinds`; `count` frames from a fixed camera (the second one moved)."""
         ren = self.renderer
         ren.RemoveAllViewProps()
+        ren.SetUseDepthPeeling(0)
         props = [make_property(self.lo, self.hi, 0.3, 0.5, 0.3)]
         props.append(props[0] if shared_property else make_property(self.lo, self.hi, 0.1, 0.2, 0.05))
         mappers = [self.mapper(kinds[0])]
@@ -55,6 +64,11 @@ class Scenes(StentCase):
             v.SetProperty(props[i])
             v.SetPosition(offset * i, 0, 0)
             ren.AddVolume(v)
+        return self.orbit(count), mappers
+
+    def orbit(self, count):
+        """`count` frames from a fixed start camera, each next one turned 25 deg."""
+        ren = self.renderer
         cam = ren.GetActiveCamera()
         cam.SetPosition(0, 0, 1)
         cam.SetFocalPoint(0, 0, 0)
@@ -71,7 +85,49 @@ class Scenes(StentCase):
             px = vtkUnsignedCharArray()
             self.window.GetRGBACharPixelData(0, 0, SIZE - 1, SIZE - 1, 0, px)
             out.append(bytes(memoryview(px)))
-        return out, mappers
+        return out
+
+    def single(self, kind, image, peel=False, sphere=False):
+        """One volume of `image`; optionally a translucent sphere through its
+        centre and depth peeling (for volumes too) on."""
+        ren = self.renderer
+        ren.RemoveAllViewProps()
+        ren.SetUseDepthPeeling(peel)
+        ren.SetUseDepthPeelingForVolumes(peel)
+        ren.SetMaximumNumberOfPeels(8)
+        ren.SetOcclusionRatio(0.0)
+        m = self.mapper(kind, image)
+        v = vtkVolume()
+        v.SetMapper(m)
+        v.SetProperty(make_property(self.lo, self.hi))
+        ren.AddVolume(v)
+        if sphere:
+            src = vtkSphereSource()
+            src.SetCenter(image.GetCenter())
+            src.SetRadius(40)
+            src.SetThetaResolution(32)
+            src.SetPhiResolution(32)
+            pm = vtkPolyDataMapper()
+            pm.SetInputConnection(src.GetOutputPort())
+            a = vtkActor()
+            a.SetMapper(pm)
+            a.GetProperty().SetOpacity(0.4)
+            a.GetProperty().SetColor(0.2, 0.5, 1.0)
+            ren.AddActor(a)
+        return self.orbit(2), m
+
+    def check_single(self, label, image, **kw):
+        ref, _ = self.single(STOCK, image, **kw)
+        ims, m = self.single(OURS, image, **kw)
+        drawn = sum(1 for a in ref[0][3::4] if a)
+        diffs = [max_diff(a, b) for a, b in zip(ims, ref)]
+        print("%-44s frames max diff %s, %d pixels drawn; %s, %d of %d regions active" % (
+            label, diffs, drawn, m.GetSkippingStatus(), m.GetNumberOfActiveRegions(),
+            m.GetNumberOfRegions()))
+        self.assertGreater(drawn, 500, label)
+        self.assertEqual(diffs, [0] * len(diffs), label)
+        self.assertTrue(m.GetSkippingActive(), "%s: %s" % (label, m.GetSkippingStatus()))
+        return ref[0]
 
     def check(self, label, kinds, offset, **kw):
         ref, _ = self.frames((STOCK, STOCK), offset, **kw)
@@ -111,6 +167,31 @@ class Scenes(StentCase):
                 label = "%s + %s, %s" % (kinds[0].__name__[:9], kinds[1].__name__[:9],
                                          "one property" if shared else "two properties")
                 self.check(label, kinds, 50, shared_property=shared)
+
+    def test_translucent_geometry_and_depth_peeling(self):
+        plain = self.check_single("volume", self.image)
+        with_sphere = self.check_single("volume + translucent sphere", self.image, sphere=True)
+        peeled = self.check_single("volume + sphere, depth peeling for volumes", self.image,
+                                   peel=True, sphere=True)
+        # The sphere is drawn, and peeling changes how it blends with the volume.
+        self.assertGreater(max_diff(plain, with_sphere), 0)
+        self.assertGreater(max_diff(with_sphere, peeled), 0)
+        self.check_single("volume, depth peeling, no geometry", self.image, peel=True)
+
+    def test_extents_not_starting_at_zero(self):
+        voi = vtkExtractVOI()
+        voi.SetInputData(self.image)
+        voi.SetVOI(20, 110, 10, 120, 30, 230)
+        voi.Update()
+        sub = vtkImageData()
+        sub.DeepCopy(voi.GetOutput())
+        self.assertEqual(sub.GetExtent(), (20, 110, 10, 120, 30, 230))
+        self.check_single("vtkExtractVOI (20..110, 10..120, 30..230)", sub)
+        self.check_single("  with the sphere and depth peeling", sub, peel=True, sphere=True)
+        shifted = vtkImageData()
+        shifted.DeepCopy(self.image)
+        shifted.SetExtent(-64, 63, 100, 227, 7, 262)
+        self.check_single("extent (-64..63, 100..227, 7..262)", shifted)
 
 
 if __name__ == "__main__":
