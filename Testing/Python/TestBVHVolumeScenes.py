@@ -6,7 +6,8 @@ our mapper beside a stock one. A volume with a translucent sphere through it,
 with and without depth peeling for volumes (ParaView's render view peels by
 default; VTK's dual depth peeling pass then adds its own code to the volume
 shader). Inputs whose extent does not start at 0 (vtkExtractVOI's output, a
-shifted extent). Every frame equals the same scene drawn with stock mappers
+shifted extent). A multisampled window, RenderToImage (the colour and depth
+images) and ComputeNormalFromOpacity. Every frame equals the same scene drawn with stock mappers
 only (max diff 0, printed), and skipping is on.
 
   PYTHONPATH=build/vtk92/python xvfb-run -a /usr/bin/python3 Testing/Python/TestBVHVolumeScenes.py
@@ -192,6 +193,55 @@ class Scenes(StentCase):
         shifted.DeepCopy(self.image)
         shifted.SetExtent(-64, 63, 100, 227, 7, 262)
         self.check_single("extent (-64..63, 100..227, 7..262)", shifted)
+
+    def test_multisampling_render_to_image_normals_from_opacity(self):
+        from vtkmodules.util.numpy_support import vtk_to_numpy
+
+        def run(kind, samples=0, to_image=False, opacity_normals=False):
+            w = vtkRenderWindow()
+            w.SetOffScreenRendering(1)
+            w.SetMultiSamples(samples)
+            w.SetSize(SIZE, SIZE)
+            ren = vtkRenderer()
+            w.AddRenderer(ren)
+            m = self.mapper(kind)
+            m.SetRenderToImage(to_image)
+            prop = make_property(self.lo, self.hi)
+            if opacity_normals:
+                m.SetComputeNormalFromOpacity(True)
+                prop.ShadeOn()
+            v = vtkVolume()
+            v.SetMapper(m)
+            v.SetProperty(prop)
+            ren.AddVolume(v)
+            ren.ResetCamera()
+            ren.GetActiveCamera().Azimuth(30)
+            ren.ResetCameraClippingRange()
+            w.Render()
+            w.Render()
+            px = vtkUnsignedCharArray()
+            w.GetRGBACharPixelData(0, 0, SIZE - 1, SIZE - 1, 0, px)
+            images = [bytes(memoryview(px))]
+            if to_image:
+                for get in (m.GetColorImage, m.GetDepthImage):
+                    im = vtkImageData()
+                    get(im)
+                    images.append(vtk_to_numpy(im.GetPointData().GetScalars()).tobytes())
+            return images, m
+
+        cases = [("8x multisampled window", dict(samples=8)),
+                 ("RenderToImage: window, colour, depth", dict(to_image=True))]
+        if hasattr(STOCK, "SetComputeNormalFromOpacity"):  # VTK 9.2
+            cases.append(("ComputeNormalFromOpacity, shaded", dict(opacity_normals=True)))
+        for label, kw in cases:
+            ref, _ = run(STOCK, **kw)
+            ims, m = run(OURS, **kw)
+            diffs = [max_diff(a, b) for a, b in zip(ims, ref)]
+            print("%-44s max diff %s; %s" % (label, diffs, m.GetSkippingStatus()))
+            self.assertEqual(diffs, [0] * len(ref), label)
+            self.assertTrue(m.GetSkippingActive(), label)
+            shown = ref[1] if len(ref) > 1 else ref[0][3::4]
+            self.assertGreater(sum(1 for a in shown if a), 500, label)
 
 
 if __name__ == "__main__":
