@@ -2,13 +2,25 @@
 #include "vtkBVHVolumeRepresentation.h"
 
 #include "vtkBVHVolumeMapper.h"
+#include "vtkCellData.h"
+#include "vtkCellDataToPointData.h"
+#include "vtkColorTransferFunction.h"
 #include "vtkCommand.h"
+#include "vtkDataArray.h"
 #include "vtkImageData.h"
+#include "vtkImageMagnitude.h"
+#include "vtkInformation.h"
 #include "vtkMultiProcessController.h"
 #include "vtkNew.h"
 #include "vtkObjectFactory.h"
 #include "vtkPVRenderView.h"
+#include "vtkPointData.h"
+#include "vtkPiecewiseFunction.h"
+#include "vtkPointDataToCellData.h"
 #include "vtkRenderWindow.h"
+#include "vtkScalarsToColors.h"
+#include "vtkSmartPointer.h"
+#include "vtkVolumeProperty.h"
 
 #include <algorithm>
 #include <iostream>
@@ -22,6 +34,52 @@ namespace
 // vtkSmartVolumeMapper's InteractiveUpdateRate: at or above this desired
 // update rate a render is interactive.
 constexpr double InteractiveUpdateRate = 1.0;
+
+// The magnitude of `image`'s array `name` exactly as vtkSmartVolumeMapper
+// computes it for its GPU mapper (ComputeMagnitudePointData /
+// ComputeMagnitudeCellData): vtkImageMagnitude over point data; cell data
+// goes to points and back. Null if the array is not found.
+vtkSmartPointer<vtkDataArray> vectorMagnitude(vtkImageData* image, const char* name, bool cells)
+{
+  vtkNew<vtkImageData> temp;
+  temp->ShallowCopy(image);
+  if (cells)
+  {
+    temp->GetCellData()->SetActiveAttribute(name, vtkDataSetAttributes::SCALARS);
+    vtkNew<vtkCellDataToPointData> toPoints;
+    toPoints->SetInputData(temp);
+    toPoints->Update();
+    temp->ShallowCopy(toPoints->GetOutput());
+  }
+  if (temp->GetPointData()->SetActiveAttribute(name, vtkDataSetAttributes::SCALARS) < 0)
+  {
+    return nullptr;
+  }
+  vtkNew<vtkImageMagnitude> magnitude;
+  magnitude->SetInputData(temp);
+  magnitude->Update();
+  if (!cells)
+  {
+    return magnitude->GetOutput()->GetPointData()->GetArray("Magnitude");
+  }
+  vtkNew<vtkPointDataToCellData> toCells;
+  toCells->SetInputConnection(magnitude->GetOutputPort());
+  toCells->Update();
+  return toCells->GetOutput()->GetCellData()->GetArray("Magnitude");
+}
+
+// The colour array: its name (null if none) and whether it is cell data.
+const char* colorArray(vtkInformation* info, bool& cells)
+{
+  cells = false;
+  if (!info || !info->Has(vtkDataObject::FIELD_NAME()))
+  {
+    return nullptr;
+  }
+  cells = info->Has(vtkDataObject::FIELD_ASSOCIATION()) &&
+    info->Get(vtkDataObject::FIELD_ASSOCIATION()) == vtkDataObject::FIELD_ASSOCIATION_CELLS;
+  return info->Get(vtkDataObject::FIELD_NAME());
+}
 }
 
 //------------------------------------------------------------------------------
@@ -60,6 +118,7 @@ vtkBVHVolumeMapper* vtkBVHVolumeRepresentation::GetBVHMapper()
 void vtkBVHVolumeRepresentation::UpdateMapperParameters()
 {
   this->Superclass::UpdateMapperParameters();
+  this->ApplyVectorMode();
 
   // vtkSmartVolumeMapper's default sample distance: half the mean spacing.
   // (With the distance locked to the input spacing the mapper derives its
@@ -87,6 +146,102 @@ void vtkBVHVolumeRepresentation::UpdateMapperParameters()
         whole[4] <= whole[5] && !std::equal(extent, extent + 6, whole);
       const int none[6] = { 0, -1, 0, -1, 0, -1 };
       mapper->SetWholeVolumeExtent(distributed && this->WholeVolumeLattice ? whole : none);
+    }
+  }
+}
+
+//------------------------------------------------------------------------------
+int vtkBVHVolumeRepresentation::RequestData(
+  vtkInformation* request, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
+{
+  const int ok = this->Superclass::RequestData(request, inputVector, outputVector);
+  this->MagnitudeSourceArray.clear();
+  this->MagnitudeArrayName.clear();
+  bool cells = false;
+  const char* name = colorArray(this->GetInputArrayInformation(0), cells);
+  auto image = vtkImageData::SafeDownCast(this->Cache);
+  if (!ok || !image || !name || !name[0])
+  {
+    return ok;
+  }
+  vtkDataSetAttributes* attributes =
+    cells ? static_cast<vtkDataSetAttributes*>(image->GetCellData()) : image->GetPointData();
+  vtkDataArray* array = attributes->GetArray(name);
+  if (!array || array->GetNumberOfComponents() < 2)
+  {
+    return ok;
+  }
+  // Computed whatever the vector mode is now: the mode is a colour-map
+  // setting and changes without a new RequestData. The cache is this
+  // representation's shallow copy; the input is untouched.
+  vtkSmartPointer<vtkDataArray> magnitude = vectorMagnitude(image, name, cells);
+  if (!magnitude)
+  {
+    vtkErrorMacro("BVH Volume: could not compute the magnitude of '" << name << "'");
+    return ok;
+  }
+  this->MagnitudeSourceArray = name;
+  this->MagnitudeArrayName = std::string(name) + " Magnitude (BVH Volume)";
+  magnitude->SetName(this->MagnitudeArrayName.c_str());
+  attributes->AddArray(magnitude);
+  this->DataSize = image->GetActualMemorySize();
+  return ok;
+}
+
+//------------------------------------------------------------------------------
+void vtkBVHVolumeRepresentation::ApplyVectorMode()
+{
+  vtkVolumeProperty* property = this->Property;
+  vtkColorTransferFunction* color = property ? property->GetRGBTransferFunction(0) : nullptr;
+  auto mapper = this->GetBVHMapper();
+  bool cells = false;
+  const char* name = colorArray(this->GetInputArrayInformation(0), cells);
+  if (!color || !mapper || !name)
+  {
+    return;
+  }
+  // vtkImageVolumeRepresentation's choice: dependent components always
+  // render as COMPONENT 0; vtkSmartVolumeMapper::SetVectorMode clamps the
+  // mode to [-1, 1], so RGBCOLORS is COMPONENT.
+  const bool independent = property->GetIndependentComponents() != 0;
+  const int mode = independent ? color->GetVectorMode() : vtkScalarsToColors::COMPONENT;
+  const int component = independent ? std::max(0, std::min(color->GetVectorComponent(), 3)) : 0;
+  if (mode == vtkScalarsToColors::MAGNITUDE)
+  {
+    if (!this->MagnitudeArrayName.empty() && this->MagnitudeSourceArray == name)
+    {
+      mapper->SelectScalarArray(this->MagnitudeArrayName.c_str());
+    }
+    return;
+  }
+  int components = 1;
+  if (auto image = vtkImageData::SafeDownCast(mapper->GetInput()))
+  {
+    vtkDataSetAttributes* attributes = cells
+      ? static_cast<vtkDataSetAttributes*>(image->GetCellData())
+      : image->GetPointData();
+    if (vtkDataArray* array = attributes->GetArray(name))
+    {
+      components = array->GetNumberOfComponents();
+    }
+  }
+  // As vtkSmartVolumeMapper::SetupVectorMode (COMPONENT): the first
+  // functions on the chosen component, which alone has weight.
+  if (property->GetRGBTransferFunction(component) != color)
+  {
+    property->SetColor(component, color);
+  }
+  vtkPiecewiseFunction* opacity = property->GetScalarOpacity(0);
+  if (opacity && property->GetScalarOpacity(component) != opacity)
+  {
+    property->SetScalarOpacity(component, opacity);
+  }
+  for (int i = 0; i < components; ++i)
+  {
+    const double weight = i == component ? 1.0 : 0.0;
+    if (property->GetComponentWeight(i) != weight)
+    {
+      property->SetComponentWeight(i, weight);
     }
   }
 }

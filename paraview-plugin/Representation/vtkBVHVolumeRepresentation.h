@@ -143,6 +143,18 @@ protected:
 
   void UpdateMapperParameters() override;
 
+  /// Superclass's, then, when the colour array has several components, the
+  /// magnitude array "Volume" renders for it (vtkSmartVolumeMapper's
+  /// vtkImageMagnitude, through point data for cell arrays) added to the
+  /// cache beside it, as MagnitudeArrayName.
+  int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
+
+  /// ParaView's vector modes, as vtkSmartVolumeMapper::SetupVectorMode
+  /// applies them for "Volume": Magnitude renders the magnitude array;
+  /// Component (X, Y, Z, ...) puts the first transfer functions on that
+  /// component with weight 1, the others weight 0.
+  void ApplyVectorMode();
+
   /// Before each mapper render: automatic sample distances only while the
   /// window renders interactively (what vtkSmartVolumeMapper does).
   void OnMapperRenderStart();
@@ -156,6 +168,9 @@ protected:
   int EffectiveRegionSize[3] = { 0, 0, 0 };
   std::string AllRanksStatistics;
   vtkIdType NumberOfRenders = 0;
+  /// The colour array the magnitude was computed from, and its name in the cache.
+  std::string MagnitudeSourceArray;
+  std::string MagnitudeArrayName;
 
 private:
   vtkBVHVolumeRepresentation(const vtkBVHVolumeRepresentation&) = delete;

@@ -45,6 +45,11 @@ bvhv_pv_test(bvhv_pv_compare_volume 300
   ${BVHV_PVPYTHON} ${_py}/TestCompareVolume.py --plugin ${_plugin} ${_common}
   --out ${_out}/compare)
 
+# Vector arrays: Magnitude and each component, point and cell data.
+bvhv_pv_test(bvhv_pv_vector_modes 300
+  ${BVHV_PVPYTHON} ${_py}/TestVectorModes.py --plugin ${_plugin} ${_common}
+  --out ${_out}/vector)
+
 # Transfer-function and setting edits from Python.
 bvhv_pv_test(bvhv_pv_tf_edit 300
   ${BVHV_PVPYTHON} ${_py}/TestTransferFunctionEdit.py --plugin ${_plugin} ${_common}
