@@ -157,9 +157,27 @@ std::string makeActivityParams(vtkGPUVolumeRayCastMapper* mapper, vtkVolumePrope
   const bool nativeRange = mapper->GetScalarOpacityRangeType() == vtkGPUVolumeRayCastMapper::NATIVE;
   const int tables = independent ? components : 1;
   k << "|s" << scalars << ":" << scalars->GetMTime() << "|r" << nativeRange;
+  // Independent components of weight 0 add nothing where VTK's shader sums
+  // the components' colours and opacities times their weights (composite,
+  // maximum, minimum, additive): they make no region active, unless every
+  // component has weight 0 (then all are kept: conservative). Not for the
+  // average (its per-component sample counts) nor the isosurface.
+  const bool weighted = independent && components > 1 &&
+    (params.blend == BlendMode::Composite || params.blend == BlendMode::MaximumIntensity ||
+      params.blend == BlendMode::MinimumIntensity || params.blend == BlendMode::Additive);
+  bool anyWeight = false;
+  for (int t = 0; weighted && t < tables; ++t)
+  {
+    anyWeight = anyWeight || property->GetComponentWeight(t) != 0.0;
+  }
   for (int t = 0; t < tables; ++t)
   {
     const int component = independent ? t : components - 1;
+    if (weighted && anyWeight && property->GetComponentWeight(t) == 0.0)
+    {
+      k << "|w" << t << ":0";
+      continue;
+    }
     vtkPiecewiseFunction* f = property->GetScalarOpacity(t);
     double range[2];
     if (nativeRange && f && f->GetSize() > 0)
@@ -204,11 +222,13 @@ std::string makeActivityParams(vtkGPUVolumeRayCastMapper* mapper, vtkVolumePrope
 
 void fillOpacityTables(vtkVolumeProperty* property, ActivityParams& params)
 {
-  for (std::size_t t = 0; t < params.transfers.size(); ++t)
+  // Independent: one function per component; dependent: function 0.
+  const bool independent = property->GetIndependentComponents() != 0;
+  for (ComponentTransfer& transfer : params.transfers)
   {
-    OpacityTable& table = params.transfers[t].opacity;
+    OpacityTable& table = transfer.opacity;
     const double range[2] = { table.rangeMin, table.rangeMax };
-    table = tableFor(property->GetScalarOpacity(static_cast<int>(t)), range);
+    table = tableFor(property->GetScalarOpacity(independent ? transfer.component : 0), range);
   }
 }
 

@@ -4,14 +4,21 @@ an array picked by name or index (vtkVolumeMapper::SetScalarMode and
 SelectScalarArray, as ParaView's "Volume" representation sets them), and
 switching arrays between renders. Each image is compared with the stock GPU
 mapper's under the same selection (max diff 0), skipping on, and the region
-grid is checked to follow the selected array.
+grid is checked to follow the selected array. Independent components with
+weights (vtkVolumeProperty::SetComponentWeight, as ParaView's component
+colouring sets them): a component of weight 0 makes no region active in the
+blend modes whose shader sums components times weights.
 
   PYTHONPATH=build/vtk92/python xvfb-run -a /usr/bin/python3 Testing/Python/TestBVHVolumeArrays.py
 """
 import unittest
 
+import numpy as np
+
+from vtkmodules.util.numpy_support import numpy_to_vtk, vtk_to_numpy
 from vtkmodules.vtkCommonCore import vtkUnsignedShortArray
-from vtkmodules.vtkCommonDataModel import vtkImageData
+from vtkmodules.vtkCommonDataModel import vtkImageData, vtkPiecewiseFunction
+from vtkmodules.vtkRenderingCore import vtkColorTransferFunction, vtkVolumeProperty
 from vtkmodules.vtkFiltersCore import vtkPointDataToCellData
 from vtkmodules.vtkRenderingVolumeOpenGL2 import vtkOpenGLGPUVolumeRayCastMapper
 
@@ -140,6 +147,74 @@ class Arrays(StentCase):
             self.assertEqual(max_diff(im, ref), 0, name)
             self.assertEqual(m.GetNumberOfActiveRegions() > 64, stent, name)
         self.assertGreaterEqual(m.GetRegionGridBuilds() - builds, 3)
+
+    def test_component_weights(self):
+        # Three independent components: the stent, the stent moved 30 voxels
+        # along x, and noise over the whole volume (every region active).
+        stent = vtk_to_numpy(self.image.GetPointData().GetScalars()).astype(np.uint16)
+        dims = self.image.GetDimensions()
+        moved = np.roll(stent.reshape(dims[::-1]), 30, axis=2).ravel()
+        noise = np.random.default_rng(3).integers(0, 2000, stent.size).astype(np.uint16)
+        image = vtkImageData()
+        image.CopyStructure(self.image)
+        array = numpy_to_vtk(np.stack([stent, moved, noise], axis=1), deep=True,
+                             array_type=vtkUnsignedShortArray().GetDataType())
+        image.GetPointData().SetScalars(array)
+
+        def prop(weights, shade=False, gradient=False):
+            p = vtkVolumeProperty()
+            p.IndependentComponentsOn()
+            p.SetInterpolationTypeToLinear()
+            p.SetShade(shade)
+            for c in range(3):
+                o = vtkPiecewiseFunction()
+                for x, y in ((0, 0), (700, 0), (1000, 0.3), (2000, 0.3)):
+                    o.AddPoint(x, y)
+                col = vtkColorTransferFunction()
+                col.AddRGBPoint(0, 0, 0, 0)
+                col.AddRGBPoint(2000, 1, 0.5 + 0.2 * c, 0.3 * c)
+                p.SetScalarOpacity(c, o)
+                p.SetColor(c, col)
+                p.SetComponentWeight(c, weights[c])
+                if gradient:
+                    g = vtkPiecewiseFunction()
+                    g.AddPoint(0, 0.2)
+                    g.AddPoint(500, 1.0)
+                    p.SetGradientOpacity(c, g)
+            return p
+
+        M = bvhvolume.vtkBVHVolumeMapper
+        blends = (("composite", M.COMPOSITE_BLEND), ("maximum", M.MAXIMUM_INTENSITY_BLEND),
+                  ("minimum", M.MINIMUM_INTENSITY_BLEND), ("average", M.AVERAGE_INTENSITY_BLEND),
+                  ("additive", M.ADDITIVE_BLEND))
+        for blend_name, blend in blends:
+            cases = [((1, 0, 0), False, False), ((0, 1, 0), False, False),
+                     ((1, 1, 0), False, False), ((0, 0, 0), False, False),
+                     ((0.5, 0, 1), False, False)]
+            if blend == M.COMPOSITE_BLEND:
+                cases += [((0, 1, 0), True, False), ((1, 0, 0), True, True)]
+            active = {}
+            for weights, shade, gradient in cases:
+                p = prop(weights, shade, gradient)
+                stock = vtkOpenGLGPUVolumeRayCastMapper()
+                stock.SetBlendMode(blend)
+                ref = Scene(stock, image, p).render()
+                m = M()
+                m.SetBlendMode(blend)
+                im = Scene(m, image, p).render()
+                what = "%s weights %s shade %d gradient opacity %d: %s, %d of %d regions active" % (
+                    blend_name, weights, shade, gradient, m.GetSkippingStatus(),
+                    m.GetNumberOfActiveRegions(), m.GetNumberOfRegions())
+                print("%s, max diff %d" % (what, max_diff(im, ref)))
+                self.assertEqual(max_diff(im, ref), 0, what)
+                active[weights] = m.GetNumberOfActiveRegions()
+                if blend_name in ("composite", "maximum", "additive") and weights in ((1, 0, 0), (0, 1, 0)):
+                    self.assertTrue(m.GetSkippingActive(), what)
+            if blend_name in ("composite", "maximum", "additive"):
+                # The weighted components decide: each stent its own regions,
+                # both together at least as many as either.
+                self.assertNotEqual(active[(1, 0, 0)], active[(0, 1, 0)], blend_name)
+                self.assertGreaterEqual(active[(1, 1, 0)], max(active[(1, 0, 0)], active[(0, 1, 0)]))
 
 
 if __name__ == "__main__":
