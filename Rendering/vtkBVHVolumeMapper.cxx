@@ -431,7 +431,7 @@ void vtkBVHVolumeMapper::SetShaderParameters(vtkShaderProgram* program)
 //------------------------------------------------------------------------------
 void vtkBVHVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
 {
-  if (!this->InputsAreImages())
+  if (!this->InputsAreSupported())
   {
     return;
   }

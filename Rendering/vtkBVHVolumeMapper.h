@@ -395,8 +395,8 @@ private:
   /// Sets partitions when the input exceeds `limit` (GL_MAX_3D_TEXTURE_SIZE)
   /// voxels on an axis (and clears the ones it set when it no longer does).
   void PartitionForTextureLimit(int limit);
-  /// False (with a VTK error) when an input is not vtkImageData.
-  bool InputsAreImages();
+  /// False (with a VTK error) when an input is neither vtkImageData nor vtkRectilinearGrid.
+  bool InputsAreSupported();
   bool AutoPartitioned = false;
   unsigned short AutoPartitions[3] = { 1, 1, 1 };
 

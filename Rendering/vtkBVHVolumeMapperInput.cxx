@@ -1,9 +1,10 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // vtkBVHVolumeMapper: what input it takes. The GPU ray caster renders
-// vtkImageData only; the paths skipping does not cover (several inputs,
-// label-map masks, 2D transfer functions, slice blending, partitioned
-// textures) render as the stock mapper; a volume past the GPU's 3D texture
-// limit is split into blocks (SetPartitions), without skipping.
+// vtkImageData and (VTK 9.1+) vtkRectilinearGrid; the paths skipping does
+// not cover (rectilinear grids, several inputs, label-map masks, 2D transfer
+// functions, slice blending, partitioned textures) render as the stock
+// mapper; a volume past the GPU's 3D texture limit is split into blocks
+// (SetPartitions), without skipping.
 #include "vtkBVHVolumeMapper.h"
 
 #include "vtkAlgorithm.h"
@@ -19,21 +20,22 @@
 #include <string>
 
 //------------------------------------------------------------------------------
-bool vtkBVHVolumeMapper::InputsAreImages()
+bool vtkBVHVolumeMapper::InputsAreSupported()
 {
   // The ports accept any vtkDataSet (vtkVolumeMapper's rule, for the CPU
-  // mappers), but the GPU ray caster clones every input as vtkImageData and
-  // would dereference anything else.
+  // mappers), but the GPU ray caster renders vtkImageData and
+  // vtkRectilinearGrid only and dereferences anything else (a vtkPolyData
+  // crashes the stock mapper).
   for (int c = 0; c < this->GetNumberOfInputConnections(0); ++c)
   {
     vtkDataObject* input = this->GetInputDataObject(0, c);
-    if (input && !input->IsA("vtkImageData"))
+    if (input && !input->IsA("vtkImageData") && !input->IsA("vtkRectilinearGrid"))
     {
       this->SkippingActive = false;
       this->SkippingStatus = std::string("off: the input is a ") + input->GetClassName();
       vtkErrorMacro(<< "Input " << c << " is a " << input->GetClassName()
-                    << "; the GPU ray caster renders vtkImageData only (resample it, e.g. with "
-                       "vtkResampleToImage). Nothing rendered.");
+                    << "; the GPU ray caster renders vtkImageData and vtkRectilinearGrid only "
+                       "(resample it, e.g. with vtkResampleToImage). Nothing rendered.");
       return false;
     }
   }
@@ -47,6 +49,16 @@ std::string vtkBVHVolumeMapper::UnsupportedReason(vtkVolume* vol)
       this->GetNumberOfInputConnections(0) > 1))
   {
     return "vtkMultiVolume and several inputs are not covered";
+  }
+  if (vtkDataObject* input = this->GetNumberOfInputConnections(0) > 0 ? this->GetInputDataObject(0, 0) : nullptr)
+  {
+    if (input->IsA("vtkRectilinearGrid"))
+    {
+      // The stock rays march a uniform texture box and map each sample
+      // through the coordinate arrays; boxes in index space would not be
+      // straight there.
+      return "rectilinear grids are not covered";
+    }
   }
   if (this->GetMaskInput() && this->GetMaskType() == LabelMapMaskType)
   {

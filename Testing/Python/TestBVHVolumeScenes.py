@@ -6,7 +6,8 @@ our mapper beside a stock one. A volume with a translucent sphere through it,
 with and without depth peeling for volumes (ParaView's render view peels by
 default; VTK's dual depth peeling pass then adds its own code to the volume
 shader). Inputs whose extent does not start at 0 (vtkExtractVOI's output, a
-shifted extent). A multisampled window, RenderToImage (the colour and depth
+shifted extent). A vtkRectilinearGrid (rendered as the stock mapper renders
+it, skipping off with a warning). A multisampled window, RenderToImage (the colour and depth
 images) and ComputeNormalFromOpacity. Every frame equals the same scene drawn with stock mappers
 only (max diff 0, printed), and skipping is on.
 
@@ -15,7 +16,7 @@ only (max diff 0, printed), and skipping is on.
 import unittest
 
 from vtkmodules.vtkCommonCore import vtkUnsignedCharArray
-from vtkmodules.vtkCommonDataModel import vtkImageData
+from vtkmodules.vtkCommonDataModel import vtkImageData, vtkRectilinearGrid
 from vtkmodules.vtkFiltersSources import vtkSphereSource
 from vtkmodules.vtkImagingCore import vtkExtractVOI
 from vtkmodules.vtkRenderingCore import (vtkActor, vtkPolyDataMapper, vtkRenderer,
@@ -242,6 +243,31 @@ class Scenes(StentCase):
             self.assertTrue(m.GetSkippingActive(), label)
             shown = ref[1] if len(ref) > 1 else ref[0][3::4]
             self.assertGreater(sum(1 for a in shown if a), 500, label)
+
+    def test_rectilinear_grid(self):
+        # VTK's GPU ray caster renders vtkRectilinearGrid (coordinate
+        # textures); ours renders it the same way, without skipping, and
+        # says why. Coordinates: the stent's grid with growing spacing.
+        import numpy as np
+        from vtkmodules.util.numpy_support import numpy_to_vtk
+        grid = vtkRectilinearGrid()
+        dims = self.image.GetDimensions()
+        grid.SetDimensions(dims)
+        for axis, setter in enumerate((grid.SetXCoordinates, grid.SetYCoordinates,
+                                       grid.SetZCoordinates)):
+            steps = np.linspace(0.5, 1.5, dims[axis])
+            setter(numpy_to_vtk(np.concatenate([[0.0], np.cumsum(steps[1:])]), deep=True))
+        grid.GetPointData().SetScalars(self.image.GetPointData().GetScalars())
+        ref, _ = self.single(STOCK, grid)
+        ims, m = self.single(OURS, grid)
+        diffs = [max_diff(a, b) for a, b in zip(ims, ref)]
+        drawn = sum(1 for a in ref[0][3::4] if a)
+        print("%-44s frames max diff %s, %d pixels drawn; %s" % (
+            "vtkRectilinearGrid", diffs, drawn, m.GetSkippingStatus()))
+        self.assertGreater(drawn, 500)
+        self.assertEqual(diffs, [0, 0])
+        self.assertFalse(m.GetSkippingActive())
+        self.assertIn("rectilinear", m.GetSkippingStatus())
 
 
 if __name__ == "__main__":

@@ -8,13 +8,11 @@
 
 #include "vtkBVHVolumeMapper.h"
 
-#include <vtkDoubleArray.h>
 #include <vtkFloatArray.h>
 #include <vtkOpenGLGPUVolumeRayCastMapper.h>
 #include <vtkOpenGLRenderWindow.h>
 #include <vtkPointData.h>
 #include <vtkPolyData.h>
-#include <vtkRectilinearGrid.h>
 #include <vtkShortArray.h>
 #include <vtkSphereSource.h>
 #include <vtkTypeInt64Array.h>
@@ -102,24 +100,6 @@ TEST(BadInput, NonImageInput)
   checkBad("poly data input", [](vtkGPUVolumeRayCastMapper* m) {
     vtkNew<vtkSphereSource> sphere;
     m->SetInputConnection(sphere->GetOutputPort());
-  }, /*stockCrashes=*/true);
-  checkBad("rectilinear grid input", [](vtkGPUVolumeRayCastMapper* m) {
-    vtkNew<vtkRectilinearGrid> grid;
-    grid->SetDimensions(4, 4, 4);
-    for (int a = 0; a < 3; ++a)
-    {
-      vtkNew<vtkDoubleArray> x;
-      for (double v : { 0.0, 1.0, 3.0, 7.0 })
-      {
-        x->InsertNextValue(v);
-      }
-      a == 0 ? grid->SetXCoordinates(x) : a == 1 ? grid->SetYCoordinates(x) : grid->SetZCoordinates(x);
-    }
-    vtkNew<vtkUnsignedCharArray> s;
-    s->SetNumberOfTuples(64);
-    s->Fill(100);
-    grid->GetPointData()->SetScalars(s);
-    m->SetInputData(grid);
   }, /*stockCrashes=*/true);
 }
 

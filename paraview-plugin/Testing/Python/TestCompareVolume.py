@@ -3,7 +3,7 @@
 Real CT volume (cthead.mha, MetaImage reader), a transfer function that hides
 the air, composite blending with and without shading, isosurface blending,
 cropping, slice blending (no skipping there), and skipping off; then a
-second point array and cell data, each coloured by name.
+second point array and cell data, each coloured by name; a rectilinear grid.
 """
 import os
 import time
@@ -98,5 +98,39 @@ for label, source, assoc, array in (("second point array", calc, "POINTS", "scal
     c.check(s["SkippingActive"] == 1, "%s: skipping active (%s)" % (label, s["SkippingStatus"]))
     c.image_equal("%s: BVH Volume vs Volume" % label, bvh, ref)
     simple.Hide(source, view)
+
+# A vtkRectilinearGrid (cthead's voxels on coordinates 0.6..1.4 apart): VTK's
+# GPU ray caster renders it; "BVH Volume" renders it the same way, skipping
+# off (before 2026-12-21 the mapper refused it with an error, nothing drawn).
+rect = simple.ProgrammableSource(OutputDataSetType="vtkRectilinearGrid", Script="""
+import numpy as np
+from vtkmodules.vtkIOImage import vtkMetaImageReader
+from vtkmodules.util.numpy_support import numpy_to_vtk
+r = vtkMetaImageReader()
+r.SetFileName(%r)
+r.Update()
+img = r.GetOutput()
+dims = img.GetDimensions()
+out = self.GetOutput()
+out.SetDimensions(dims)
+for axis, setter in enumerate((out.SetXCoordinates, out.SetYCoordinates, out.SetZCoordinates)):
+    steps = np.linspace(0.6, 1.4, dims[axis])
+    setter(numpy_to_vtk(np.concatenate([[0.0], np.cumsum(steps[1:])]), deep=True))
+out.GetPointData().SetScalars(img.GetPointData().GetScalars())
+""" % os.path.join(args.data, "cthead.mha"))
+rect.UpdatePipeline()
+display = simple.Show(rect, view)
+display.Representation = "Volume"
+simple.ColorBy(display, ("POINTS", name))
+T.set_tf(display, name, 0.15, 0.25, scalar_range=rect.PointData[name].GetRange())
+view.ResetCamera()
+ref, _ = render("Volume", BlendMode="Composite", Shade=0)
+bvh, _ = render("BVH Volume", EmptySpaceSkipping=1)
+s = T.stats(display)
+print("rectilinear grid: %s" % T.format_stats(s))
+c.check(T.nonblack(ref) > 0.05, "rectilinear grid: the reference image shows the volume")
+c.check(s["SkippingActive"] == 0 and "rectilinear" in s["SkippingStatus"],
+        "rectilinear grid: skipping off, said why (%s)" % s["SkippingStatus"])
+c.image_equal("rectilinear grid: BVH Volume vs Volume", bvh, ref)
 
 c.finish()
