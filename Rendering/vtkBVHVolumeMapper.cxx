@@ -169,6 +169,14 @@ void vtkBVHVolumeMapper::UpdateSkipping(vtkRenderer* ren, vtkVolume* vol)
     }
     return;
   }
+  if (ren && ren->GetSelector())
+  {
+    // vtkHardwareSelector's passes write the id of the voxel where the ray
+    // ends (g_dataPos after the loop); a skipping ray ends elsewhere when it
+    // leaves through empty space, so selection renders the stock rays.
+    this->SkippingOff("off for this render: a vtkHardwareSelector pass (stock rays)");
+    return;
+  }
   std::string problem = this->UnsupportedReason(vol);
   vtkImageData* input = vtkImageData::SafeDownCast(this->GetInput());
   vtkDataArray* scalars = nullptr;

@@ -7,7 +7,9 @@ with and without depth peeling for volumes (ParaView's render view peels by
 default; VTK's dual depth peeling pass then adds its own code to the volume
 shader). Inputs whose extent does not start at 0 (vtkExtractVOI's output, a
 shifted extent). A vtkRectilinearGrid (rendered as the stock mapper renders
-it, skipping off with a warning). A multisampled window, RenderToImage (the colour and depth
+it, skipping off with a warning). Hardware selection (vtkHardwareSelector
+cell ids; ParaView's "Select Cells On" a volume) and vtkVolumePicker. A
+multisampled window, RenderToImage (the colour and depth
 images) and ComputeNormalFromOpacity. Every frame equals the same scene drawn with stock mappers
 only (max diff 0, printed), and skipping is on.
 
@@ -19,8 +21,10 @@ from vtkmodules.vtkCommonCore import vtkUnsignedCharArray
 from vtkmodules.vtkCommonDataModel import vtkImageData, vtkRectilinearGrid
 from vtkmodules.vtkFiltersSources import vtkSphereSource
 from vtkmodules.vtkImagingCore import vtkExtractVOI
-from vtkmodules.vtkRenderingCore import (vtkActor, vtkPolyDataMapper, vtkRenderer,
-                                         vtkRenderWindow, vtkVolume)
+from vtkmodules.vtkCommonDataModel import vtkDataObject
+from vtkmodules.vtkRenderingCore import (vtkActor, vtkHardwareSelector, vtkPolyDataMapper,
+                                         vtkRenderer, vtkRenderWindow, vtkVolume)
+from vtkmodules.vtkRenderingVolume import vtkVolumePicker
 from vtkmodules.vtkRenderingVolumeOpenGL2 import vtkOpenGLGPUVolumeRayCastMapper
 
 import bvhvolume
@@ -268,6 +272,50 @@ class Scenes(StentCase):
         self.assertEqual(diffs, [0, 0])
         self.assertFalse(m.GetSkippingActive())
         self.assertIn("rectilinear", m.GetSkippingStatus())
+
+    def test_selection_and_picking(self):
+        # The selector's cell ids come from where each ray ends; a skipping
+        # ray that leaves through empty space ends elsewhere (523 of 588
+        # selected cells differed on this scene before selection passes
+        # rendered the stock rays).
+        def select(kind):
+            _, m = self.single(kind, self.image)
+            ren = self.renderer
+            sel = vtkHardwareSelector()
+            sel.SetRenderer(ren)
+            sel.SetArea(0, 0, SIZE - 1, SIZE - 1)
+            sel.SetFieldAssociation(vtkDataObject.FIELD_ASSOCIATION_CELLS)
+            out = sel.Select()
+            cells = []
+            for i in range(out.GetNumberOfNodes()):
+                ids = out.GetNode(i).GetSelectionList()
+                cells += [ids.GetValue(j) for j in range(ids.GetNumberOfTuples())]
+            picker = vtkVolumePicker()
+            picks = []
+            for x in range(0, SIZE, 8):
+                for y in range(0, SIZE, 8):
+                    picker.Pick(x, y, 0, ren)
+                    picks.append((picker.GetCellId(), picker.GetPickPosition()))
+            # After the selection, an ordinary frame (skipping on for ours).
+            self.window.Render()
+            px = vtkUnsignedCharArray()
+            self.window.GetRGBACharPixelData(0, 0, SIZE - 1, SIZE - 1, 0, px)
+            return sorted(cells), picks, bytes(memoryview(px)), m
+
+        ref_cells, ref_picks, ref_after, _ = select(STOCK)
+        cells, picks, after, m = select(OURS)
+        hits = sum(1 for c, _ in ref_picks if c >= 0)
+        print("%-44s %d cells selected (stock %d), %d differ; %d of %d picks hit, picks equal %s; "
+              "the frame after: max diff %d, %s" % (
+                  "hardware selection + vtkVolumePicker", len(cells), len(ref_cells),
+                  len(set(cells) ^ set(ref_cells)), hits, len(ref_picks), picks == ref_picks,
+                  max_diff(after, ref_after), m.GetSkippingStatus()))
+        self.assertGreater(len(ref_cells), 100)
+        self.assertEqual(cells, ref_cells)
+        self.assertGreater(hits, 3)
+        self.assertEqual(picks, ref_picks)
+        self.assertEqual(max_diff(after, ref_after), 0)
+        self.assertTrue(m.GetSkippingActive(), m.GetSkippingStatus())
 
 
 if __name__ == "__main__":
