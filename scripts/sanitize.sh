@@ -50,7 +50,7 @@ if [ "$do_tests" = 1 ]; then
     -DBVHV_BUILD_PARAVIEW_PLUGIN=OFF -DBVHV_FUZZ_CASES=10000 > "$repo/build/asan-configure.log" 2>&1 \
     || { tail -30 "$repo/build/asan-configure.log" >&2; exit 1; }
   cmake --build "$repo/build/asan" -j "$jobs"
-  # TestLossless: 4 of its 12 scenes per volume (composite shaded and
+  # TestLossless: 4 of its 14 scenes per volume (composite shaded and
   # jittered from inside, MIP parallel, isosurface from inside with a long
   # step, average parallel), a third of the time.
   export BVHV_LOSSLESS_SCENES="0,1,1,1,0,1.3;1,0,0,0,1,1.0;5,0,0,1,0,2.5;3,0,0,0,1,1.0"

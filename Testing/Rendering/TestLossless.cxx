@@ -51,6 +51,7 @@ struct Scene
   bool inside;
   bool parallel;
   double stepFactor; // sample distance in units of the smallest spacing
+  bool nearest = false; // nearest-neighbour sampling (vtkVolumeProperty's default)
 };
 
 std::string describe(const Scene& s)
@@ -59,15 +60,15 @@ std::string describe(const Scene& s)
   std::ostringstream o;
   o << blends[s.blend] << (s.shade ? " shade" : "") << (s.jitter ? " jitter" : "")
     << (s.inside ? " inside" : " outside") << (s.parallel ? " parallel" : " perspective")
-    << " step " << s.stepFactor;
+    << " step " << s.stepFactor << (s.nearest ? " nearest" : "");
   return o.str();
 }
 
 // Each feature value appears in several blend modes.
 const std::vector<Scene>& scenes()
 {
-  // BVHV_LOSSLESS_SCENES="blend,shade,jitter,inside,parallel,step;..." replaces
-  // the list (for chasing one case).
+  // BVHV_LOSSLESS_SCENES="blend,shade,jitter,inside,parallel,step[,nearest];..."
+  // replaces the list (for chasing one case).
   static std::vector<Scene> custom;
   if (const char* env = std::getenv("BVHV_LOSSLESS_SCENES"))
   {
@@ -78,10 +79,11 @@ const std::vector<Scene>& scenes()
       while (std::getline(all, one, ';'))
       {
         Scene s{};
-        int sh = 0, ji = 0, in = 0, pa = 0;
-        if (std::sscanf(one.c_str(), "%d,%d,%d,%d,%d,%lf", &s.blend, &sh, &ji, &in, &pa,
-              &s.stepFactor) == 6)
+        int sh = 0, ji = 0, in = 0, pa = 0, ne = 0;
+        if (std::sscanf(one.c_str(), "%d,%d,%d,%d,%d,%lf,%d", &s.blend, &sh, &ji, &in, &pa,
+              &s.stepFactor, &ne) >= 6)
         {
+          s.nearest = ne;
           s.shade = sh;
           s.jitter = ji;
           s.inside = in;
@@ -105,6 +107,9 @@ const std::vector<Scene>& scenes()
     { vtkVolumeMapper::ISOSURFACE_BLEND, true, false, false, false, 1.0 },
     { vtkVolumeMapper::ISOSURFACE_BLEND, false, false, true, false, 2.5 },
     { vtkVolumeMapper::ISOSURFACE_BLEND, false, true, false, true, 0.9 },
+    // Nearest-neighbour sampling, the default of vtkVolumeProperty.
+    { vtkVolumeMapper::COMPOSITE_BLEND, true, false, false, false, 1.0, true },
+    { vtkVolumeMapper::MAXIMUM_INTENSITY_BLEND, false, false, true, true, 0.7, true },
   };
   return all;
 }
@@ -234,7 +239,14 @@ TEST_P(Lossless, EssOnEqualsEssOffAndStock)
       o->AddPoint(range[0], 0.9);
       o->AddPoint(range[1], 0.9);
     }
-    property->SetInterpolationTypeToLinear();
+    if (scene.nearest)
+    {
+      property->SetInterpolationTypeToNearest();
+    }
+    else
+    {
+      property->SetInterpolationTypeToLinear();
+    }
     property->SetShade(scene.shade ? 1 : 0);
     // Isovalues: values of random voxels above the minimum (surfaces exist).
     vtkDataArray* scalars = image->GetPointData()->GetScalars();
