@@ -199,6 +199,15 @@ class Scenes(StentCase):
         shifted.SetExtent(-64, 63, 100, 227, 7, 262)
         self.check_single("extent (-64..63, 100..227, 7..262)", shifted)
 
+    def test_negative_spacing(self):
+        # VTK's ray caster takes the sign of the spacing into its texture
+        # matrices; the boxes follow the same index space.
+        for spacing in ((-1, 1, 1), (1, -0.5, 1), (-1, -1, -2)):
+            image = vtkImageData()
+            image.DeepCopy(self.image)
+            image.SetSpacing(spacing)
+            self.check_single("spacing %s" % (spacing,), image)
+
     def test_multisampling_render_to_image_normals_from_opacity(self):
         from vtkmodules.util.numpy_support import vtk_to_numpy
 
