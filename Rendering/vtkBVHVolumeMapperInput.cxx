@@ -50,15 +50,14 @@ std::string vtkBVHVolumeMapper::UnsupportedReason(vtkVolume* vol)
   {
     return "vtkMultiVolume and several inputs are not covered";
   }
-  if (vtkDataObject* input = this->GetNumberOfInputConnections(0) > 0 ? this->GetInputDataObject(0, 0) : nullptr)
+  vtkDataObject* input =
+    this->GetNumberOfInputConnections(0) > 0 ? this->GetInputDataObject(0, 0) : nullptr;
+  if (input && input->IsA("vtkRectilinearGrid"))
   {
-    if (input->IsA("vtkRectilinearGrid"))
-    {
-      // The stock rays march a uniform texture box and map each sample
-      // through the coordinate arrays; boxes in index space would not be
-      // straight there.
-      return "rectilinear grids are not covered";
-    }
+    // The stock rays march a uniform texture box and map each sample
+    // through the coordinate arrays; boxes in index space would not be
+    // straight there.
+    return "rectilinear grids are not covered";
   }
   if (this->GetMaskInput() && this->GetMaskType() == LabelMapMaskType)
   {
