@@ -199,6 +199,35 @@ class Scenes(StentCase):
         shifted.SetExtent(-64, 63, 100, 227, 7, 262)
         self.check_single("extent (-64..63, 100..227, 7..262)", shifted)
 
+    def test_cropping_region_flags(self):
+        # Every named cropping mode (TestRegressionImages covers SubVolume).
+        b = self.image.GetBounds()
+        planes = [b[0] + 0.3 * (b[1] - b[0]), b[0] + 0.7 * (b[1] - b[0]),
+                  b[2] + 0.25 * (b[3] - b[2]), b[2] + 0.6 * (b[3] - b[2]),
+                  b[4] + 0.2 * (b[5] - b[4]), b[4] + 0.8 * (b[5] - b[4])]
+        for name in ("SubVolume", "Fence", "InvertedFence", "Cross", "InvertedCross"):
+            images = []
+            for kind in (STOCK, OURS):
+                m = self.mapper(kind)
+                m.CroppingOn()
+                m.SetCroppingRegionPlanes(planes)
+                getattr(m, "SetCroppingRegionFlagsTo" + name)()
+                ren = self.renderer
+                ren.RemoveAllViewProps()
+                ren.SetUseDepthPeeling(0)
+                v = vtkVolume()
+                v.SetMapper(m)
+                v.SetProperty(make_property(self.lo, self.hi, 0.2, 0.3, 0.4))
+                ren.AddVolume(v)
+                images.append(self.orbit(2))
+            diffs = [max_diff(a, b) for a, b in zip(*images)]
+            drawn = sum(1 for a in images[0][0][3::4] if a)
+            print("%-44s frames max diff %s, %d pixels drawn; %s" % (
+                "cropping " + name, diffs, drawn, m.GetSkippingStatus()))
+            self.assertGreater(drawn, 50, name)
+            self.assertEqual(diffs, [0, 0], name)
+            self.assertTrue(m.GetSkippingActive(), name)
+
     def test_negative_spacing(self):
         # VTK's ray caster takes the sign of the spacing into its texture
         # matrices; the boxes follow the same index space.
