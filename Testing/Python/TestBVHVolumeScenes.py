@@ -161,7 +161,11 @@ class Scenes(StentCase):
         for offset, where in ((150, "apart"), (50, "overlapping")):
             m = self.check("one mapper, two TFs, %s" % where, (OURS, OURS), offset,
                            shared_mapper=True, count=3)[0]
-            self.assertGreaterEqual(m.GetActivityPasses(), 2)
+            # The two TFs mark different regions of the stent, so each
+            # volume it draws re-clusters (3 frames x 2 volumes): a TF edit's
+            # cost per volume per frame (about 1 ms here).
+            self.assertGreaterEqual(m.GetActivityPasses(), 6)
+            self.assertGreaterEqual(m.GetClusteringPasses(), 6)
             self.check("one mapper, one property, %s" % where, (OURS, OURS), offset,
                        shared_mapper=True, shared_property=True)
 
