@@ -3,8 +3,6 @@
 
 #include <algorithm>
 #include <atomic>
-#include <exception>
-#include <mutex>
 #include <thread>
 #include <vector>
 
@@ -39,26 +37,15 @@ ParallelFor threadParallelFor(unsigned threads)
     }
     // Chunks are handed out dynamically so uneven regions balance. The
     // first exception a chunk throws stops the handing out and is rethrown
-    // on the calling thread once every worker has joined (an exception
-    // escaping a std::thread would end the process).
+    // on the calling thread once every worker has joined.
     std::atomic<std::size_t> next{ 0 };
-    std::exception_ptr failure;
-    std::mutex failureMutex;
+    ChunkFailure failure;
     auto work = [&]() {
       for (std::size_t c = next++; c < chunks; c = next++)
       {
         const std::size_t b = c * grain;
-        try
+        if (!failure.run(body, b, std::min(n, b + grain)))
         {
-          body(b, std::min(n, b + grain));
-        }
-        catch (...)
-        {
-          const std::lock_guard<std::mutex> lock(failureMutex);
-          if (!failure)
-          {
-            failure = std::current_exception();
-          }
           next = chunks;
         }
       }
@@ -74,10 +61,7 @@ ParallelFor threadParallelFor(unsigned threads)
     {
       t.join();
     }
-    if (failure)
-    {
-      std::rethrow_exception(failure);
-    }
+    failure.rethrow();
   };
 }
 

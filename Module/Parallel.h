@@ -9,8 +9,11 @@
 /// `threadParallelFor()`.
 #pragma once
 
+#include <atomic>
 #include <cstddef>
+#include <exception>
 #include <functional>
+#include <mutex>
 
 namespace bvhv
 {
@@ -21,6 +24,51 @@ using RangeBody = std::function<void(std::size_t begin, std::size_t end)>;
 /// Runs `body` over [0, n) in chunks of about `grain` indices, possibly
 /// concurrently. Chunks never overlap; the call returns when all are done.
 using ParallelFor = std::function<void(std::size_t n, std::size_t grain, const RangeBody& body)>;
+
+/// The first exception a loop's chunks throw, on whatever thread, kept for
+/// the calling thread: an exception escaping a worker thread would end the
+/// process. The threaded loops (threadParallelFor, the mapper's vtkSMPTools
+/// loop) run their chunks through one of these.
+class ChunkFailure
+{
+public:
+  /// Runs body(begin, end) unless a chunk has already failed; catches and
+  /// keeps the first exception. Returns false once any chunk has failed.
+  bool run(const RangeBody& body, std::size_t begin, std::size_t end) noexcept
+  {
+    if (this->Failed)
+    {
+      return false;
+    }
+    try
+    {
+      body(begin, end);
+    }
+    catch (...)
+    {
+      const std::lock_guard<std::mutex> lock(this->Mutex);
+      if (!this->First)
+      {
+        this->First = std::current_exception();
+      }
+      this->Failed = true;
+    }
+    return !this->Failed;
+  }
+  /// Rethrows the kept exception, if any (call after every chunk is done).
+  void rethrow() const
+  {
+    if (this->First)
+    {
+      std::rethrow_exception(this->First);
+    }
+  }
+
+private:
+  std::atomic<bool> Failed{ false };
+  std::exception_ptr First;
+  std::mutex Mutex;
+};
 
 /// Runs every chunk on the calling thread, in order.
 ParallelFor serialFor();

@@ -5,10 +5,7 @@
 #include "vtkSMPTools.h"
 
 #include <algorithm>
-#include <atomic>
 #include <cstring>
-#include <exception>
-#include <mutex>
 #include <thread>
 
 namespace bvhv
@@ -46,37 +43,15 @@ ParallelFor mapperParallelFor(const int* threading)
       return;
     }
     // vtkSMPTools' STDThread and OpenMP backends end the process when an
-    // exception leaves a chunk on a worker thread. So each chunk catches;
-    // the first exception stops the chunks that start after it and is
-    // rethrown here, on the calling thread, as threadParallelFor() does.
-    std::atomic<bool> failed{ false };
-    std::exception_ptr failure;
-    std::mutex failureMutex;
+    // exception leaves a chunk on a worker thread: the chunks run through
+    // a ChunkFailure, as threadParallelFor()'s do.
+    ChunkFailure failure;
     vtkSMPTools::For(0, static_cast<vtkIdType>(n),
       static_cast<vtkIdType>(std::max<std::size_t>(grain, 1)),
       [&](vtkIdType begin, vtkIdType end) {
-        if (failed)
-        {
-          return;
-        }
-        try
-        {
-          body(static_cast<std::size_t>(begin), static_cast<std::size_t>(end));
-        }
-        catch (...)
-        {
-          const std::lock_guard<std::mutex> lock(failureMutex);
-          if (!failure)
-          {
-            failure = std::current_exception();
-          }
-          failed = true;
-        }
+        failure.run(body, static_cast<std::size_t>(begin), static_cast<std::size_t>(end));
       });
-    if (failure)
-    {
-      std::rethrow_exception(failure);
-    }
+    failure.rethrow();
   };
 }
 

@@ -165,7 +165,7 @@ int vtkBVHVolumeRepresentation::RequestData(
     return ok;
   }
   vtkDataSetAttributes* attributes =
-    cells ? static_cast<vtkDataSetAttributes*>(image->GetCellData()) : image->GetPointData();
+    image->GetAttributes(cells ? vtkDataObject::CELL : vtkDataObject::POINT);
   vtkDataArray* array = attributes->GetArray(name);
   if (!array || array->GetNumberOfComponents() < 2)
   {
@@ -217,9 +217,8 @@ void vtkBVHVolumeRepresentation::ApplyVectorMode()
   int components = 1;
   if (auto image = vtkImageData::SafeDownCast(mapper->GetInput()))
   {
-    vtkDataSetAttributes* attributes = cells
-      ? static_cast<vtkDataSetAttributes*>(image->GetCellData())
-      : image->GetPointData();
+    vtkDataSetAttributes* attributes =
+      image->GetAttributes(cells ? vtkDataObject::CELL : vtkDataObject::POINT);
     if (vtkDataArray* array = attributes->GetArray(name))
     {
       components = array->GetNumberOfComponents();
