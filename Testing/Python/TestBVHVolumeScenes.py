@@ -36,6 +36,13 @@ STOCK = vtkOpenGLGPUVolumeRayCastMapper
 OURS = bvhvolume.vtkBVHVolumeMapper
 
 
+def pixels(window):
+    """The window's RGBA bytes."""
+    px = vtkUnsignedCharArray()
+    window.GetRGBACharPixelData(0, 0, SIZE - 1, SIZE - 1, 0, px)
+    return bytes(memoryview(px))
+
+
 class Scenes(StentCase):
     @classmethod
     def setUpClass(cls):
@@ -88,13 +95,12 @@ class Scenes(StentCase):
                 cam.Azimuth(25)
             ren.ResetCameraClippingRange()
             self.window.Render()
-            px = vtkUnsignedCharArray()
-            self.window.GetRGBACharPixelData(0, 0, SIZE - 1, SIZE - 1, 0, px)
-            out.append(bytes(memoryview(px)))
+            out.append(pixels(self.window))
         return out
 
-    def single(self, kind, image, peel=False, sphere=False):
-        """One volume of `image`; optionally a translucent sphere through its
+    def single(self, kind, image, peel=False, sphere=False, ramp=(0.3, 0.5, 0.3), setup=None):
+        """One volume of `image` (opacity `ramp` for make_property, `setup`
+        applied to the mapper); optionally a translucent sphere through its
         centre and depth peeling (for volumes too) on."""
         ren = self.renderer
         ren.RemoveAllViewProps()
@@ -103,9 +109,11 @@ class Scenes(StentCase):
         ren.SetMaximumNumberOfPeels(8)
         ren.SetOcclusionRatio(0.0)
         m = self.mapper(kind, image)
+        if setup:
+            setup(m)
         v = vtkVolume()
         v.SetMapper(m)
-        v.SetProperty(make_property(self.lo, self.hi))
+        v.SetProperty(make_property(self.lo, self.hi, *ramp))
         ren.AddVolume(v)
         if sphere:
             src = vtkSphereSource()
@@ -210,22 +218,14 @@ class Scenes(StentCase):
                   b[2] + 0.25 * (b[3] - b[2]), b[2] + 0.6 * (b[3] - b[2]),
                   b[4] + 0.2 * (b[5] - b[4]), b[4] + 0.8 * (b[5] - b[4])]
         for name in ("SubVolume", "Fence", "InvertedFence", "Cross", "InvertedCross"):
-            images = []
-            for kind in (STOCK, OURS):
-                m = self.mapper(kind)
+            def crop(m):
                 m.CroppingOn()
                 m.SetCroppingRegionPlanes(planes)
                 getattr(m, "SetCroppingRegionFlagsTo" + name)()
-                ren = self.renderer
-                ren.RemoveAllViewProps()
-                ren.SetUseDepthPeeling(0)
-                v = vtkVolume()
-                v.SetMapper(m)
-                v.SetProperty(make_property(self.lo, self.hi, 0.2, 0.3, 0.4))
-                ren.AddVolume(v)
-                images.append(self.orbit(2))
-            diffs = [max_diff(a, b) for a, b in zip(*images)]
-            drawn = sum(1 for a in images[0][0][3::4] if a)
+            ref, _ = self.single(STOCK, self.image, ramp=(0.2, 0.3, 0.4), setup=crop)
+            ims, m = self.single(OURS, self.image, ramp=(0.2, 0.3, 0.4), setup=crop)
+            diffs = [max_diff(a, b) for a, b in zip(ims, ref)]
+            drawn = sum(1 for a in ref[0][3::4] if a)
             print("%-44s frames max diff %s, %d pixels drawn; %s" % (
                 "cropping " + name, diffs, drawn, m.GetSkippingStatus()))
             self.assertGreater(drawn, 50, name)
@@ -266,9 +266,7 @@ class Scenes(StentCase):
             ren.ResetCameraClippingRange()
             w.Render()
             w.Render()
-            px = vtkUnsignedCharArray()
-            w.GetRGBACharPixelData(0, 0, SIZE - 1, SIZE - 1, 0, px)
-            images = [bytes(memoryview(px))]
+            images = [pixels(w)]
             if to_image:
                 for get in (m.GetColorImage, m.GetDepthImage):
                     im = vtkImageData()
@@ -340,9 +338,7 @@ class Scenes(StentCase):
                     picks.append((picker.GetCellId(), picker.GetPickPosition()))
             # After the selection, an ordinary frame (skipping on for ours).
             self.window.Render()
-            px = vtkUnsignedCharArray()
-            self.window.GetRGBACharPixelData(0, 0, SIZE - 1, SIZE - 1, 0, px)
-            return sorted(cells), picks, bytes(memoryview(px)), m
+            return sorted(cells), picks, pixels(self.window), m
 
         ref_cells, ref_picks, ref_after, _ = select(STOCK)
         cells, picks, after, m = select(OURS)
