@@ -31,22 +31,52 @@ EmptySpaceSkipper::EmptySpaceSkipper(ParallelFor parallel)
 void EmptySpaceSkipper::setRegionGrid(RegionGrid grid)
 {
   this->Grid = std::move(grid);
-  this->Valid = false;
+  for (auto& owner : this->States)
+  {
+    owner.second = State{}; // derived from the old grid
+  }
+}
+
+void EmptySpaceSkipper::select(const void* owner)
+{
+  this->States[owner]; // created empty the first time
+  this->CurrentOwner = owner;
+}
+
+void EmptySpaceSkipper::drop(const void* owner)
+{
+  auto it = this->States.find(owner);
+  if (it == this->States.end())
+  {
+    return;
+  }
+  if (owner == nullptr)
+  {
+    it->second = State{}; // nullptr's state always exists
+    return;
+  }
+  this->States.erase(it);
+  if (owner == this->CurrentOwner)
+  {
+    this->CurrentOwner = nullptr;
+  }
 }
 
 bool EmptySpaceSkipper::update(const ActivityParams& params, const ClusteringConfig& clustering)
 {
+  State& s = this->current();
   auto t0 = std::chrono::steady_clock::now();
   ActivityMask mask = computeActivity(this->Grid, params, this->Parallel);
   this->Timings.activityMs = msSince(t0);
   this->Counters.activityPasses++;
-  if (this->Valid && mask == this->Activity && sameClustering(clustering, this->LastClustering))
+  if (s.Valid && mask == s.Activity && sameClustering(clustering, s.LastClustering))
   {
     return false; // same bits, same boxes: nothing downstream changes
   }
-  this->Activity = std::move(mask);
-  this->ActiveCount = this->Activity.activeCount();
-  this->LastClustering = clustering;
+  s.Valid = false; // until the boxes and BVH below match the new bits
+  s.Activity = std::move(mask);
+  s.ActiveCount = s.Activity.activeCount();
+  s.LastClustering = clustering;
 
   const int factor = clustering.blockFactor;
   if (factor < 1)
@@ -54,9 +84,9 @@ bool EmptySpaceSkipper::update(const ActivityParams& params, const ClusteringCon
     throw std::invalid_argument("EmptySpaceSkipper: blockFactor must be >= 1");
   }
   t0 = std::chrono::steady_clock::now();
-  this->Boxes = factor == 1
-    ? clusterRegions(this->Activity, clustering, this->Parallel)
-    : clusterRegions(reduceActivity(this->Activity, factor), clustering, this->Parallel);
+  s.Boxes = factor == 1
+    ? clusterRegions(s.Activity, clustering, this->Parallel)
+    : clusterRegions(reduceActivity(s.Activity, factor), clustering, this->Parallel);
   this->Timings.clusteringMs = msSince(t0);
   this->Counters.clusterPasses++;
 
@@ -65,25 +95,31 @@ bool EmptySpaceSkipper::update(const ActivityParams& params, const ClusteringCon
   const glm::ivec3 dims = this->Grid.volumeDims();
   // Every box holds an active block, every active block an active region,
   // so no tight box is empty.
-  this->VoxelBoxes.resize(this->Boxes.size());
-  for (std::size_t i = 0; i < this->Boxes.size(); ++i)
+  s.VoxelBoxes.resize(s.Boxes.size());
+  for (std::size_t i = 0; i < s.Boxes.size(); ++i)
   {
-    this->VoxelBoxes[i] = factor == 1
-      ? voxelBounds(this->Boxes[i], size, dims)
-      : tightVoxelBounds(this->Boxes[i], factor, this->Activity, size, dims);
+    s.VoxelBoxes[i] = factor == 1
+      ? voxelBounds(s.Boxes[i], size, dims)
+      : tightVoxelBounds(s.Boxes[i], factor, s.Activity, size, dims);
   }
-  this->Linear = linearize(buildBvh(this->VoxelBoxes, this->Parallel));
+  s.Linear = linearize(buildBvh(s.VoxelBoxes, this->Parallel));
   this->Timings.bvhMs = msSince(t0);
   this->Counters.bvhBuilds++;
-  this->Valid = true;
+  s.Build = this->Counters.bvhBuilds; // unique: the counter never goes back
+  s.Valid = true;
   return true;
 }
 
 std::size_t EmptySpaceSkipper::memoryBytes() const
 {
-  return this->Grid.memoryBytes() + this->Activity.words().size() * sizeof(std::uint64_t) +
-    this->Boxes.size() * sizeof(RegionBox) + this->VoxelBoxes.size() * sizeof(VoxelBox) +
-    this->Linear.memoryBytes();
+  std::size_t bytes = this->Grid.memoryBytes();
+  for (const auto& owner : this->States)
+  {
+    const State& s = owner.second;
+    bytes += s.Activity.words().size() * sizeof(std::uint64_t) + s.Boxes.size() * sizeof(RegionBox) +
+      s.VoxelBoxes.size() * sizeof(VoxelBox) + s.Linear.memoryBytes() + s.Tag.capacity();
+  }
+  return bytes;
 }
 
 } // namespace bvhv

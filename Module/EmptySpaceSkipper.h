@@ -6,6 +6,10 @@
 /// always recomputes the activity bits (cheap, O(regions)); it re-clusters and
 /// rebuilds the BVH only when the bits changed or the clustering settings did.
 /// The counters let callers (and tests) see exactly which work ran.
+///
+/// What is derived per TF is kept per owner: one grid drawn with several TFs
+/// (a mapper shared by vtkVolumes whose properties differ) keeps each
+/// owner's bits, boxes and BVH, so drawing them in turn rebuilds nothing.
 #pragma once
 
 #include "Activity.h"
@@ -16,6 +20,8 @@
 #include "RegionGrid.h"
 
 #include <cstddef>
+#include <map>
+#include <string>
 #include <vector>
 
 namespace bvhv
@@ -41,38 +47,70 @@ class EmptySpaceSkipper
 public:
   explicit EmptySpaceSkipper(ParallelFor parallel = threadParallelFor());
 
-  /// Per-volume: replaces the region grid; the next update() rebuilds all.
+  /// Per-volume: replaces the region grid; every owner's next update()
+  /// rebuilds all (and its tag is cleared).
   void setRegionGrid(RegionGrid grid);
   const RegionGrid& regionGrid() const { return this->Grid; }
 
-  /// Per-TF: returns true when the BVH changed.
+  /// Makes `owner`'s derived state current (an empty one the first time);
+  /// the accessors and update() below act on it. An owner is an opaque id
+  /// (the mapper passes the vtkVolume it draws); the first one is nullptr.
+  void select(const void* owner);
+  /// Frees `owner`'s state (nothing when it has none); when it is the
+  /// current one, nullptr's becomes current.
+  void drop(const void* owner);
+  std::size_t ownerCount() const { return this->States.size(); }
+
+  /// Per-TF: returns true when the current owner's BVH changed.
   bool update(const ActivityParams& params, const ClusteringConfig& clustering);
 
-  const ActivityMask& activity() const { return this->Activity; }
+  /// The caller's name for what the current owner's state was computed from
+  /// (the mapper's activity key); empty after setRegionGrid().
+  const std::string& tag() const { return this->current().Tag; }
+  void setTag(std::string tag) { this->current().Tag = std::move(tag); }
+  /// The current owner's BVH build number: unique among all owners of this
+  /// skipper, 0 before its first build (a GPU copy is current while its
+  /// build number matches).
+  unsigned long long build() const { return this->current().Build; }
+
+  const ActivityMask& activity() const { return this->current().Activity; }
   /// The clusters, in regions (blockFactor 1) or in blocks of blockFactor^3
   /// regions; voxelBoxes()[i] is box i's voxel bounds (shrunk to its active
   /// regions when blockFactor > 1), the boxes the BVH holds.
-  const std::vector<RegionBox>& boxes() const { return this->Boxes; }
-  const std::vector<VoxelBox>& voxelBoxes() const { return this->VoxelBoxes; }
-  const LinearBvh& bvh() const { return this->Linear; }
-  std::size_t activeRegions() const { return this->ActiveCount; }
+  const std::vector<RegionBox>& boxes() const { return this->current().Boxes; }
+  const std::vector<VoxelBox>& voxelBoxes() const { return this->current().VoxelBoxes; }
+  const LinearBvh& bvh() const { return this->current().Linear; }
+  std::size_t activeRegions() const { return this->current().ActiveCount; }
 
   const SkipperCounters& counters() const { return this->Counters; }
   const SkipperTimings& timings() const { return this->Timings; }
 
-  /// Bytes held by the grid, bits, boxes and node array.
+  /// Bytes held by the grid and every owner's bits, boxes and node array.
   std::size_t memoryBytes() const;
 
 private:
+  struct State
+  {
+    ActivityMask Activity;
+    std::size_t ActiveCount = 0;
+    bool Valid = false;
+    ClusteringConfig LastClustering;
+    std::vector<RegionBox> Boxes;
+    std::vector<VoxelBox> VoxelBoxes;
+    LinearBvh Linear;
+    unsigned long long Build = 0;
+    std::string Tag;
+  };
+
   ParallelFor Parallel;
   RegionGrid Grid;
-  ActivityMask Activity;
-  std::size_t ActiveCount = 0;
-  bool Valid = false;
-  ClusteringConfig LastClustering;
-  std::vector<RegionBox> Boxes;
-  std::vector<VoxelBox> VoxelBoxes;
-  LinearBvh Linear;
+  // Every owner's state; CurrentOwner's always exists (nullptr's from the
+  // start), so copies and moves need no pointer fix-up.
+  std::map<const void*, State> States{ { nullptr, State{} } };
+  const void* CurrentOwner = nullptr;
+  State& current() { return this->States.find(this->CurrentOwner)->second; }
+  const State& current() const { return this->States.find(this->CurrentOwner)->second; }
+
   SkipperCounters Counters;
   SkipperTimings Timings;
 };

@@ -11,6 +11,7 @@ set(private_sources
   vtkBVHVolumeCostModel.cxx
   vtkBVHVolumeLattice.cxx
   vtkBVHVolumeMapperInput.cxx
+  vtkBVHVolumeMapperPrint.cxx
   vtkBVHVolumeNodeTextures.cxx
   vtkBVHVolumeThreads.cxx)
 set(private_headers

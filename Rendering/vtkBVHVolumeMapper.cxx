@@ -19,6 +19,7 @@
 #include "vtkTextureObject.h"
 #include "vtkVolume.h"
 #include "vtkVolumeProperty.h"
+#include "vtkWeakPointer.h"
 #include "vtk_glew.h"
 
 #include "EmptySpaceSkipper.h"
@@ -27,6 +28,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <map>
 #include <set>
 #include <sstream>
 #include <string>
@@ -66,8 +68,25 @@ public:
   int GridRegionSize[3] = { 0, 0, 0 };
   int GridApron = 0;
 
-  // What the activity bits were computed from.
-  std::string ActivityKey;
+  // The volumes this mapper drew: each keeps its own bits, clusters, BVH and
+  // node textures (the skipper's owners), freed once the volume is deleted.
+  std::map<const void*, vtkWeakPointer<vtkVolume>> Owners;
+  void SelectOwner(vtkVolume* vol)
+  {
+    for (auto it = this->Owners.begin(); it != this->Owners.end();)
+    {
+      if (it->second)
+      {
+        ++it;
+        continue;
+      }
+      this->Skipper.drop(it->first);
+      this->Textures.drop(it->first);
+      it = this->Owners.erase(it);
+    }
+    this->Owners[vol] = vol;
+    this->Skipper.select(vol);
+  }
 
   // The region-size cost model (RegionSizeByCost).
   bvhv::rendering::RegionSizeCost Cost;
@@ -124,8 +143,7 @@ void vtkBVHVolumeMapper::ReleaseGraphicsResources(vtkWindow* window)
 {
   // VTK calls this per window (also when one is finalized): release that
   // window's node texture only.
-  vtkTextureObject* released = this->Internals->Textures.release(window);
-  if (released && this->Internals->NodeTexture == released)
+  if (this->Internals->Textures.release(window, this->Internals->NodeTexture))
   {
     this->Internals->NodeTexture = nullptr; // it was this frame's
   }
@@ -301,7 +319,6 @@ bool vtkBVHVolumeMapper::UpdateRegionGrid(
   in.GridDims[2] = view.dims.z;
   in.GridRegionSize[0] = in.GridRegionSize[1] = in.GridRegionSize[2] = gridSize;
   in.GridApron = apron;
-  in.ActivityKey.clear();
   return tight;
 }
 
@@ -322,7 +339,8 @@ void vtkBVHVolumeMapper::UpdateClusters(
       << clustering.blockFactor;
     key = k.str();
   }
-  if (key != in.ActivityKey)
+  in.SelectOwner(vol);
+  if (key != in.Skipper.tag())
   {
     bvhv::rendering::fillOpacityTables(prop, params);
     const auto before = in.Skipper.counters();
@@ -334,7 +352,7 @@ void vtkBVHVolumeMapper::UpdateClusters(
     this->LastActivityTime = in.Skipper.timings().activityMs;
     this->LastClusteringTime = in.Skipper.timings().clusteringMs;
     this->LastBVHBuildTime = in.Skipper.timings().bvhMs;
-    in.ActivityKey = key;
+    in.Skipper.setTag(key);
   }
   const auto& grid = in.Skipper.regionGrid();
   this->NumberOfRegions = static_cast<vtkIdType>(grid.regionCount());
@@ -356,8 +374,8 @@ bool vtkBVHVolumeMapper::UploadNodes(vtkRenderer* ren, vtkVolume* vol, vtkImageD
   {
     eye = bvhv::rendering::eyeInVoxels(ren, vol, input);
   }
-  const bvhv::rendering::NodeTextures::Result nodes = in.Textures.update(context,
-    in.Skipper.bvh(), in.Skipper.counters().bvhBuilds, bvhv::rendering::nodeLayoutProbe(),
+  const bvhv::rendering::NodeTextures::Result nodes = in.Textures.update(context, vol,
+    in.Skipper.bvh(), in.Skipper.build(), bvhv::rendering::nodeLayoutProbe(),
     viewOrder ? &eye : nullptr);
   in.NodeTexture = nodes.texture;
   if (!nodes.texture)
@@ -537,64 +555,4 @@ void vtkBVHVolumeMapper::GPURender(vtkRenderer* ren, vtkVolume* vol)
     this->SkippingActive = false;
     this->SkippingStatus = "off: the stock shader template lacks an insertion point";
   }
-}
-
-//------------------------------------------------------------------------------
-const char* vtkBVHVolumeMapper::GetThreadingDescription()
-{
-  this->ThreadingDescription = bvhv::rendering::threadingDescription(this->Threading);
-  return this->ThreadingDescription.c_str();
-}
-
-//------------------------------------------------------------------------------
-void vtkBVHVolumeMapper::PrintSelf(ostream& os, vtkIndent indent)
-{
-  this->Superclass::PrintSelf(os, indent);
-  os << indent << "EmptySpaceSkipping: " << this->EmptySpaceSkipping << "\n";
-  os << indent << "RegionSize: " << this->RegionSize << (this->RegionSize ? "" : " (automatic)")
-     << "\n";
-  os << indent << "RegionSizeByCost: " << this->RegionSizeByCost << "\n";
-  os << indent << "CostModelNodeWeight: " << this->CostModelNodeWeight << "\n";
-  os << indent << "LastRegionChoiceTime: " << this->LastRegionChoiceTime << " ms\n";
-  os << indent << "EstimatedSamples: " << this->EstimatedSamples << "\n";
-  os << indent << "EstimatedNodeVisits: " << this->EstimatedNodeVisits << "\n";
-  os << indent << "ClusteringMethod: "
-     << (this->ClusteringMethod == SAT_CUBES ? "SAT_CUBES" : "GREEDY_BOXES") << "\n";
-  os << indent << "MaxEmptyFraction: " << this->MaxEmptyFraction << "\n";
-  os << indent << "TightBoxes: " << this->TightBoxes << " (active " << this->TightBoxesActive
-     << ")\n";
-  os << indent << "MaxActiveFraction: " << this->MaxActiveFraction << "\n";
-  os << indent << "Threading: " << (this->Threading == THREADING_AUTO ? "AUTO" : "VTK_SMP")
-     << " (" << this->GetThreadingDescription() << ")\n";
-  os << indent << "DiagnosticMode: " << this->DiagnosticMode << "\n";
-  os << indent << "InLoopRequery: " << this->InLoopRequery << "\n";
-  os << indent << "IntervalsPerQuery: " << this->IntervalsPerQuery << "\n";
-  os << indent << "IntervalMergeGap: " << this->IntervalMergeGap << "\n";
-  os << indent << "ExactSamplePositions: " << this->ExactSamplePositions << "\n";
-  os << indent << "WholeVolumeExtent: " << this->WholeVolumeExtent[0] << " "
-     << this->WholeVolumeExtent[1] << " " << this->WholeVolumeExtent[2] << " "
-     << this->WholeVolumeExtent[3] << " " << this->WholeVolumeExtent[4] << " "
-     << this->WholeVolumeExtent[5] << (this->WholeVolumeLatticeActive ? " (applied)" : "") << "\n";
-  os << indent << "DiagnosticScale: " << this->DiagnosticScale << "\n";
-  os << indent << "DiagnosticCounts: " << this->DiagnosticCounts << "\n";
-  os << indent << "SkippingActive: " << this->SkippingActive << "\n";
-  os << indent << "SkippingStatus: " << this->SkippingStatus << "\n";
-  os << indent << "EffectiveRegionSize: " << this->EffectiveRegionSize[0] << " "
-     << this->EffectiveRegionSize[1] << " " << this->EffectiveRegionSize[2] << "\n";
-  os << indent << "NumberOfRegions: " << this->NumberOfRegions << "\n";
-  os << indent << "NumberOfActiveRegions: " << this->NumberOfActiveRegions << "\n";
-  os << indent << "NumberOfClusters: " << this->NumberOfClusters << "\n";
-  os << indent << "NumberOfBVHNodes: " << this->NumberOfBVHNodes << "\n";
-  os << indent << "LastRegionGridTime: " << this->LastRegionGridTime << " ms\n";
-  os << indent << "LastActivityTime: " << this->LastActivityTime << " ms\n";
-  os << indent << "LastClusteringTime: " << this->LastClusteringTime << " ms\n";
-  os << indent << "LastBVHBuildTime: " << this->LastBVHBuildTime << " ms\n";
-  os << indent << "LastUploadTime: " << this->LastUploadTime << " ms\n";
-  os << indent << "RegionGridBuilds: " << this->RegionGridBuilds << "\n";
-  os << indent << "ActivityPasses: " << this->ActivityPasses << "\n";
-  os << indent << "ClusteringPasses: " << this->ClusteringPasses << "\n";
-  os << indent << "BVHBuilds: " << this->BVHBuilds << "\n";
-  os << indent << "BVHUploads: " << this->BVHUploads << "\n";
-  os << indent << "HostMemoryBytes: " << this->HostMemoryBytes << "\n";
-  os << indent << "GPUMemoryBytes: " << this->GPUMemoryBytes << "\n";
 }

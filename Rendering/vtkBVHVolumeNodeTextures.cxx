@@ -62,10 +62,11 @@ glm::vec3 eyeInVoxels(vtkRenderer* ren, vtkVolume* vol, vtkImageData* input)
   return glm::vec3(float(ijk[0]), float(ijk[1]), float(ijk[2]));
 }
 
-NodeTextures::Result NodeTextures::update(vtkOpenGLRenderWindow* context, const LinearBvh& built,
-  unsigned long long build, int layoutWanted, const glm::vec3* eye)
+NodeTextures::Result NodeTextures::update(vtkOpenGLRenderWindow* context, const void* owner,
+  const LinearBvh& built, unsigned long long build, int layoutWanted, const glm::vec3* eye)
 {
-  Slot& slot = this->Slots[context];
+  const std::pair<vtkWindow*, const void*> key(context, owner);
+  Slot& slot = this->Slots[key];
   const LinearBvh* tree = &built;
   LinearBvh ordered;
   std::uint64_t orderKey = 0;
@@ -125,7 +126,7 @@ NodeTextures::Result NodeTextures::update(vtkOpenGLRenderWindow* context, const 
   if (!t->Create2DFromRaw(static_cast<unsigned int>(width), static_cast<unsigned int>(height), 4,
         VTK_UNSIGNED_INT, texelData))
   {
-    this->Slots.erase(context);
+    this->Slots.erase(key);
     r.texture = nullptr;
     r.error = "Could not upload the BVH node texture (" + std::to_string(width) + " x " +
       std::to_string(height) + " RGBA32UI).";
@@ -139,17 +140,31 @@ NodeTextures::Result NodeTextures::update(vtkOpenGLRenderWindow* context, const 
   return r;
 }
 
-vtkTextureObject* NodeTextures::release(vtkWindow* window)
+bool NodeTextures::release(vtkWindow* window, const vtkTextureObject* current)
 {
-  auto it = this->Slots.find(window);
-  if (it == this->Slots.end())
+  bool wasCurrent = false;
+  for (auto it = this->Slots.begin(); it != this->Slots.end();)
   {
-    return nullptr;
+    if (it->first.first != window)
+    {
+      ++it;
+      continue;
+    }
+    wasCurrent = wasCurrent || it->second.Texture == current;
+    it->second.Texture->ReleaseGraphicsResources(window);
+    it = this->Slots.erase(it);
   }
-  vtkTextureObject* released = it->second.Texture;
-  it->second.Texture->ReleaseGraphicsResources(window);
-  this->Slots.erase(it); // the pointer is only compared from here on
-  return released;
+  return wasCurrent;
+}
+
+void NodeTextures::drop(const void* owner)
+{
+  for (auto it = this->Slots.begin(); it != this->Slots.end();)
+  {
+    // The texture's own release makes its context current (VTK's resource
+    // callback), so this may run outside that window's render.
+    it = it->first.second == owner ? this->Slots.erase(it) : std::next(it);
+  }
 }
 
 vtkIdType NodeTextures::bytes() const

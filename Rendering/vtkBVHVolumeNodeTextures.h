@@ -2,7 +2,8 @@
 /**
  * @file vtkBVHVolumeNodeTextures.h
  * @brief The BVH node array on the GPU (internal): one RGBA32UI texture per
- * GL context, kept until the tree, its layout or its order changes.
+ * GL context and owner (the vtkVolume drawn: a mapper shared by volumes keeps
+ * each one's tree), kept until the tree, its layout or its order changes.
  *
  * The texture is 4096 texels wide (the shader indexes with shifts,
  * BVH_TEX_WIDTH_LOG2 12) and whole rows high. An empty tree uploads one leaf
@@ -31,6 +32,7 @@
 #include <cstdint>
 #include <map>
 #include <string>
+#include <utility>
 
 class vtkImageData;
 class vtkOpenGLRenderWindow;
@@ -63,18 +65,22 @@ public:
     std::string error;
   };
 
-  /// Makes `context`'s texture hold `tree` (build number `build`, the
-  /// skipper's counter) in `layout` (falls back to 0 when the bounds do not
-  /// fit), near child first for `eye` when it is given.
-  Result update(vtkOpenGLRenderWindow* context, const LinearBvh& tree, unsigned long long build,
-    int layout, const glm::vec3* eye);
+  /// Makes the texture of `context` and `owner` hold `tree` (build number
+  /// `build`, unique per tree: EmptySpaceSkipper::build()) in `layout`
+  /// (falls back to 0 when the bounds do not fit), near child first for
+  /// `eye` when it is given.
+  Result update(vtkOpenGLRenderWindow* context, const void* owner, const LinearBvh& tree,
+    unsigned long long build, int layout, const glm::vec3* eye);
 
-  /// Releases `window`'s texture (VTK calls ReleaseGraphicsResources per
-  /// window); returns the texture object it held (null if none), so the
-  /// caller can drop its own pointer to it.
-  vtkTextureObject* release(vtkWindow* window);
+  /// Releases `window`'s textures (VTK calls ReleaseGraphicsResources per
+  /// window); true when `current` was one of them, so the caller can drop
+  /// its own pointer to it.
+  bool release(vtkWindow* window, const vtkTextureObject* current);
 
-  /// Bytes of every context's texture (16 per texel).
+  /// Frees `owner`'s textures in every context (a deleted volume's).
+  void drop(const void* owner);
+
+  /// Bytes of every texture (16 per texel).
   vtkIdType bytes() const;
 
 private:
@@ -85,7 +91,7 @@ private:
     int Layout = -1;            // BVH_NODE_LAYOUT of the texels it holds
     std::uint64_t OrderKey = 0; // which child order it holds (0: the built one)
   };
-  std::map<vtkWindow*, Slot> Slots;
+  std::map<std::pair<vtkWindow*, const void*>, Slot> Slots;
 };
 
 } // namespace rendering

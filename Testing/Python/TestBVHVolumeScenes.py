@@ -18,7 +18,7 @@ only (max diff 0, printed), and skipping is on.
 import unittest
 
 from vtkmodules.vtkCommonCore import vtkUnsignedCharArray
-from vtkmodules.vtkCommonDataModel import vtkImageData, vtkRectilinearGrid
+from vtkmodules.vtkCommonDataModel import vtkImageData, vtkPiecewiseFunction, vtkRectilinearGrid
 from vtkmodules.vtkFiltersSources import vtkSphereSource
 from vtkmodules.vtkImagingCore import vtkExtractVOI
 from vtkmodules.vtkCommonDataModel import vtkDataObject
@@ -61,14 +61,18 @@ class Scenes(StentCase):
         m.SetSampleDistance(0.8)
         return m
 
-    def frames(self, kinds, offset, shared_mapper=False, shared_property=False, count=2):
+    def frames(self, kinds, offset, shared_mapper=False, shared_property=False, count=2,
+               second=None):
         """Two volumes, the second moved by `offset` along x, mappers of
-        `kinds`; `count` frames from a fixed camera (the second one moved)."""
+        `kinds`; `count` frames from a fixed camera (the second one moved);
+        `second` applied to the second volume's property."""
         ren = self.renderer
         ren.RemoveAllViewProps()
         ren.SetUseDepthPeeling(0)
         props = [make_property(self.lo, self.hi, 0.3, 0.5, 0.3)]
         props.append(props[0] if shared_property else make_property(self.lo, self.hi, 0.1, 0.2, 0.05))
+        if second:
+            second(props[1])
         mappers = [self.mapper(kinds[0])]
         mappers.append(mappers[0] if shared_mapper else self.mapper(kinds[1]))
         for i in range(2):
@@ -169,11 +173,25 @@ class Scenes(StentCase):
         for offset, where in ((150, "apart"), (50, "overlapping")):
             m = self.check("one mapper, two TFs, %s" % where, (OURS, OURS), offset,
                            shared_mapper=True, count=3)[0]
-            # The two TFs mark different regions of the stent, so each
-            # volume it draws re-clusters (3 frames x 2 volumes): a TF edit's
-            # cost per volume per frame (about 1 ms here).
-            self.assertGreaterEqual(m.GetActivityPasses(), 6)
-            self.assertGreaterEqual(m.GetClusteringPasses(), 6)
+            # Each volume keeps its own bits, clusters, BVH and node texture:
+            # one rebuild and one upload per volume, none in the next frames
+            # (before 2026-12-21 each volume re-clustered every frame).
+            self.assertEqual(m.GetActivityPasses(), 2)
+            self.assertEqual(m.GetClusteringPasses(), 2)
+            self.assertEqual(m.GetBVHUploads(), 2)
+            # A deleted volume's state goes at the mapper's next render.
+            host, gpu = m.GetHostMemoryBytes(), m.GetGPUMemoryBytes()
+            props = self.renderer.GetViewProps()
+            second = props.GetItemAsObject(1)
+            self.renderer.RemoveVolume(second)
+            del second
+            self.window.Render()
+            print("one mapper, two TFs, %s: host %d -> %d B, GPU %d -> %d B after deleting a volume"
+                  % (where, host, m.GetHostMemoryBytes(), gpu, m.GetGPUMemoryBytes()))
+            self.assertLess(m.GetHostMemoryBytes(), host)
+            self.assertLess(m.GetGPUMemoryBytes(), gpu)
+            self.assertEqual(m.GetClusteringPasses(), 2)  # the other volume's state stays
+            self.assertTrue(m.GetSkippingActive(), m.GetSkippingStatus())
             self.check("one mapper, one property, %s" % where, (OURS, OURS), offset,
                        shared_mapper=True, shared_property=True)
 
