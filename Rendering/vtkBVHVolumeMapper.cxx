@@ -539,7 +539,9 @@ void vtkBVHVolumeMapper::GPURender(vtkRenderer* ren, vtkVolume* vol)
       this->SampleDistance = static_cast<float>(whole);
     }
   }
+  const void* texture = this->KeepVolumeTexture(vol);
   this->Superclass::GPURender(ren, vol);
+  this->NoteVolumeTexture(vol, texture);
   this->JumpCodingActive = this->SkippingActive && this->ExactSamplePositions
     ? this->Internals->Pass->GetJumpMode()
     : 0;

@@ -4,12 +4,14 @@
 // not cover (rectilinear grids, several inputs, label-map masks, 2D transfer
 // functions, slice blending, partitioned textures) render as the stock
 // mapper; a volume past the GPU's 3D texture limit is split into blocks
-// (SetPartitions), without skipping.
+// (SetPartitions), without skipping. A mapper shared by several vtkVolumes
+// keeps one 3D texture (KeepVolumeTexture).
 #include "vtkBVHVolumeMapper.h"
 
 #include "vtkAlgorithm.h"
 #include "vtkDataObject.h"
 #include "vtkInformation.h"
+#include "vtkMultiVolume.h"
 #include "vtkStreamingDemandDrivenPipeline.h"
 #include "vtkVolume.h"
 #include "vtkVolumeInputHelper.h"
@@ -149,4 +151,60 @@ void vtkBVHVolumeMapper::PartitionForTextureLimit(int limit)
     this->SetPartitions(1, 1, 1);
     this->AutoPartitioned = false;
   }
+}
+
+//------------------------------------------------------------------------------
+// VTK 9.1/9.2's UpdateInputs makes a new vtkVolumeInputHelper, with a new
+// vtkVolumeTexture, whenever the helper's volume is not the one being drawn:
+// a mapper shared by several vtkVolumes uploads the whole 3D texture again for
+// every volume it draws, every frame (LoadVolume on each draw, seen in gdb).
+// What the helper holds depends on the input (the same for every volume of
+// this mapper), on the interpolation type (set when the texture is made;
+// UpdateVolume changes it only for a property modified since its last call),
+// on IndependentComponents (the component mode, set when the texture is made)
+// and on the transfer functions (its tables). So when the volume about to be
+// drawn agrees with the one the helper was made for on IndependentComponents,
+// TransferFunctionMode and InterpolationType, the helper is handed the new
+// volume and told to rebuild its tables from its property.
+const void* vtkBVHVolumeMapper::KeepVolumeTexture(vtkVolume* vol)
+{
+  auto it = this->AssembledInputs.find(0);
+  if (it == this->AssembledInputs.end())
+  {
+    return nullptr;
+  }
+  vtkVolumeProperty* prop = vol ? vol->GetProperty() : nullptr;
+  if (prop && it->second.Volume != vol && this->AssembledInputs.size() == 1 &&
+    this->GetNumberOfInputConnections(0) == 1 && !vtkMultiVolume::SafeDownCast(vol) &&
+    this->TextureVolumeKey[0] == prop->GetIndependentComponents() &&
+    this->TextureVolumeKey[1] == prop->GetTransferFunctionMode() &&
+    this->TextureVolumeKey[2] == prop->GetInterpolationType())
+  {
+    it->second.Volume = vol; // a pointer VTK compares only: the old one may be gone
+    it->second.ForceTransferInit();
+  }
+  return it->second.Texture.GetPointer();
+}
+
+//------------------------------------------------------------------------------
+void vtkBVHVolumeMapper::NoteVolumeTexture(vtkVolume* vol, const void* before)
+{
+  auto it = this->AssembledInputs.find(0);
+  vtkVolumeProperty* prop = vol ? vol->GetProperty() : nullptr;
+  if (it == this->AssembledInputs.end() || !prop)
+  {
+    std::fill(this->TextureVolumeKey, this->TextureVolumeKey + 3, -1);
+    return;
+  }
+  if (it->second.Texture.GetPointer() != before)
+  {
+    // A new helper: its component mode comes from this property (VTK sets it
+    // only when it makes a texture).
+    this->TextureVolumeKey[0] = prop->GetIndependentComponents();
+  }
+  // After any render the texture's interpolation and the tables are this
+  // property's: a new texture is made with them, a kept one matched them
+  // (KeepVolumeTexture) or had UpdateVolume apply this property's edits.
+  this->TextureVolumeKey[1] = prop->GetTransferFunctionMode();
+  this->TextureVolumeKey[2] = prop->GetInterpolationType();
 }

@@ -1,7 +1,9 @@
 # SPDX-License-Identifier: BSD-3-Clause
 """Scenes around the volume. Several volumes in one renderer: apart and
 overlapping, each with its own mapper or one mapper shared by two vtkVolumes
-with different transfer functions, one vtkVolumeProperty shared by both, and
+with different transfer functions (also differing in interpolation, shading,
+gradient opacity or colours, and an interpolation edit between frames: the
+shared mapper keeps one 3D texture), one vtkVolumeProperty shared by both, and
 our mapper beside a stock one. A volume with a translucent sphere through it,
 with and without depth peeling for volumes (ParaView's render view peels by
 default; VTK's dual depth peeling pass then adds its own code to the volume
@@ -194,6 +196,42 @@ class Scenes(StentCase):
             self.assertTrue(m.GetSkippingActive(), m.GetSkippingStatus())
             self.check("one mapper, one property, %s" % where, (OURS, OURS), offset,
                        shared_mapper=True, shared_property=True)
+
+    def test_shared_mapper_properties_differ(self):
+        # A shared mapper keeps one 3D texture for the volumes it draws (VTK
+        # itself makes a new one for each volume, each frame): the texture's
+        # interpolation and the transfer-function tables must follow the
+        # volume being drawn.
+        def gradient_opacity(p):
+            g = vtkPiecewiseFunction()
+            g.AddPoint(0, 0.0)
+            g.AddPoint(40, 1.0)
+            p.SetGradientOpacity(g)
+
+        variants = (("nearest", lambda p: p.SetInterpolationTypeToNearest()),
+                    ("shaded", lambda p: p.ShadeOn()),
+                    ("gradient opacity", gradient_opacity),
+                    ("other colours", lambda p: p.GetRGBTransferFunction().AddRGBPoint(
+                        0.5 * (self.lo + self.hi), 0.1, 0.9, 0.2)))
+        for label, second in variants:
+            self.check("one mapper, second volume %s" % label, (OURS, OURS), 50,
+                       shared_mapper=True, count=3, second=second)
+        # The second volume's interpolation edited, then drawn alone (the
+        # kept texture takes the edit), then both again: the first volume
+        # must not be drawn with the second one's interpolation.
+        images = []
+        for kinds in ((STOCK, STOCK), (OURS, OURS)):
+            shown = self.frames(kinds, 50, shared_mapper=True, count=1)[0]
+            props = self.renderer.GetViewProps()
+            first, second = props.GetItemAsObject(0), props.GetItemAsObject(1)
+            second.GetProperty().SetInterpolationTypeToNearest()
+            first.VisibilityOff()
+            shown += self.orbit(1)
+            first.VisibilityOn()
+            images.append(shown + self.orbit(2))
+        diffs = [max_diff(a, b) for a, b in zip(*images)]
+        print("%-44s frames max diff %s" % ("one mapper, an edit drawn alone, then both", diffs))
+        self.assertEqual(diffs, [0, 0, 0, 0])
 
     def test_beside_stock(self):
         # The skipping code reaches only our mapper's shader, also when the
