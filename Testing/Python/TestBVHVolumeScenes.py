@@ -233,6 +233,48 @@ class Scenes(StentCase):
         print("%-44s frames max diff %s" % ("one mapper, an edit drawn alone, then both", diffs))
         self.assertEqual(diffs, [0, 0, 0, 0])
 
+    def test_shared_mapper_two_windows(self):
+        # One mapper, two volumes with different TFs, each in its own window
+        # (two GL contexts), drawn in turn: the kept 3D texture and the node
+        # textures must follow the context.
+        def run(kind):
+            m = self.mapper(kind)
+            out, keep = [], []
+            for i, ramp in enumerate(((0.3, 0.5, 0.3), (0.1, 0.2, 0.05))):
+                w = vtkRenderWindow()
+                w.SetOffScreenRendering(1)
+                w.SetMultiSamples(0)
+                w.SetSize(SIZE, SIZE)
+                r = vtkRenderer()
+                w.AddRenderer(r)
+                v = vtkVolume()
+                v.SetMapper(m)
+                v.SetProperty(make_property(self.lo, self.hi, *ramp))
+                r.AddVolume(v)
+                r.ResetCamera()
+                r.GetActiveCamera().Azimuth(30 + 40 * i)
+                keep.append((w, r, v))
+            for f in range(3):
+                for w, r, _ in keep:
+                    r.GetActiveCamera().Azimuth(15)
+                    r.ResetCameraClippingRange()
+                    w.Render()
+                    out.append(pixels(w))
+            status = m.GetSkippingStatus() if kind is OURS else "stock"
+            for w, _, _ in keep:
+                w.Finalize()
+            return out, status
+
+        ref, _ = run(STOCK)
+        ims, status = run(OURS)
+        diffs = [max_diff(a, b) for a, b in zip(ims, ref)]
+        drawn = sum(1 for a in ref[0][3::4] if a)
+        print("%-44s frames max diff %s, %d pixels drawn; %s" % (
+            "one mapper, two volumes in two windows", diffs, drawn, status))
+        self.assertGreater(drawn, 500)
+        self.assertEqual(diffs, [0] * 6)
+        self.assertEqual(status, "on")
+
     def test_beside_stock(self):
         # The skipping code reaches only our mapper's shader, also when the
         # stock mapper draws with the same vtkVolumeProperty.
