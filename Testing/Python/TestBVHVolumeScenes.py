@@ -3,7 +3,8 @@
 overlapping, each with its own mapper or one mapper shared by two vtkVolumes
 with different transfer functions (also differing in interpolation, shading,
 gradient opacity or colours, and an interpolation edit between frames: the
-shared mapper keeps one 3D texture), one vtkVolumeProperty shared by both, and
+shared mapper keeps one 3D texture; also the two volumes in two windows), one
+vtkVolumeProperty shared by both, and
 our mapper beside a stock one. A volume with a translucent sphere through it,
 with and without depth peeling for volumes (ParaView's render view peels by
 default; VTK's dual depth peeling pass then adds its own code to the volume
