@@ -68,15 +68,21 @@ def transfer(lo, hi, start, full, alpha):
     return p
 
 
+def offscreen(size):
+    """An offscreen `size`² window without multisampling and its renderer."""
+    window = vtkRenderWindow()
+    window.SetOffScreenRendering(1)
+    window.SetMultiSamples(0)
+    window.SetSize(size, size)
+    ren = vtkRenderer()
+    window.AddRenderer(ren)
+    return window, ren
+
+
 class Bench:
     def __init__(self, size):
         self.size = size
-        self.window = vtkRenderWindow()
-        self.window.SetOffScreenRendering(1)
-        self.window.SetMultiSamples(0)
-        self.window.SetSize(size, size)
-        self.renderer = vtkRenderer()
-        self.window.AddRenderer(self.renderer)
+        self.window, self.renderer = offscreen(size)
 
     def pixels(self):
         a = vtkUnsignedCharArray()
@@ -137,12 +143,7 @@ def edit_scene(image, size, prop):
     the cost model on (True); the camera on the image's bounds at azimuth
     30, elevation 20. Returns the window and {cost: (mapper, volume)}; show
     one volume at a time to render it."""
-    window = vtkRenderWindow()
-    window.SetOffScreenRendering(1)
-    window.SetMultiSamples(0)
-    window.SetSize(size, size)
-    ren = vtkRenderer()
-    window.AddRenderer(ren)
+    window, ren = offscreen(size)
     pair = {}
     for cost in (False, True):
         m = bvhvolume.vtkBVHVolumeMapper()

@@ -26,7 +26,7 @@ import time
 
 from vtkmodules.vtkCommonCore import vtkUnsignedCharArray
 from vtkmodules.vtkImagingCore import vtkImageResize
-from vtkmodules.vtkRenderingCore import vtkRenderer, vtkRenderWindow, vtkVolume
+from vtkmodules.vtkRenderingCore import vtkVolume
 import vtkmodules.vtkRenderingOpenGL2  # noqa: F401
 from vtkmodules.vtkRenderingVolumeOpenGL2 import vtkOpenGLGPUVolumeRayCastMapper
 
@@ -34,7 +34,7 @@ import bvhvolume
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from bvhv_bench_lib.common import DATA, EDIT_SHIFT, VOLUMES  # noqa: E402
-from bench_mapper import max_diff, read, transfer  # noqa: E402
+from bench_mapper import max_diff, offscreen, read, transfer  # noqa: E402
 
 
 def pixels(window, size):
@@ -46,12 +46,7 @@ def pixels(window, size):
 def scene(image, size, props, kind):
     """The window and {"shared": (mappers, volumes), "own": (...)}; every
     volume hidden."""
-    window = vtkRenderWindow()
-    window.SetOffScreenRendering(1)
-    window.SetMultiSamples(0)
-    window.SetSize(size, size)
-    ren = vtkRenderer()
-    window.AddRenderer(ren)
+    window, ren = offscreen(size)
     width = image.GetBounds()[1] - image.GetBounds()[0]
 
     def mapper():

@@ -39,6 +39,17 @@ STOCK = vtkOpenGLGPUVolumeRayCastMapper
 OURS = bvhvolume.vtkBVHVolumeMapper
 
 
+def offscreen(samples=0):
+    """An offscreen SIZE² window (`samples` multisamples) and its renderer."""
+    window = vtkRenderWindow()
+    window.SetOffScreenRendering(1)
+    window.SetMultiSamples(samples)
+    window.SetSize(SIZE, SIZE)
+    ren = vtkRenderer()
+    window.AddRenderer(ren)
+    return window, ren
+
+
 def pixels(window):
     """The window's RGBA bytes."""
     px = vtkUnsignedCharArray()
@@ -50,12 +61,7 @@ class Scenes(StentCase):
     @classmethod
     def setUpClass(cls):
         super().setUpClass()
-        cls.window = vtkRenderWindow()
-        cls.window.SetOffScreenRendering(1)
-        cls.window.SetMultiSamples(0)
-        cls.window.SetSize(SIZE, SIZE)
-        cls.renderer = vtkRenderer()
-        cls.window.AddRenderer(cls.renderer)
+        cls.window, cls.renderer = offscreen()
 
     def mapper(self, kind, image=None):
         m = kind()
@@ -242,12 +248,7 @@ class Scenes(StentCase):
             m = self.mapper(kind)
             out, keep = [], []
             for i, ramp in enumerate(((0.3, 0.5, 0.3), (0.1, 0.2, 0.05))):
-                w = vtkRenderWindow()
-                w.SetOffScreenRendering(1)
-                w.SetMultiSamples(0)
-                w.SetSize(SIZE, SIZE)
-                r = vtkRenderer()
-                w.AddRenderer(r)
+                w, r = offscreen()
                 v = vtkVolume()
                 v.SetMapper(m)
                 v.SetProperty(make_property(self.lo, self.hi, *ramp))
@@ -344,12 +345,7 @@ class Scenes(StentCase):
         from vtkmodules.util.numpy_support import vtk_to_numpy
 
         def run(kind, samples=0, to_image=False, opacity_normals=False):
-            w = vtkRenderWindow()
-            w.SetOffScreenRendering(1)
-            w.SetMultiSamples(samples)
-            w.SetSize(SIZE, SIZE)
-            ren = vtkRenderer()
-            w.AddRenderer(ren)
+            w, ren = offscreen(samples)
             m = self.mapper(kind)
             m.SetRenderToImage(to_image)
             prop = make_property(self.lo, self.hi)
