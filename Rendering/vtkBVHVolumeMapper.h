@@ -22,6 +22,10 @@
  * and double, and more than 4 components. Those render exactly as the stock
  * mapper does and warn once; SkippingActive and SkippingStatus say why.
  *
+ * One mapper may draw several vtkVolumes (each with its own property): it
+ * keeps each volume's marks, boxes, BVH and node texture, dropped once the
+ * volume is deleted, and one 3D texture of the input for all of them.
+ *
  * Statistics (read-only) describe the last render.
  */
 #ifndef vtkBVHVolumeMapper_h
@@ -277,8 +281,9 @@ public:
   vtkGetMacro(ClusteringPasses, vtkIdType);
   vtkGetMacro(BVHBuilds, vtkIdType);
   vtkGetMacro(BVHUploads, vtkIdType);
-  /// Host bytes held for skipping (grid, bits, boxes, nodes), and GPU bytes
-  /// of the node texture.
+  /// Host bytes held for skipping (grid, and every drawn volume's bits,
+  /// boxes, nodes), and GPU bytes of the node textures (one per volume and
+  /// GL context).
   vtkGetMacro(HostMemoryBytes, vtkIdType);
   vtkGetMacro(GPUMemoryBytes, vtkIdType);
   /// The node texture's layout the last render used: 1 (default) = one
