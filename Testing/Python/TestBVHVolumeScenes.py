@@ -23,7 +23,7 @@ import unittest
 from vtkmodules.vtkCommonCore import vtkUnsignedCharArray
 from vtkmodules.vtkCommonDataModel import vtkImageData, vtkPiecewiseFunction, vtkRectilinearGrid
 from vtkmodules.vtkFiltersSources import vtkSphereSource
-from vtkmodules.vtkImagingCore import vtkExtractVOI
+from vtkmodules.vtkImagingCore import vtkExtractVOI, vtkImageAppendComponents, vtkImageShiftScale
 from vtkmodules.vtkCommonDataModel import vtkDataObject
 from vtkmodules.vtkRenderingCore import (vtkActor, vtkHardwareSelector, vtkPolyDataMapper,
                                          vtkRenderer, vtkRenderWindow, vtkVolume)
@@ -223,6 +223,27 @@ class Scenes(StentCase):
         for label, second in variants:
             self.check("one mapper, second volume %s" % label, (OURS, OURS), 50,
                        shared_mapper=True, count=3, second=second)
+        # Two independent components, the second volume weighting the first
+        # one 0 (its TF tables per component rebuilt on every switch).
+        both = vtkImageAppendComponents()
+        both.AddInputData(self.image)
+        half = vtkImageShiftScale()
+        half.SetInputData(self.image)
+        half.SetScale(0.5)
+        both.AddInputConnection(half.GetOutputPort())
+        both.Update()
+
+        def weights(p):
+            p.SetComponentWeight(0, 0.0)
+            p.SetScalarOpacity(1, p.GetScalarOpacity(0))
+            p.SetColor(1, p.GetRGBTransferFunction(0))
+
+        saved, self.image = self.image, both.GetOutput()
+        try:
+            self.check("one mapper, 2 components, second weights 0/1", (OURS, OURS), 50,
+                       shared_mapper=True, count=3, second=weights)
+        finally:
+            self.image = saved
         # The second volume's interpolation edited, then drawn alone (the
         # kept texture takes the edit), then both again: the first volume
         # must not be drawn with the second one's interpolation.
