@@ -142,7 +142,7 @@ vtkBVHVolumeMapper::~vtkBVHVolumeMapper()
 void vtkBVHVolumeMapper::ReleaseGraphicsResources(vtkWindow* window)
 {
   // VTK calls this per window (also when one is finalized): release that
-  // window's node texture only.
+  // window's node textures only (one per volume drawn there).
   if (this->Internals->Textures.release(window, this->Internals->NodeTexture))
   {
     this->Internals->NodeTexture = nullptr; // it was this frame's
@@ -539,9 +539,8 @@ void vtkBVHVolumeMapper::GPURender(vtkRenderer* ren, vtkVolume* vol)
       this->SampleDistance = static_cast<float>(whole);
     }
   }
-  const void* texture = this->KeepVolumeTexture(vol);
+  this->KeepVolumeTexture(vol);
   this->Superclass::GPURender(ren, vol);
-  this->NoteVolumeTexture(vol, texture);
   this->JumpCodingActive = this->SkippingActive && this->ExactSamplePositions
     ? this->Internals->Pass->GetJumpMode()
     : 0;

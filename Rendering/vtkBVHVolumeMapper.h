@@ -404,13 +404,8 @@ private:
   bool InputsAreSupported();
   /// A mapper shared by several vtkVolumes: hands VTK's input helper the
   /// volume about to be drawn so that the superclass keeps its 3D texture
-  /// (see vtkBVHVolumeMapperInput.cxx); returns the texture it holds now.
-  const void* KeepVolumeTexture(vtkVolume* vol);
-  /// After the superclass's render: notes the state the helper's texture and
-  /// tables now match (`before` is KeepVolumeTexture's result).
-  void NoteVolumeTexture(vtkVolume* vol, const void* before);
-  // IndependentComponents, TransferFunctionMode, InterpolationType
-  int TextureVolumeKey[3] = { -1, -1, -1 };
+  /// (see vtkBVHVolumeMapperInput.cxx).
+  void KeepVolumeTexture(vtkVolume* vol);
   bool AutoPartitioned = false;
   unsigned short AutoPartitions[3] = { 1, 1, 1 };
 

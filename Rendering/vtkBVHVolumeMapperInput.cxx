@@ -10,9 +10,11 @@
 
 #include "vtkAlgorithm.h"
 #include "vtkDataObject.h"
+#include "vtkDataArray.h"
 #include "vtkInformation.h"
 #include "vtkMultiVolume.h"
 #include "vtkStreamingDemandDrivenPipeline.h"
+#include "vtkTextureObject.h"
 #include "vtkVolume.h"
 #include "vtkVolumeInputHelper.h"
 #include "vtkVolumeProperty.h"
@@ -159,52 +161,53 @@ void vtkBVHVolumeMapper::PartitionForTextureLimit(int limit)
 // a mapper shared by several vtkVolumes uploads the whole 3D texture again for
 // every volume it draws, every frame (LoadVolume on each draw, seen in gdb).
 // What the helper holds depends on the input (the same for every volume of
-// this mapper), on the interpolation type (set when the texture is made;
-// UpdateVolume changes it only for a property modified since its last call),
-// on IndependentComponents (the component mode, set when the texture is made)
-// and on the transfer functions (its tables). So when the volume about to be
-// drawn agrees with the one the helper was made for on IndependentComponents,
-// TransferFunctionMode and InterpolationType, the helper is handed the new
-// volume and told to rebuild its tables from its property.
-const void* vtkBVHVolumeMapper::KeepVolumeTexture(vtkVolume* vol)
+// this mapper), on the interpolation type (the texture's filter: UpdateVolume
+// changes it only for a property modified since its last call), on
+// IndependentComponents (its ComponentMode, set only with a new texture) and
+// on the transfer functions (its tables). So when the helper's own texture
+// filter and component mode are what the volume about to be drawn needs, and
+// both use 1D transfer functions, the helper is handed the new volume and
+// told to rebuild its tables from that volume's property. Everything compared
+// is read from the helper, so a render VTK leaves early cannot mislead it.
+void vtkBVHVolumeMapper::KeepVolumeTexture(vtkVolume* vol)
 {
   auto it = this->AssembledInputs.find(0);
   if (it == this->AssembledInputs.end())
   {
-    return nullptr;
-  }
-  vtkVolumeProperty* prop = vol ? vol->GetProperty() : nullptr;
-  if (prop && it->second.Volume != vol && this->AssembledInputs.size() == 1 &&
-    this->GetNumberOfInputConnections(0) == 1 && !vtkMultiVolume::SafeDownCast(vol) &&
-    this->TextureVolumeKey[0] == prop->GetIndependentComponents() &&
-    this->TextureVolumeKey[1] == prop->GetTransferFunctionMode() &&
-    this->TextureVolumeKey[2] == prop->GetInterpolationType())
-  {
-    it->second.Volume = vol; // a pointer VTK compares only: the old one may be gone
-    it->second.ForceTransferInit();
-  }
-  return it->second.Texture.GetPointer();
-}
-
-//------------------------------------------------------------------------------
-void vtkBVHVolumeMapper::NoteVolumeTexture(vtkVolume* vol, const void* before)
-{
-  auto it = this->AssembledInputs.find(0);
-  vtkVolumeProperty* prop = vol ? vol->GetProperty() : nullptr;
-  if (it == this->AssembledInputs.end() || !prop)
-  {
-    std::fill(this->TextureVolumeKey, this->TextureVolumeKey + 3, -1);
     return;
   }
-  if (it->second.Texture.GetPointer() != before)
+  vtkVolumeInputHelper& helper = it->second;
+  vtkVolumeProperty* prop = vol ? vol->GetProperty() : nullptr;
+  vtkVolumeTexture* texture = helper.Texture;
+  vtkDataArray* loaded = texture ? texture->GetLoadedScalars() : nullptr;
+  if (!prop || !loaded || helper.Volume == vol || this->AssembledInputs.size() != 1 ||
+    this->GetNumberOfInputConnections(0) != 1 || vtkMultiVolume::SafeDownCast(vol))
   {
-    // A new helper: its component mode comes from this property (VTK sets it
-    // only when it makes a texture).
-    this->TextureVolumeKey[0] = prop->GetIndependentComponents();
+    return;
   }
-  // After any render the texture's interpolation and the tables are this
-  // property's: a new texture is made with them, a kept one matched them
-  // (KeepVolumeTexture) or had UpdateVolume apply this property's edits.
-  this->TextureVolumeKey[1] = prop->GetTransferFunctionMode();
-  this->TextureVolumeKey[2] = prop->GetInterpolationType();
+  const int comps = loaded->GetNumberOfComponents();
+  int mode = vtkVolumeInputHelper::INVALID;
+  if (prop->GetIndependentComponents())
+  {
+    mode = vtkVolumeInputHelper::INDEPENDENT;
+  }
+  else if (comps == 1 || comps == 2)
+  {
+    mode = vtkVolumeInputHelper::LA;
+  }
+  else if (comps == 4)
+  {
+    mode = vtkVolumeInputHelper::RGBA;
+  }
+  const int interpolation = prop->GetInterpolationType();
+  const int filter = interpolation == VTK_LINEAR_INTERPOLATION ? vtkTextureObject::Linear
+    : interpolation == VTK_NEAREST_INTERPOLATION                ? vtkTextureObject::Nearest
+                                                                : -1;
+  if (mode != vtkVolumeInputHelper::INVALID && mode == helper.ComponentMode && filter >= 0 &&
+    filter == texture->InterpolationType &&
+    prop->GetTransferFunctionMode() == vtkVolumeProperty::TF_1D && !helper.TransferFunctions2D)
+  {
+    helper.Volume = vol; // a pointer VTK compares only: the old one may be gone
+    helper.ForceTransferInit();
+  }
 }

@@ -261,6 +261,39 @@ class Scenes(StentCase):
         print("%-44s frames max diff %s" % ("one mapper, an edit drawn alone, then both", diffs))
         self.assertEqual(diffs, [0, 0, 0, 0])
 
+    def test_shared_mapper_isosurface_without_contours(self):
+        # Isosurface blending, three volumes through one mapper, the middle
+        # one without contours (VTK draws nothing for it and leaves before
+        # its texture update): the third volume's nearest interpolation must
+        # not be taken for what the kept texture holds.
+        def run(kind):
+            ren = self.renderer
+            ren.RemoveAllViewProps()
+            ren.SetUseDepthPeeling(0)
+            m = self.mapper(kind)
+            m.SetBlendModeToIsoSurface()
+            for i, (nearest, contour) in enumerate(((False, True), (True, False), (True, True))):
+                p = make_property(self.lo, self.hi, 0.3, 0.5, 0.8)
+                if nearest:
+                    p.SetInterpolationTypeToNearest()
+                if contour:
+                    p.GetIsoSurfaceValues().SetValue(0, self.lo + 0.45 * (self.hi - self.lo))
+                v = vtkVolume()
+                v.SetMapper(m)
+                v.SetProperty(p)
+                v.SetPosition(150 * i, 0, 0)
+                ren.AddVolume(v)
+            return self.orbit(3), m
+
+        ref, _ = run(STOCK)
+        ims, m = run(OURS)
+        diffs = [max_diff(a, b) for a, b in zip(ims, ref)]
+        drawn = sum(1 for a in ref[0][3::4] if a)
+        print("%-44s frames max diff %s, %d pixels drawn; %s" % (
+            "one mapper, isosurfaces, one without contours", diffs, drawn, m.GetSkippingStatus()))
+        self.assertGreater(drawn, 300)
+        self.assertEqual(diffs, [0, 0, 0])
+
     def test_shared_mapper_two_windows(self):
         # One mapper, two volumes with different TFs, each in its own window
         # (two GL contexts), drawn in turn: the kept 3D texture and the node
