@@ -79,15 +79,20 @@ def offscreen(size):
     return window, ren
 
 
+def pixels(window, size):
+    """The `size`² window's RGBA bytes."""
+    a = vtkUnsignedCharArray()
+    window.GetRGBACharPixelData(0, 0, size - 1, size - 1, 0, a)
+    return memoryview(a).tobytes()
+
+
 class Bench:
     def __init__(self, size):
         self.size = size
         self.window, self.renderer = offscreen(size)
 
     def pixels(self):
-        a = vtkUnsignedCharArray()
-        self.window.GetRGBACharPixelData(0, 0, self.size - 1, self.size - 1, 0, a)
-        return memoryview(a).tobytes()
+        return pixels(self.window, self.size)
 
     def run(self, mapper, image, prop, views):
         """First-frame time, median frame time over the orbit, first view's pixels."""

@@ -24,7 +24,6 @@ import statistics
 import sys
 import time
 
-from vtkmodules.vtkCommonCore import vtkUnsignedCharArray
 from vtkmodules.vtkImagingCore import vtkImageResize
 from vtkmodules.vtkRenderingCore import vtkVolume
 import vtkmodules.vtkRenderingOpenGL2  # noqa: F401
@@ -34,13 +33,19 @@ import bvhvolume
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from bvhv_bench_lib.common import DATA, EDIT_SHIFT, VOLUMES  # noqa: E402
-from bench_mapper import max_diff, offscreen, read, transfer  # noqa: E402
+from bench_mapper import max_diff, offscreen, pixels, read, transfer  # noqa: E402
 
 
-def pixels(window, size):
-    px = vtkUnsignedCharArray()
-    window.GetRGBACharPixelData(0, 0, size - 1, size - 1, 0, px)
-    return bytes(memoryview(px))
+def render(window, volumes):
+    """Renders `volumes` alone (shown for this frame only); returns the ms."""
+    for v in volumes:
+        v.VisibilityOn()
+    t0 = time.perf_counter()
+    window.Render()
+    ms = 1e3 * (time.perf_counter() - t0)
+    for v in volumes:
+        v.VisibilityOff()
+    return ms
 
 
 def scene(image, size, props, kind):
@@ -89,12 +94,8 @@ def run(name, args):
     window, ren, scenes = scene(image, args.size, props, kind)
     times = {k: [] for k in scenes}
     last = {}
-    for k, (_, volumes) in scenes.items():  # first frames: grids, textures, shaders
-        for v in volumes:
-            v.VisibilityOn()
-        window.Render()
-        for v in volumes:
-            v.VisibilityOff()
+    for _, volumes in scenes.values():  # first frames: grids, textures, shaders
+        render(window, volumes)
     shared = scenes["shared"][0][0]
 
     def counts():
@@ -105,14 +106,8 @@ def run(name, args):
     before = counts()
     for f in range(args.frames):
         for k, (_, volumes) in scenes.items():
-            for v in volumes:
-                v.VisibilityOn()
-            t0 = time.perf_counter()
-            window.Render()
-            times[k].append(1e3 * (time.perf_counter() - t0))
+            times[k].append(render(window, volumes))
             last[k] = pixels(window, args.size)
-            for v in volumes:
-                v.VisibilityOff()
         ren.GetActiveCamera().Azimuth(10)
     after = counts()
     med = {k: statistics.median(t) for k, t in times.items()}
