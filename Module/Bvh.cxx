@@ -20,6 +20,36 @@ VoxelBox voxelBounds(const RegionBox& box, glm::ivec3 regionSize, glm::ivec3 vol
   return v;
 }
 
+void wrapLowFaces(std::vector<VoxelBox>& boxes, glm::ivec3 volumeDims)
+{
+  const std::size_t count = boxes.size();
+  for (std::size_t i = 0; i < count; ++i)
+  {
+    const VoxelBox b = boxes[i]; // a copy: push_back may move the array
+    if (b.lo.x > b.hi.x || b.lo.y > b.hi.y || b.lo.z > b.hi.z)
+    {
+      continue;
+    }
+    int touching = 0;
+    for (int a = 0; a < 3; ++a)
+    {
+      touching |= (b.lo[a] == 0 && volumeDims[a] > 1) ? 1 << a : 0;
+    }
+    for (int subset = touching; subset; subset = (subset - 1) & touching)
+    {
+      VoxelBox w = b;
+      for (int a = 0; a < 3; ++a)
+      {
+        if (subset & (1 << a))
+        {
+          w.lo[a] = w.hi[a] = volumeDims[a] - 1;
+        }
+      }
+      boxes.push_back(w);
+    }
+  }
+}
+
 VoxelBox tightVoxelBounds(const RegionBox& box, int factor, const ActivityMask& fine,
   glm::ivec3 regionSize, glm::ivec3 volumeDims)
 {

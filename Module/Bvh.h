@@ -42,6 +42,11 @@ VoxelBox voxelBounds(const RegionBox& box, glm::ivec3 regionSize, glm::ivec3 vol
 VoxelBox tightVoxelBounds(const RegionBox& box, int factor, const ActivityMask& fine,
   glm::ivec3 regionSize, glm::ivec3 volumeDims);
 
+/// Appends, for every box touching the first voxel layer (index 0) of some
+/// axes, a copy moved to the last layer (dims - 1) of each non-empty subset
+/// of those axes (up to 7 copies; axes of one voxel are left out).
+void wrapLowFaces(std::vector<VoxelBox>& boxes, glm::ivec3 volumeDims);
+
 constexpr int kMedianSplitDepth = 32;
 constexpr int kMaxBvhDepth = 64;
 

@@ -67,6 +67,11 @@ struct ClusteringConfig
   /// shrink to the active regions inside it (tightVoxelBounds): about the
   /// boxes of regions F times larger, with the bounds of the small ones.
   int blockFactor = 1;
+  /// The voxel boxes also get copies on the volume's last voxel layer of
+  /// every axis whose first layer they touch (wrapLowFaces in Bvh.h): VTK's
+  /// vtkRectilinearGrid lookup reads voxel 0 of an axis for samples past
+  /// that axis's last coordinate.
+  bool wrapLowFaces = false;
 };
 
 /// Clusters the active regions of `mask`.

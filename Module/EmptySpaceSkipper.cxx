@@ -18,7 +18,8 @@ double msSince(std::chrono::steady_clock::time_point t0)
 bool sameClustering(const ClusteringConfig& a, const ClusteringConfig& b)
 {
   return a.method == b.method && a.largestCube == b.largestCube &&
-    a.maxEmptyFraction == b.maxEmptyFraction && a.blockFactor == b.blockFactor;
+    a.maxEmptyFraction == b.maxEmptyFraction && a.blockFactor == b.blockFactor &&
+    a.wrapLowFaces == b.wrapLowFaces;
 }
 
 } // namespace
@@ -101,6 +102,10 @@ bool EmptySpaceSkipper::update(const ActivityParams& params, const ClusteringCon
     s.VoxelBoxes[i] = factor == 1
       ? voxelBounds(s.Boxes[i], size, dims)
       : tightVoxelBounds(s.Boxes[i], factor, s.Activity, size, dims);
+  }
+  if (clustering.wrapLowFaces)
+  {
+    wrapLowFaces(s.VoxelBoxes, dims);
   }
   s.Linear = linearize(buildBvh(s.VoxelBoxes, this->Parallel));
   this->Timings.bvhMs = msSince(t0);

@@ -13,12 +13,14 @@ set(private_sources
   vtkBVHVolumeMapperInput.cxx
   vtkBVHVolumeMapperPrint.cxx
   vtkBVHVolumeNodeTextures.cxx
+  vtkBVHVolumeRectilinear.cxx
   vtkBVHVolumeThreads.cxx)
 set(private_headers
   vtkBVHVolumeActivity.h
   vtkBVHVolumeCostModel.h
   vtkBVHVolumeLattice.h
   vtkBVHVolumeNodeTextures.h
+  vtkBVHVolumeRectilinear.h
   vtkBVHVolumeThreads.h)
 
 # GLSL snippets become C strings (vtkBVHVolumeQueryFS etc.).
@@ -29,7 +31,8 @@ set(shader_files
   glsl/vtkBVHVolumeStepFS.glsl
   glsl/vtkBVHVolumeNextFS.glsl
   glsl/vtkBVHVolumeExitFS.glsl
-  glsl/vtkBVHVolumeLatticeFS.glsl)
+  glsl/vtkBVHVolumeLatticeFS.glsl
+  glsl/vtkBVHVolumeRectilinearFS.glsl)
 foreach(shader_file IN LISTS shader_files)
   vtk_encode_string(
     INPUT "${shader_file}"

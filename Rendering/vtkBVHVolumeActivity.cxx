@@ -6,6 +6,7 @@
 #include "vtkGPUVolumeRayCastMapper.h"
 #include "vtkImageData.h"
 #include "vtkPiecewiseFunction.h"
+#include "vtkRectilinearGrid.h"
 #include "vtkVolumeProperty.h"
 
 #include "OpacityTable.h"
@@ -45,7 +46,7 @@ OpacityTable tableFor(vtkPiecewiseFunction* f, const double range[2])
 } // namespace
 
 std::string makeVolumeView(
-  vtkImageData* input, vtkDataArray* scalars, int cellFlag, VolumeView& view)
+  vtkDataSet* input, vtkDataArray* scalars, int cellFlag, VolumeView& view)
 {
   switch (scalars->GetDataType())
   {
@@ -82,8 +83,15 @@ std::string makeVolumeView(
   {
     return std::to_string(components) + " components are not covered (1 to 4 are)";
   }
-  int dims[3];
-  input->GetDimensions(dims);
+  int dims[3] = { 0, 0, 0 };
+  if (vtkImageData* image = vtkImageData::SafeDownCast(input))
+  {
+    image->GetDimensions(dims);
+  }
+  else if (vtkRectilinearGrid* grid = vtkRectilinearGrid::SafeDownCast(input))
+  {
+    grid->GetDimensions(dims);
+  }
   for (int a = 0; a < 3; ++a)
   {
     dims[a] = cellFlag ? std::max(dims[a] - 1, 1) : dims[a];

@@ -3,8 +3,9 @@
  * @file vtkBVHVolumeActivity.h
  * @brief What the GPU mapper will sample, translated into the core's terms (internal).
  *
- * makeVolumeView: the input scalars as a bvhv::VolumeView (voxel index space
- * of the volume texture: point dims for point data, cell dims for cell data).
+ * makeVolumeView: the input scalars (of a vtkImageData or vtkRectilinearGrid)
+ * as a bvhv::VolumeView (voxel index space of the volume texture: point dims
+ * for point data, cell dims for cell data).
  *
  * makeActivityParams / fillOpacityTables: the blend mode and the opacity lookups VTK's GPU
  * mapper builds (vtkVolumeInputHelper): one table per component when
@@ -25,7 +26,7 @@
 #include <string>
 
 class vtkDataArray;
-class vtkImageData;
+class vtkDataSet;
 class vtkGPUVolumeRayCastMapper;
 class vtkVolumeProperty;
 
@@ -36,7 +37,7 @@ namespace rendering
 
 /// Empty string on success, else why the scalars cannot be skipped over.
 std::string makeVolumeView(
-  vtkImageData* input, vtkDataArray* scalars, int cellFlag, VolumeView& view);
+  vtkDataSet* input, vtkDataArray* scalars, int cellFlag, VolumeView& view);
 
 /// Shading or gradient opacity reads gradients (central differences).
 bool needsGradients(vtkVolumeProperty* property, int components);

@@ -14,6 +14,7 @@
 #include "vtkObjectFactory.h"
 #include "vtkOpenGLRenderWindow.h"
 #include "vtkPointData.h"
+#include "vtkRectilinearGrid.h"
 #include "vtkRenderer.h"
 #include "vtkShaderProgram.h"
 #include "vtkTextureObject.h"
@@ -67,6 +68,11 @@ public:
   int GridDims[3] = { 0, 0, 0 };
   int GridRegionSize[3] = { 0, 0, 0 };
   int GridApron = 0;
+
+  // A vtkRectilinearGrid input's coordinates (this frame's; Rectilinear
+  // false for a vtkImageData): node bounds are mapped to them.
+  bool Rectilinear = false;
+  bvhv::rendering::AxisCoordinates Axes;
 
   // The volumes this mapper drew: each keeps its own bits, clusters, BVH and
   // node textures (the skipper's owners), freed once the volume is deleted.
@@ -196,7 +202,10 @@ void vtkBVHVolumeMapper::UpdateSkipping(vtkRenderer* ren, vtkVolume* vol)
     return;
   }
   std::string problem = this->UnsupportedReason(vol);
-  vtkImageData* input = vtkImageData::SafeDownCast(this->GetInput());
+  vtkDataSet* input = this->GetInput();
+  vtkImageData* image = vtkImageData::SafeDownCast(input);
+  vtkRectilinearGrid* rectilinear = vtkRectilinearGrid::SafeDownCast(input);
+  in.Rectilinear = rectilinear != nullptr;
   vtkDataArray* scalars = nullptr;
   bvhv::VolumeView view;
   if (problem.empty())
@@ -207,6 +216,10 @@ void vtkBVHVolumeMapper::UpdateSkipping(vtkRenderer* ren, vtkVolume* vol)
                     : nullptr;
     problem = scalars ? bvhv::rendering::makeVolumeView(input, scalars, cellFlag, view)
                       : std::string("the input has no scalars to render");
+    if (problem.empty() && rectilinear)
+    {
+      problem = bvhv::rendering::rectilinearAxes(rectilinear, vol, cellFlag, in.Axes);
+    }
   }
   bvhv::ActivityParams params;
   if (problem.empty())
@@ -217,7 +230,7 @@ void vtkBVHVolumeMapper::UpdateSkipping(vtkRenderer* ren, vtkVolume* vol)
     std::string key;
     problem = bvhv::rendering::makeActivityParams(this, vol->GetProperty(), scalars, params, key);
     const int size =
-      this->ChooseRegionSize(ren, vol, input, view, scalars, problem.empty() ? &params : nullptr, key);
+      this->ChooseRegionSize(ren, vol, image, view, scalars, problem.empty() ? &params : nullptr, key);
     const bool tight = this->UpdateRegionGrid(vol, view, scalars, size);
     if (problem.empty())
     {
@@ -241,7 +254,7 @@ void vtkBVHVolumeMapper::UpdateSkipping(vtkRenderer* ren, vtkVolume* vol)
     this->SkippingOff(s.str());
     return;
   }
-  if (this->UploadNodes(ren, vol, input))
+  if (this->UploadNodes(ren, vol, image))
   {
     this->ConfigurePass(params);
   }
@@ -259,9 +272,12 @@ int vtkBVHVolumeMapper::ChooseRegionSize(vtkRenderer* ren, vtkVolume* vol, vtkIm
     return this->RegionSize > 0 ? this->RegionSize : bvhv::automaticRegionSize(view.dims);
   }
   const int automatic = bvhv::automaticRegionSize(view.dims);
-  if (!params)
+  if (!params || !input)
   {
-    return automatic; // the per-TF step reports the problem
+    // The per-TF step reports the problem; the cost model's CPU rays are
+    // a vtkImageData's (a vtkRectilinearGrid takes the automatic size).
+    in.Cost.clear();
+    return automatic;
   }
   double spacing[3];
   input->GetSpacing(spacing);
@@ -333,10 +349,11 @@ void vtkBVHVolumeMapper::UpdateClusters(
                                                           : bvhv::ClusteringMethod::GreedyBoxes;
   clustering.maxEmptyFraction = this->MaxEmptyFraction;
   clustering.blockFactor = tight ? 2 : 1;
+  clustering.wrapLowFaces = in.Rectilinear; // see vtkBVHVolumeRectilinear.h
   {
     std::ostringstream k;
     k << key << "|c" << this->ClusteringMethod << "|e" << this->MaxEmptyFraction << "|b"
-      << clustering.blockFactor;
+      << clustering.blockFactor << "|w" << clustering.wrapLowFaces;
     key = k.str();
   }
   in.SelectOwner(vol);
@@ -369,14 +386,15 @@ bool vtkBVHVolumeMapper::UploadNodes(vtkRenderer* ren, vtkVolume* vol, vtkImageD
   vtkOpenGLRenderWindow* context = vtkOpenGLRenderWindow::SafeDownCast(ren->GetRenderWindow());
   const auto t0 = std::chrono::steady_clock::now();
   glm::vec3 eye(0.0f);
-  const bool viewOrder = bvhv::rendering::viewOrderProbe();
+  // The view-order probe orders in voxel index space: a vtkImageData's.
+  const bool viewOrder = input && bvhv::rendering::viewOrderProbe();
   if (viewOrder)
   {
     eye = bvhv::rendering::eyeInVoxels(ren, vol, input);
   }
   const bvhv::rendering::NodeTextures::Result nodes = in.Textures.update(context, vol,
     in.Skipper.bvh(), in.Skipper.build(), bvhv::rendering::nodeLayoutProbe(),
-    viewOrder ? &eye : nullptr);
+    viewOrder ? &eye : nullptr, in.Rectilinear ? &in.Axes : nullptr);
   in.NodeTexture = nodes.texture;
   if (!nodes.texture)
   {
@@ -410,6 +428,7 @@ void vtkBVHVolumeMapper::ConfigurePass(const bvhv::ActivityParams& params)
   in.MergeGap = loop.mergeGap;
   in.Pass->SetExactPositions(this->ExactSamplePositions);
   in.Pass->SetNodeLayout(this->NodeLayoutActive);
+  in.Pass->SetRectilinear(in.Rectilinear);
   in.Pass->Configure(true, params.blend == bvhv::BlendMode::Isosurface, this->DiagnosticMode,
     this->DiagnosticCounts, loop.inLoopRequery, loop.k);
   this->SkippingActive = true;

@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // vtkBVHVolumeMapper: what input it takes. The GPU ray caster renders
-// vtkImageData and (VTK 9.1+) vtkRectilinearGrid; the paths skipping does
-// not cover (rectilinear grids, several inputs, label-map masks, 2D transfer
+// vtkImageData and (VTK 9.1+) vtkRectilinearGrid, both skipped over (a
+// rectilinear grid in its coordinates: vtkBVHVolumeRectilinear.h); the paths
+// skipping does not cover (several inputs, label-map masks, 2D transfer
 // functions, slice blending, partitioned textures) render as the stock
 // mapper; a volume past the GPU's 3D texture limit is split into blocks
 // (SetPartitions), without skipping. A mapper shared by several vtkVolumes
@@ -53,15 +54,6 @@ std::string vtkBVHVolumeMapper::UnsupportedReason(vtkVolume* vol)
       this->GetNumberOfInputConnections(0) > 1))
   {
     return "vtkMultiVolume and several inputs are not covered";
-  }
-  vtkDataObject* input =
-    this->GetNumberOfInputConnections(0) > 0 ? this->GetInputDataObject(0, 0) : nullptr;
-  if (input && input->IsA("vtkRectilinearGrid"))
-  {
-    // The stock rays march a uniform texture box and map each sample
-    // through the coordinate arrays; boxes in index space would not be
-    // straight there.
-    return "rectilinear grids are not covered";
   }
   if (this->GetMaskInput() && this->GetMaskType() == LabelMapMaskType)
   {

@@ -63,7 +63,8 @@ glm::vec3 eyeInVoxels(vtkRenderer* ren, vtkVolume* vol, vtkImageData* input)
 }
 
 NodeTextures::Result NodeTextures::update(vtkOpenGLRenderWindow* context, const void* owner,
-  const LinearBvh& built, unsigned long long build, int layoutWanted, const glm::vec3* eye)
+  const LinearBvh& built, unsigned long long build, int layoutWanted, const glm::vec3* eye,
+  const AxisCoordinates* axes)
 {
   const std::pair<vtkWindow*, const void*> key(context, owner);
   Slot& slot = this->Slots[key];
@@ -82,18 +83,27 @@ NodeTextures::Result NodeTextures::update(vtkOpenGLRenderWindow* context, const 
   }
   const auto& nodes = tree->nodes;
   Result r;
-  r.layout = layoutWanted != 0 && compactRepresentable(nodes) ? layoutWanted : 0;
+  r.layout = !axes && layoutWanted != 0 && compactRepresentable(nodes) ? layoutWanted : 0;
   r.texture = slot.Texture;
-  if (slot.Texture && slot.Build == build && slot.Layout == r.layout && slot.OrderKey == orderKey)
+  if (slot.Texture && slot.Build == build && slot.Layout == r.layout && slot.OrderKey == orderKey &&
+    slot.Mapped == (axes != nullptr) && (!axes || slot.Axes == *axes))
   {
     return r;
   }
   std::vector<GpuBvhNode> upload(nodes.begin(), nodes.end());
+  if (axes)
+  {
+    mapNodeBounds(*axes, upload);
+  }
   if (upload.empty())
   {
-    // Nothing active: one leaf no ray can enter (lo > hi on every axis).
+    // Nothing active: one leaf no ray can enter (lo > hi on every axis;
+    // mapped bounds are floats: 1 > -1).
     GpuBvhNode none{};
-    none.lo[0] = none.lo[1] = none.lo[2] = 0x7FFFFFFFu;
+    const std::uint32_t above = axes ? 0x3F800000u : 0x7FFFFFFFu;
+    const std::uint32_t below = axes ? 0xBF800000u : 0u;
+    none.lo[0] = none.lo[1] = none.lo[2] = above;
+    none.hi[0] = none.hi[1] = none.hi[2] = below;
     none.link = kLeafLink;
     none.payload = 1; // skip index = node count
     upload.push_back(none);
@@ -135,6 +145,8 @@ NodeTextures::Result NodeTextures::update(vtkOpenGLRenderWindow* context, const 
   slot.Build = build;
   slot.Layout = r.layout;
   slot.OrderKey = orderKey;
+  slot.Mapped = axes != nullptr;
+  slot.Axes = axes ? *axes : AxisCoordinates();
   r.texture = t;
   r.uploaded = true;
   return r;

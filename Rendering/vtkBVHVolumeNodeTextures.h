@@ -23,6 +23,7 @@
 #define vtkBVHVolumeNodeTextures_h
 
 #include "LinearBvh.h"
+#include "vtkBVHVolumeRectilinear.h"
 
 #include "vtkSmartPointer.h"
 #include "vtkType.h"
@@ -68,9 +69,11 @@ public:
   /// Makes the texture of `context` and `owner` hold `tree` (build number
   /// `build`, unique per tree: EmptySpaceSkipper::build()) in `layout`
   /// (falls back to 0 when the bounds do not fit), near child first for
-  /// `eye` when it is given.
+  /// `eye` when it is given. With `axes` (a vtkRectilinearGrid's), the
+  /// bounds are mapped to its coordinates (mapNodeBounds, layout 0).
   Result update(vtkOpenGLRenderWindow* context, const void* owner, const LinearBvh& tree,
-    unsigned long long build, int layout, const glm::vec3* eye);
+    unsigned long long build, int layout, const glm::vec3* eye,
+    const AxisCoordinates* axes = nullptr);
 
   /// Releases `window`'s textures (VTK calls ReleaseGraphicsResources per
   /// window); true when `current` was one of them, so the caller can drop
@@ -90,6 +93,8 @@ private:
     unsigned long long Build = ~0ull;
     int Layout = -1;            // BVH_NODE_LAYOUT of the texels it holds
     std::uint64_t OrderKey = 0; // which child order it holds (0: the built one)
+    bool Mapped = false;        // bounds mapped to Axes (a rectilinear grid's)
+    AxisCoordinates Axes;
   };
   std::map<std::pair<vtkWindow*, const void*>, Slot> Slots;
 };

@@ -13,6 +13,7 @@
 #include "vtkBVHVolumeExitFS.h"
 #include "vtkBVHVolumeInitFS.h"
 #include "vtkBVHVolumeLatticeFS.h"
+#include "vtkBVHVolumeRectilinearFS.h"
 #include "vtkBVHVolumeNextFS.h"
 #include "vtkBVHVolumeQueryFS.h"
 #include "vtkBVHVolumeStepFS.h"
@@ -111,6 +112,34 @@ bool wrapSampleLoop(std::string& fs)
   fs.insert(close + 1,
     "\n  if (!g_bvhNeedNext)\n  {\n    break;\n  }\n  g_bvhNeedNext = false;\n  }\n");
   fs.insert(at, std::string("for (;;)\n  {\n") + vtkBVHVolumeNextFS + "\n  ");
+  return true;
+}
+
+// VTK's per-axis walk over a vtkRectilinearGrid's coordinates (the sample
+// block's `for (int j ...)` loop) becomes one call of the same lookup as a
+// binary search (vtkBVHVolumeRectilinearFS.glsl); false when the block is not
+// the one VTK 9.1/9.2 write.
+bool replaceRectilinearLookup(std::string& fs)
+{
+  const std::size_t scaled = fs.find("vec4 dataPosWorldScaled");
+  const std::string head = "for (int j = 0; j < 3; ++j)";
+  const std::string tail = "ijkTexCoord[j] = (ijk[j] + pCoords[j]) / in_coordTexSizes[j];";
+  const std::size_t begin = scaled == std::string::npos ? scaled : fs.find(head, scaled);
+  const std::size_t last = begin == std::string::npos ? begin : fs.find(tail, begin);
+  const std::size_t close = last == std::string::npos ? last : fs.find('}', last + tail.size());
+  if (close == std::string::npos)
+  {
+    return false;
+  }
+  const std::string block = fs.substr(begin, close + 1 - begin);
+  if (block.find("xPrev") == std::string::npos ||
+    block.find("texture1D(in_coordTexs, (i + 0.5) / sz)") == std::string::npos ||
+    block.find("xNext = xPrev;") == std::string::npos)
+  {
+    return false;
+  }
+  fs.replace(begin, close + 1 - begin,
+    "ijkTexCoord = bvhRectilinearTexCoord(dataPosWorldScaled.xyz, sz);");
   return true;
 }
 
@@ -216,8 +245,10 @@ bool vtkBVHVolumeShaderPass::PreReplaceShaderValues(std::string&, std::string&,
       "\n#define BVH_EXACT_POSITIONS " + (this->ExactPositions ? "1" : "0") +
       "\n#define BVH_JUMP_MODE " + std::to_string(this->JumpMode) +
       "\n#define BVH_NODE_LAYOUT " + std::to_string(this->NodeLayout) +
+      "\n#define BVH_RECTILINEAR " + (this->Rectilinear ? "1" : "0") +
       "\n#define BVH_QUERY_END " + std::to_string(queryEnd()) + "\n" +
-      vtkBVHVolumeQueryFS + "\n" + vtkBVHVolumeDecFS;
+      vtkBVHVolumeQueryFS + "\n" + vtkBVHVolumeDecFS +
+      (this->Rectilinear ? std::string("\n") + vtkBVHVolumeRectilinearFS : std::string());
     insertAfter(fs, "//VTK::Termination::Dec", dec);
     insertAfter(fs, "//VTK::Shading::Init", vtkBVHVolumeInitFS);
     insertAfter(fs, "//VTK::Base::Impl", vtkBVHVolumeStepFS);
@@ -248,7 +279,7 @@ bool vtkBVHVolumeShaderPass::PostReplaceShaderValues(std::string&, std::string&,
   // tests whether the ray is past its interval and leaves; the jump to the
   // next interval runs outside it (vtkBVHVolumeNextFS.glsl), so the code
   // that every sample pays is one comparison.
-  if (!wrapSampleLoop(fs))
+  if (!wrapSampleLoop(fs) || (this->Rectilinear && !replaceRectilinearLookup(fs)))
   {
     this->LastInjectionOk = false;
     return true;

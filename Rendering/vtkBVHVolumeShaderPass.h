@@ -88,6 +88,17 @@ public:
     }
   }
 
+  /// Rays walk the BVH in a vtkRectilinearGrid's dataset coordinates, with
+  /// node bounds already mapped there (BVH_RECTILINEAR, vtkBVHVolumeRectilinear.h).
+  void SetRectilinear(bool rectilinear)
+  {
+    if (rectilinear != this->Rectilinear)
+    {
+      this->Rectilinear = rectilinear;
+      this->ShaderStage.Modified();
+    }
+  }
+
   /// The exact-jump coding of the last built skipping shader (BVH_JUMP_MODE:
   /// 0 additions one by one, 3 whole-binade runs; 1, 2 probes).
   int GetJumpMode() const { return this->JumpMode; }
@@ -131,6 +142,7 @@ private:
   // The exact-jump coding of the shader being built (vtkBVHVolumeShaderPass.cxx jumpMode).
   int JumpMode = 0;
   int NodeLayout = 0;
+  bool Rectilinear = false;
   vtkTimeStamp ShaderStage;
 };
 

@@ -1,8 +1,30 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // BVHVolume: ray state for empty-space skipping (after vtkBVHVolumeQueryFS).
 // Texture coordinates of in_volume[0] map to voxel index space by
-// voxel = tex * in_bvhTexToVoxel - 0.5 (texel centres).
+// voxel = tex * in_bvhTexToVoxel - 0.5 (texel centres); on a
+// vtkRectilinearGrid (BVH_RECTILINEAR) to the dataset coordinates the stock
+// sample lookup compares with the grid's coordinates.
 uniform vec3 in_bvhTexToVoxel;
+
+// The space the BVH's bounds are in: a position and a step.
+vec3 bvhRayOrigin(vec3 pos)
+{
+#if BVH_RECTILINEAR
+  vec4 p = in_volumeMatrix[0] * in_textureDatasetMatrix[0] * vec4(pos, 1.0);
+  return p.xyz / p.w;
+#else
+  return pos * in_bvhTexToVoxel - 0.5;
+#endif
+}
+
+vec3 bvhRayDir(vec3 dir)
+{
+#if BVH_RECTILINEAR
+  return (in_volumeMatrix[0] * in_textureDatasetMatrix[0] * vec4(dir, 0.0)).xyz;
+#else
+  return dir * in_bvhTexToVoxel;
+#endif
+}
 // 0 takes every sample (e.g. a partitioned texture this frame).
 uniform int in_bvhActive;
 // Steps kept on each side of an interval (0, or the isovalue count for the
@@ -49,8 +71,8 @@ float bvhStepsToExit(vec3 pos)
 // visit, and list, boxes beyond the volume that no sample reads.
 void bvhCollect(vec3 pos, float t0)
 {
-  vec3 origin = pos * in_bvhTexToVoxel - 0.5;
-  vec3 dir = g_dirStep * in_bvhTexToVoxel;
+  vec3 origin = bvhRayOrigin(pos);
+  vec3 dir = bvhRayDir(g_dirStep);
 #if BVH_QUERY_END
   float tmax = min(g_terminatePointMax - t0, bvhStepsToExit(pos));
 #else

@@ -18,7 +18,7 @@
   g_bvhNodesVisited = 0;
   if (in_bvhActive != 0)
   {
-    bvhFirstLeaves(g_bvhStartPos * in_bvhTexToVoxel - 0.5, g_dirStep * in_bvhTexToVoxel, 0.0,
+    bvhFirstLeaves(bvhRayOrigin(g_bvhStartPos), bvhRayDir(g_dirStep), 0.0,
       g_currentT - g_bvhStartT + 1.0);
   }
 #endif

@@ -62,6 +62,15 @@ uvec4 bvhTexel(int t)
 #ifndef BVH_NODE_LAYOUT
 #define BVH_NODE_LAYOUT 0
 #endif
+// BVH_RECTILINEAR 1 (layout 0 only): the bounds are floats (their bits in the
+// texels), already mapped to a vtkRectilinearGrid's coordinates and widened
+// on the CPU (vtkBVHVolumeRectilinear.h); the rays are in those coordinates.
+#ifndef BVH_RECTILINEAR
+#define BVH_RECTILINEAR 0
+#endif
+#if BVH_RECTILINEAR && BVH_NODE_LAYOUT != 0
+#error "BVH_RECTILINEAR needs BVH_NODE_LAYOUT 0"
+#endif
 #define BVH_COMPACT_LEAF 0x80000000u
 
 // Widens a node's closed voxel bounds (see the top of the file).
@@ -95,7 +104,12 @@ void bvhNodeSkip(uint index, out vec3 lo, out vec3 hi, out uint link, out uint s
   uvec4 b = bvhTexel(t + 1);
   link = a.w;
   skip = b.w;
+#if BVH_RECTILINEAR
+  lo = uintBitsToFloat(a.xyz);
+  hi = uintBitsToFloat(b.xyz);
+#else
   bvhWiden(a.xyz, b.xyz, lo, hi);
+#endif
 #else
   bool leaf;
   bvhDecodeCompact(bvhTexel(int(index)), lo, hi, leaf, skip);

@@ -60,11 +60,12 @@ void usage()
 {
   std::printf("bvhv_egl_bench [--size 1024,2048] [--views 12] [--volumes a,b,...] [--data DIR]\n"
               "               [--platform device|default|surfaceless] [--egl-device N]\n"
-              "               [--intervals K] [--no-dense] [--no-counts] [--dump DIR]\n"
+              "               [--intervals K] [--no-dense] [--no-counts] [--dump DIR] [--rectilinear]\n"
               "               [--variants base,r4,k8,g4,e25,sat,fast,noreq,walk,empty,off,r4+g4,...]\n"
               "               [--csv FILE [--csv-only] [--csv-sd 1,0.5,0.25] [--csv-regions 8,16,32,64,128]\n"
               "                [--ref-factor 8]]\n"
               "--dump DIR writes the first view of the stock and the ESS-on image as PNG.\n"
+              "--rectilinear runs each volume as a vtkRectilinearGrid (growing spacing) instead.\n"
               "--csv FILE also runs bvhv_bench.py's sweep and writes its CSV schema (plus FILE's\n"
               "folder/meta.json); --csv-only leaves out the Markdown tables.\n");
 }
@@ -123,6 +124,10 @@ int parseArgs(int argc, char* argv[], Options& o)
     else if (a == "--dump")
     {
       o.dumpDir = next();
+    }
+    else if (a == "--rectilinear")
+    {
+      o.rectilinear = true;
     }
     else if (a == "--no-counts")
     {
@@ -231,6 +236,11 @@ int main(int argc, char* argv[])
     return 1;
   }
 
+  if (o.rectilinear)
+  {
+    runRectilinear(o, window, renderer, volumes);
+    return 0;
+  }
   if (!o.variants.empty())
   {
     runVariants(o, window, renderer, volumes);

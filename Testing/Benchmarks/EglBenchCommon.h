@@ -9,7 +9,7 @@
 /// the EGL context and the window on it; EglBenchVolumes.cxx: the volumes;
 /// EglBenchRun.cxx: the timed orbit and image differences;
 /// EglBenchTables.cxx: the default Markdown tables; EglBenchVariants.cxx:
-/// --variants; EglBenchCsv.cxx: --csv.
+/// --variants; EglBenchCsv.cxx: --csv; EglBenchRectilinear.cxx: --rectilinear.
 #pragma once
 
 #include <vtkSmartPointer.h>
@@ -25,6 +25,7 @@
 
 class vtkBVHVolumeMapper;
 class vtkGenericOpenGLRenderWindow;
+class vtkDataSet;
 class vtkImageData;
 class vtkRenderer;
 class vtkVolumeMapper;
@@ -119,11 +120,13 @@ struct Bench
 
   /// First frame (the mapper's set-up included), then `views` frames over an
   /// orbit; keepFrames keeps every frame's pixels (else the first only).
-  Run run(vtkVolumeMapper* mapper, vtkImageData* image, vtkVolumeProperty* prop, int views,
+  /// `data`: a vtkImageData or vtkRectilinearGrid (the sample distance is
+  /// sampleDistance x its smallest spacing; a grid's mean spacing per axis).
+  Run run(vtkVolumeMapper* mapper, vtkDataSet* data, vtkVolumeProperty* prop, int views,
     bool keepFrames);
 
   /// Sum over pixels of a diagnostic count (exact 24-bit integer in RGB), first view.
-  long long count(vtkBVHVolumeMapper* m, vtkImageData* image, vtkVolumeProperty* prop, int mode);
+  long long count(vtkBVHVolumeMapper* m, vtkDataSet* data, vtkVolumeProperty* prop, int mode);
 };
 
 /// |RGBA byte difference| over every frame: the largest, and how many pixels
@@ -204,6 +207,7 @@ struct Options
   std::string dumpDir;
   std::string csvPath;
   bool csvOnly = false;
+  bool rectilinear = false;
   CsvSweep sweep;
   std::vector<VariantSpec> variants;
 };
@@ -222,6 +226,13 @@ void runTables(const Options& o, vtkGenericOpenGLRenderWindow* window, vtkRender
 /// geometric means of the speedups.
 void runVariants(const Options& o, vtkGenericOpenGLRenderWindow* window, vtkRenderer* renderer,
   const std::vector<Loaded>& volumes);
+
+/// --rectilinear (EglBenchRectilinear.cxx): each volume on a vtkRectilinearGrid
+/// with growing spacing, per window size stock against ours with every sample
+/// taken (the same shader: the lookup alone) and ESS on; times and image
+/// differences.
+void runRectilinear(const Options& o, vtkGenericOpenGLRenderWindow* window,
+  vtkRenderer* renderer, const std::vector<Loaded>& volumes);
 
 /// --csv (EglBenchCsv.cxx): the sweep into o.csvPath and meta.json beside it;
 /// 0, or 1 when the CSV cannot be written.

@@ -12,6 +12,7 @@
 #include <vtkImageData.h>
 #include <vtkNew.h>
 #include <vtkPNGWriter.h>
+#include <vtkRectilinearGrid.h>
 #include <vtkRenderer.h>
 #include <vtkUnsignedCharArray.h>
 #include <vtkVolume.h>
@@ -41,16 +42,30 @@ double Bench::renderTimed()
   return std::chrono::duration<double, std::milli>(Clock::now() - t).count();
 }
 
-Run Bench::run(vtkVolumeMapper* mapper, vtkImageData* image, vtkVolumeProperty* prop, int views,
+Run Bench::run(vtkVolumeMapper* mapper, vtkDataSet* data, vtkVolumeProperty* prop, int views,
   bool keepFrames)
 {
   Run r;
   renderer->RemoveAllViewProps();
-  mapper->SetInputData(image);
+  mapper->SetInputData(data);
   if (auto* gpu = vtkGPUVolumeRayCastMapper::SafeDownCast(mapper))
   {
     gpu->SetAutoAdjustSampleDistances(0);
-    const double* spacing = image->GetSpacing();
+    double spacing[3] = { 1.0, 1.0, 1.0 };
+    if (auto* image = vtkImageData::SafeDownCast(data))
+    {
+      image->GetSpacing(spacing);
+    }
+    else if (auto* grid = vtkRectilinearGrid::SafeDownCast(data))
+    {
+      int dims[3];
+      grid->GetDimensions(dims);
+      const double* b = grid->GetBounds();
+      for (int a = 0; a < 3; ++a)
+      {
+        spacing[a] = dims[a] > 1 ? (b[2 * a + 1] - b[2 * a]) / (dims[a] - 1) : 1.0;
+      }
+    }
     gpu->SetSampleDistance(sampleDistance * std::min({ spacing[0], spacing[1], spacing[2] }));
   }
   vtkNew<vtkVolume> vol;
@@ -95,7 +110,7 @@ Run Bench::run(vtkVolumeMapper* mapper, vtkImageData* image, vtkVolumeProperty* 
 }
 
 long long Bench::count(
-  vtkBVHVolumeMapper* m, vtkImageData* image, vtkVolumeProperty* prop, int mode)
+  vtkBVHVolumeMapper* m, vtkDataSet* image, vtkVolumeProperty* prop, int mode)
 {
   m->SetDiagnosticMode(mode);
   m->SetDiagnosticCounts(true);

@@ -324,3 +324,35 @@ TEST(Bvh, DeepChainsStayWithinStack)
   Ray ray{ glm::vec3(-1.0f, 0.5f, 0.5f), glm::vec3(1.0f, 0.0f, 0.0f) };
   EXPECT_EQ(activeIntervals(linearize(bvh), ray, 0.0f, 1e6f).size(), 20000u);
 }
+
+TEST(Bvh, WrapLowFacesCopiesFaceBoxesToTheLastLayer)
+{
+  const glm::ivec3 dims(10, 8, 1);
+  std::vector<VoxelBox> boxes = {
+    { glm::ivec3(0, 2, 0), glm::ivec3(3, 5, 0) },  // x's first layer (z has one voxel)
+    { glm::ivec3(0, 0, 0), glm::ivec3(9, 1, 0) },  // x's and y's
+    { glm::ivec3(4, 3, 0), glm::ivec3(6, 7, 0) },  // neither
+    { glm::ivec3(0, 0, 0), glm::ivec3(-1, 0, 0) }, // empty: no copy
+  };
+  const std::vector<VoxelBox> original = boxes;
+  wrapLowFaces(boxes, dims);
+  ASSERT_EQ(boxes.size(), original.size() + 1 + 3);
+  for (std::size_t i = 0; i < original.size(); ++i)
+  {
+    EXPECT_EQ(boxes[i].lo, original[i].lo);
+    EXPECT_EQ(boxes[i].hi, original[i].hi);
+  }
+  auto has = [&](glm::ivec3 lo, glm::ivec3 hi) {
+    for (std::size_t i = original.size(); i < boxes.size(); ++i)
+      if (boxes[i].lo == lo && boxes[i].hi == hi)
+        return true;
+    return false;
+  };
+  EXPECT_TRUE(has(glm::ivec3(9, 2, 0), glm::ivec3(9, 5, 0)));
+  EXPECT_TRUE(has(glm::ivec3(9, 0, 0), glm::ivec3(9, 1, 0)));
+  EXPECT_TRUE(has(glm::ivec3(0, 7, 0), glm::ivec3(9, 7, 0)));
+  EXPECT_TRUE(has(glm::ivec3(9, 7, 0), glm::ivec3(9, 7, 0)));
+  // The wrapped set still builds a valid tree over every box.
+  const Bvh bvh = buildBvh(boxes);
+  EXPECT_EQ(validateBvh(bvh, boxes), "");
+}

@@ -88,6 +88,24 @@ TEST(EmptySpaceSkipper, RebuildsOnlyWhenBitsChange)
   EXPECT_GE(ess.boxes().size(), 1u);
   EXPECT_GT(ess.memoryBytes(), 0u);
 
+  // Wrapping the low faces (a vtkRectilinearGrid's lookup) on the same bits
+  // rebuilds; the tree holds the wrapped boxes, and they are the face copies.
+  ClusteringConfig wrapped = sat;
+  wrapped.wrapLowFaces = true;
+  const std::size_t unwrapped = ess.voxelBoxes().size();
+  EXPECT_TRUE(ess.update(params(60, 0.9), wrapped));
+  EXPECT_LT(ess.boxes().size(), ess.voxelBoxes().size()); // the blob touches a face
+  std::vector<VoxelBox> expected(ess.voxelBoxes().begin(), ess.voxelBoxes().begin() + unwrapped);
+  wrapLowFaces(expected, blob.dims);
+  ASSERT_EQ(expected.size(), ess.voxelBoxes().size());
+  for (std::size_t i = 0; i < expected.size(); ++i)
+  {
+    EXPECT_EQ(expected[i].lo, ess.voxelBoxes()[i].lo);
+    EXPECT_EQ(expected[i].hi, ess.voxelBoxes()[i].hi);
+  }
+  EXPECT_EQ(validateLinearBvh(ess.bvh(), ess.voxelBoxes()), "");
+  EXPECT_FALSE(ess.update(params(60, 0.9), wrapped));
+
   // A new volume invalidates everything.
   ess.setRegionGrid(blob.grid());
   EXPECT_TRUE(ess.update(params(60, 0.9), sat));

@@ -1,0 +1,68 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// BVHVolume: the stock vtkRectilinearGrid sample lookup (VTK 9.1/9.2's
+// vtkVolumeShaderComposer), rewritten as a binary search with the same
+// texel reads and the same arithmetic, so every sample reads the same
+// texture coordinate. The
+// stock code walks each axis's coordinates one by one, leaving with `break`:
+// one texel read per coordinate per axis per sample. On Mesa 22.3's llvmpipe
+// that walk comes out wrong, in the stock mapper too (an x index of 167 on a
+// 128-point axis, equal to the z index), and inside the skipping shader's
+// loop around VTK's sample loop a loop there ran zero times for some lanes:
+// so the search here has no loop (16 halvings written out).
+//
+// Per axis j, for coordinates T_0 < ... < T_{n-1} (in_coordTexs, scaled as
+// the sample position is), the stock result is: p == T_0: (-1, 1); T_{k-1} <
+// p < T_k: (k - 1, (p - T_{k-1}) / (T_k - T_{k-1})); p == T_k (k >= 1):
+// (k - 1, 1); outside [T_0, T_{n-1}] (or NaN): (0, 0); the texture
+// coordinate is (ijk + pcoords) / n. Only strictly increasing coordinates
+// reach here (vtkBVHVolumeRectilinear.cxx).
+
+float bvhCoordAt(int i, int j, int sz)
+{
+  return texture1D(in_coordTexs, (i + 0.5) / sz)[j];
+}
+
+float bvhRectilinearAxis(float p, int j, int sz)
+{
+  int n = int(in_coordTexSizes[j]);
+  float first = texture1D(in_coordTexs, 0.0)[j];
+  float last = bvhCoordAt(n - 1, j, sz);
+  float ijk = 0.0;
+  float pc = 0.0;
+  if (p >= first && p <= last)
+  {
+    // The largest k with T_k <= p (T_0 <= p holds), in 16 halvings of
+    // [lo, lo + len) written out (n <= 65536): lo keeps T_lo <= p.
+    int lo = 0;
+    int len = n;
+#define BVH_HALVE                                                                                  \
+  {                                                                                                \
+    int half = len / 2;                                                                            \
+    lo += bvhCoordAt(lo + half, j, sz) <= p ? half : 0;                                            \
+    len -= half;                                                                                   \
+  }
+    BVH_HALVE BVH_HALVE BVH_HALVE BVH_HALVE BVH_HALVE BVH_HALVE BVH_HALVE BVH_HALVE
+    BVH_HALVE BVH_HALVE BVH_HALVE BVH_HALVE BVH_HALVE BVH_HALVE BVH_HALVE BVH_HALVE
+#undef BVH_HALVE
+    float tk = bvhCoordAt(lo, j, sz);
+    if (tk == p)
+    {
+      ijk = float(lo - 1);
+      pc = 1.0;
+    }
+    else
+    {
+      // T_lo < p < T_{lo+1} (lo < n - 1: p <= T_{n-1}).
+      float next = bvhCoordAt(lo + 1, j, sz);
+      ijk = float(lo);
+      pc = (p - tk) / (next - tk);
+    }
+  }
+  return (ijk + pc) / in_coordTexSizes[j];
+}
+
+vec3 bvhRectilinearTexCoord(vec3 p, int sz)
+{
+  return vec3(bvhRectilinearAxis(p.x, 0, sz), bvhRectilinearAxis(p.y, 1, sz),
+    bvhRectilinearAxis(p.z, 2, sz));
+}
