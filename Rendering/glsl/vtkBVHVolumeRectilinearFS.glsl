@@ -35,12 +35,7 @@ float bvhRectilinearAxis(float p, int j, int sz)
     // [lo, lo + len) written out (n <= 65536): lo keeps T_lo <= p.
     int lo = 0;
     int len = n;
-#define BVH_HALVE                                                                                  \
-  {                                                                                                \
-    int half = len / 2;                                                                            \
-    lo += bvhCoordAt(lo + half, j, sz) <= p ? half : 0;                                            \
-    len -= half;                                                                                   \
-  }
+#define BVH_HALVE { int step = len / 2; lo += bvhCoordAt(lo + step, j, sz) <= p ? step : 0; len -= step; }
     BVH_HALVE BVH_HALVE BVH_HALVE BVH_HALVE BVH_HALVE BVH_HALVE BVH_HALVE BVH_HALVE
     BVH_HALVE BVH_HALVE BVH_HALVE BVH_HALVE BVH_HALVE BVH_HALVE BVH_HALVE BVH_HALVE
 #undef BVH_HALVE

@@ -64,8 +64,8 @@ void runRectilinear(const Options& o, vtkGenericOpenGLRenderWindow* window,
     Bench bench{ window, renderer, size };
     std::printf("\n### vtkRectilinearGrid (spacing 0.5x to 1.5x), %d^2, %d views, median ms\n\n"
                 "| volume | stock | ours, every sample | ours, ESS on | stock / ESS on | every / ESS on "
-                "| max diff ESS vs every | max diff ESS vs stock (pixels > 0) | missed samples (view 1) | status |\n"
-                "|---|---|---|---|---|---|---|---|---|---|\n",
+                "| max diff ESS vs every | max diff ESS vs stock (pixels > 0) | missed samples (view 1) | pixels drawn ESS / stock | status |\n"
+                "|---|---|---|---|---|---|---|---|---|---|---|\n",
       size, o.views);
     for (const auto& l : volumes)
     {
@@ -84,9 +84,11 @@ void runRectilinear(const Options& o, vtkGenericOpenGLRenderWindow* window,
       const long long missed = bench.count(check, grid, l.prop, vtkBVHVolumeMapper::DIAGNOSTIC_MISSED_SAMPLES);
       const Diff toEvery = diffImages(on.frames, all.frames);
       const Diff toStock = diffImages(on.frames, ref.frames);
-      std::printf("| %s | %.2f | %.2f | %.2f | %.2fx | %.2fx | %d | %d (%lld) | %lld | %s |\n",
+      const Diff self = diffImages(on.frames, on.frames);
+      std::printf("| %s | %.2f | %.2f | %.2f | %.2fx | %.2fx | %d | %d (%lld) | %lld | %lld / %lld | %s |\n",
         l.name.c_str(), ref.median, all.median, on.median, ref.median / on.median,
-        all.median / on.median, toEvery.max, toStock.max, toStock.over0, missed, status.c_str());
+        all.median / on.median, toEvery.max, toStock.max, toStock.over0, missed, self.covered,
+        toStock.covered, status.c_str());
       std::fflush(stdout);
     }
   }
