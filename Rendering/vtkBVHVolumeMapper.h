@@ -19,8 +19,12 @@
  * it cannot pay (more than MaxActiveFraction of the regions active), and on
  * paths it does not cover: partitioned textures, label-map masks, 2D transfer
  * functions, slice blending, scalar types other than 8/16/32-bit ints, float
- * and double, and more than 4 components. Those render exactly as the stock
- * mapper does and warn once; SkippingActive and SkippingStatus say why.
+ * and double, and more than 4 components; on a vtkRectilinearGrid, cell
+ * scalars and coordinates that do not strictly increase. Those render exactly
+ * as the stock mapper does and warn once; SkippingActive and SkippingStatus
+ * say why. A vtkRectilinearGrid is skipped over in its own coordinates, with
+ * VTK's per-sample coordinate lookup done as a binary search
+ * (vtkBVHVolumeRectilinear.h).
  *
  * One mapper may draw several vtkVolumes (each with its own property): it
  * keeps each volume's marks, boxes, BVH and node texture, dropped once the
