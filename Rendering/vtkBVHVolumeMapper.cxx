@@ -272,12 +272,14 @@ int vtkBVHVolumeMapper::ChooseRegionSize(vtkRenderer* ren, vtkVolume* vol, vtkIm
     return this->RegionSize > 0 ? this->RegionSize : bvhv::automaticRegionSize(view.dims);
   }
   const int automatic = bvhv::automaticRegionSize(view.dims);
-  if (!params || !input)
+  if (!input)
   {
-    // The per-TF step reports the problem; the cost model's CPU rays are
-    // a vtkImageData's (a vtkRectilinearGrid takes the automatic size).
-    in.Cost.clear();
+    in.Cost.clear(); // its CPU rays are a vtkImageData's: a vtkRectilinearGrid takes the automatic size
     return automatic;
+  }
+  if (!params)
+  {
+    return automatic; // the per-TF step reports the problem
   }
   double spacing[3];
   input->GetSpacing(spacing);

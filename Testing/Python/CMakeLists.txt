@@ -15,6 +15,9 @@ set_tests_properties(Python.Arrays PROPERTIES LABELS "python;rendering" TIMEOUT 
 # Scenes: two volumes in one renderer (own / shared mapper, shared property, beside a stock mapper).
 add_test(NAME Python.Scenes COMMAND "${Python3_EXECUTABLE}" "${CMAKE_CURRENT_SOURCE_DIR}/TestBVHVolumeScenes.py")
 set_tests_properties(Python.Scenes PROPERTIES LABELS "python;rendering" TIMEOUT 600 ENVIRONMENT "${env}")
+# vtkRectilinearGrid inputs: skipping in the grid's coordinates against every sample taken.
+add_test(NAME Python.Rectilinear COMMAND "${Python3_EXECUTABLE}" "${CMAKE_CURRENT_SOURCE_DIR}/TestBVHVolumeRectilinear.py")
+set_tests_properties(Python.Rectilinear PROPERTIES LABELS "python;rendering" TIMEOUT 900 ENVIRONMENT "${env}")
 # WholeVolumeExtent: two pieces rendered apart and composited = the whole volume.
 add_test(NAME Python.WholeVolumeLattice
   COMMAND "${Python3_EXECUTABLE}" "${CMAKE_CURRENT_SOURCE_DIR}/TestWholeVolumeLattice.py")
