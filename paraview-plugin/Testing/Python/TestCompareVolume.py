@@ -104,7 +104,7 @@ for label, source, assoc, array in (("second point array", calc, "POINTS", "scal
 # skipping was off there). On Mesa (llvmpipe) VTK's own per-sample walk over
 # the coordinates comes out wrong (vtkBVHVolumeRectilinearFS.glsl), so the
 # "Volume" image is no reference there: the difference is printed and the
-# images must be equal on hardware GL only; Python.Scenes checks the skipping
+# images must be equal on hardware GL only; Python.Rectilinear checks the skipping
 # image against every sample taken by the same shader.
 rect = simple.ProgrammableSource(OutputDataSetType="vtkRectilinearGrid", Script="""
 import numpy as np
