@@ -53,8 +53,10 @@ class Rectilinear(StentCase):
         grid.GetPointData().SetScalars(self.image.GetPointData().GetScalars())
         return grid
 
-    def rectilinear_frames(self, kind, grid, blend, shade=False, diagnostic=0, counts=False):
-        """4 views of `grid` drawn by a mapper of `kind`; the mapper too."""
+    def rectilinear_frames(self, kind, grid, blend, shade=False, diagnostic=0, counts=False,
+                           moved=False):
+        """4 views of `grid` drawn by a mapper of `kind` (the vtkVolume moved
+        and turned when `moved`); the mapper too."""
         ren = self.renderer
         ren.RemoveAllViewProps()
         ren.SetUseDepthPeeling(0)
@@ -67,6 +69,9 @@ class Rectilinear(StentCase):
         prop.SetShade(shade)
         prop.GetIsoSurfaceValues().SetValue(0, self.lo + 0.4 * (self.hi - self.lo))
         v = vtkVolume()
+        if moved:
+            v.SetPosition(40, -15, 10)
+            v.RotateWXYZ(25, 1, 2, 0.5)
         v.SetMapper(m)
         v.SetProperty(prop)
         ren.AddVolume(v)
@@ -109,13 +114,27 @@ class Rectilinear(StentCase):
                 self.assertEqual(diffs, [0] * 4, name)
                 if not software:
                     self.assertEqual(stock, [0] * 4, name)
-            missed, _ = self.rectilinear_frames(OURS, grid, 0, False, OURS.DIAGNOSTIC_MISSED_SAMPLES,
-                                                counts=True)
-            total = sum(px[i] + 256 * px[i + 1] + 65536 * px[i + 2]
-                        for px in missed for i in range(0, len(px), 4))
-            print("%-58s samples skipping missed: %d" % ("vtkRectilinearGrid, %s spacing" % spacing,
-                                                          total))
-            self.assertEqual(total, 0, spacing)
+            # A moved and turned vtkVolume: VTK's lookup compares positions
+            # after the volume's matrix with the coordinates, and so do the
+            # BVH's rays (the image is not the unmoved grid's; the same rule).
+            every, _ = self.rectilinear_frames(OURS, grid, 0, False, walk, moved=True)
+            ims, m = self.rectilinear_frames(OURS, grid, 0, False, moved=True)
+            diffs = [max_diff(a, b) for a, b in zip(ims, every)]
+            drawn = sum(1 for a in every[0][3::4] if a)
+            print("%-58s max diff %s to every sample; %d pixels; %s" % (
+                "vtkRectilinearGrid, %s spacing, moved volume" % spacing, diffs, drawn,
+                m.GetSkippingStatus()))
+            self.assertGreater(drawn, 100, spacing)
+            self.assertEqual(m.GetSkippingStatus(), "on", spacing)
+            self.assertEqual(diffs, [0] * 4, spacing)
+            for moved in (False, True):
+                missed, _ = self.rectilinear_frames(OURS, grid, 0, False,
+                                                    OURS.DIAGNOSTIC_MISSED_SAMPLES, True, moved)
+                total = sum(px[i] + 256 * px[i + 1] + 65536 * px[i + 2]
+                            for px in missed for i in range(0, len(px), 4))
+                name = "vtkRectilinearGrid, %s spacing%s" % (spacing, ", moved" if moved else "")
+                print("%-58s samples skipping missed: %d" % (name, total))
+                self.assertEqual(total, 0, name)
 
     def test_not_covered(self):
         # Cell scalars on a rectilinear grid (the stock lookup divides by the
