@@ -84,10 +84,17 @@ void runRectilinear(const Options& o, vtkGenericOpenGLRenderWindow* window,
       const long long missed = bench.count(check, grid, l.prop, vtkBVHVolumeMapper::DIAGNOSTIC_MISSED_SAMPLES);
       const Diff toEvery = diffImages(on.frames, all.frames);
       const Diff toStock = diffImages(on.frames, ref.frames);
-      const Diff self = diffImages(on.frames, on.frames);
+      long long drawn = 0; // pixels covered (alpha > 0) over every frame of ESS on
+      for (const Image& px : on.frames)
+      {
+        for (std::size_t i = 3; i < px.size(); i += 4)
+        {
+          drawn += px[i] > 0;
+        }
+      }
       std::printf("| %s | %.2f | %.2f | %.2f | %.2fx | %.2fx | %d | %d (%lld) | %lld | %lld / %lld | %s |\n",
         l.name.c_str(), ref.median, all.median, on.median, ref.median / on.median,
-        all.median / on.median, toEvery.max, toStock.max, toStock.over0, missed, self.covered,
+        all.median / on.median, toEvery.max, toStock.max, toStock.over0, missed, drawn,
         toStock.covered, status.c_str());
       std::fflush(stdout);
     }
