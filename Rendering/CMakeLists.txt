@@ -1,7 +1,8 @@
 # BVHVolume::Rendering: vtkBVHVolumeMapper, a VTK module (wrapped for Python
 # as bvhvolume.vtkBVHVolumeMapper by the root CMakeLists.txt).
 set(classes
-  vtkBVHVolumeMapper)
+  vtkBVHVolumeMapper
+  vtkBVHVolumeObjectFactory)
 
 set(private_classes
   vtkBVHVolumeShaderPass)

@@ -18,6 +18,9 @@ set_tests_properties(Python.Scenes PROPERTIES LABELS "python;rendering" TIMEOUT 
 # vtkRectilinearGrid inputs: skipping in the grid's coordinates against every sample taken.
 add_test(NAME Python.Rectilinear COMMAND "${Python3_EXECUTABLE}" "${CMAKE_CURRENT_SOURCE_DIR}/TestBVHVolumeRectilinear.py")
 set_tests_properties(Python.Rectilinear PROPERTIES LABELS "python;rendering" TIMEOUT 900 ENVIRONMENT "${env}")
+# The opt-in object-factory override: vtkSmartVolumeMapper's GPU mapper becomes ours.
+add_test(NAME Python.Factory COMMAND "${Python3_EXECUTABLE}" "${CMAKE_CURRENT_SOURCE_DIR}/TestBVHVolumeFactory.py")
+set_tests_properties(Python.Factory PROPERTIES LABELS "python;rendering" TIMEOUT 600 ENVIRONMENT "${env}")
 # WholeVolumeExtent: two pieces rendered apart and composited = the whole volume.
 add_test(NAME Python.WholeVolumeLattice
   COMMAND "${Python3_EXECUTABLE}" "${CMAKE_CURRENT_SOURCE_DIR}/TestWholeVolumeLattice.py")
