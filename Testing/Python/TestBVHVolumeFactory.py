@@ -3,7 +3,8 @@
 InstallOverride(), vtkGPUVolumeRayCastMapper() and vtkSmartVolumeMapper's GPU
 mapper are vtkBVHVolumeMapper; the smart mapper's image equals a stock smart
 mapper's on the stent, before and after a TF edit, with skipping on and fewer
-samples; RemoveOverride() restores VTK's own factory.
+samples; a vtkMultiBlockVolumeMapper's blocks are skipped too;
+RemoveOverride() restores VTK's own factory.
 
   PYTHONPATH=build/vtk92/python xvfb-run -a /usr/bin/python3 Testing/Python/TestBVHVolumeFactory.py
 """
@@ -12,8 +13,11 @@ import sys
 import unittest
 
 from vtkmodules.vtkCommonCore import vtkObjectFactory
+from vtkmodules.vtkCommonDataModel import vtkMultiBlockDataSet
+from vtkmodules.vtkImagingCore import vtkExtractVOI
+from vtkmodules.vtkRenderingCore import vtkCamera, vtkVolume
 from vtkmodules.vtkRenderingVolume import vtkGPUVolumeRayCastMapper
-from vtkmodules.vtkRenderingVolumeOpenGL2 import vtkSmartVolumeMapper
+from vtkmodules.vtkRenderingVolumeOpenGL2 import vtkMultiBlockVolumeMapper, vtkSmartVolumeMapper
 
 import bvhvolume
 
@@ -52,6 +56,20 @@ def smart_scene(image, prop):
     smart.SetRequestedRenderModeToGPU()
     # Scene fixes the sample distance; the smart mapper passes it on.
     return smart, Scene(smart, image, prop)
+
+
+class BlockScene(Scene):
+    """Scene's view of a vtkMultiBlockVolumeMapper (which has no sample
+    distance settings: its smart mappers take theirs from the spacing)."""
+
+    def __init__(self, blocks, prop):
+        self.mapper = vtkMultiBlockVolumeMapper()
+        self.mapper.SetInputDataObject(blocks)
+        self.mapper.SetRequestedRenderMode(vtkSmartVolumeMapper.GPURenderMode)
+        self.volume = vtkVolume()
+        self.volume.SetMapper(self.mapper)
+        self.volume.SetProperty(prop)
+        self.camera = vtkCamera()
 
 
 def made_mappers():
@@ -152,6 +170,33 @@ class Factory(unittest.TestCase):
         self.assertLessEqual(second, 2)
         self.assertGreater(skipping, 0)
         self.assertLess(skipping, every)
+
+    def test_multiblock_volume_mapper_blocks(self):
+        """vtkMultiBlockVolumeMapper makes a vtkSmartVolumeMapper per block
+        when it first renders: with the override, each block is skipped."""
+        prop = make_property(self.lo, self.hi)
+        dims = self.image.GetDimensions()
+        blocks = vtkMultiBlockDataSet()
+        for i, (z0, z1) in enumerate(((0, dims[2] // 2), (dims[2] // 2, dims[2] - 1))):
+            voi = vtkExtractVOI()
+            voi.SetInputData(self.image)
+            voi.SetVOI(0, dims[0] - 1, 0, dims[1] - 1, z0, z1)
+            voi.Update()
+            blocks.SetBlock(i, voi.GetOutput())
+        a = BlockScene(blocks, prop).render()
+        made = len(made_mappers())
+        FACTORY.InstallOverride()
+        b = BlockScene(blocks, prop).render()
+        gpus = made_mappers()[made:]
+        rendered = [m for m in gpus if m.GetBVHBuilds() > 0]
+        print("vtkMultiBlockVolumeMapper, stent in 2 blocks: %d mappers made, %d rendered, "
+              "skipping %s; max diff %d against stock"
+              % (len(gpus), len(rendered), [m.GetSkippingActive() for m in rendered], max_diff(a, b)))
+        self.assertEqual(len(rendered), 2)
+        for m in rendered:
+            self.assertTrue(m.GetSkippingActive(), m.GetSkippingStatus())
+        self.assertGreater(sum(b[3::4]), 0)
+        self.assertLessEqual(max_diff(a, b), 2)
 
 
 if __name__ == "__main__":
