@@ -2,6 +2,7 @@
 #include "vtkBVHVolumeRepresentation.h"
 
 #include "vtkBVHVolumeMapper.h"
+#include "vtkBVHVolumeObjectFactory.h"
 #include "vtkCellData.h"
 #include "vtkCellDataToPointData.h"
 #include "vtkColorTransferFunction.h"
@@ -23,6 +24,8 @@
 #include "vtkVolumeProperty.h"
 
 #include <algorithm>
+#include <cstdlib>
+#include <cstring>
 #include <iostream>
 #include <sstream>
 #include <vector>
@@ -67,6 +70,27 @@ vtkSmartPointer<vtkDataArray> vectorMagnitude(vtkImageData* image, const char* n
   toCells->Update();
   return toCells->GetOutput()->GetCellData()->GetArray("Magnitude");
 }
+
+// BVHV_OVERRIDE_GPU_MAPPER=1 in the environment of a process that loads the
+// plugin (paraview, pvpython, pvbatch, pvserver): ParaView's own "Volume"
+// representation renders with vtkBVHVolumeMapper too. Its
+// vtkMultiBlockVolumeMapper makes a vtkSmartVolumeMapper per image or
+// partition, whose GPU mappers come from vtkGPUVolumeRayCastMapper::New()
+// (vtkBVHVolumeObjectFactory). This TU is the one the plugin's registration
+// references (the module is static), so the initializer is linked in.
+struct OverrideFromEnvironment
+{
+  OverrideFromEnvironment()
+  {
+    const char* value = std::getenv("BVHV_OVERRIDE_GPU_MAPPER");
+    if (value && value[0] && std::strcmp(value, "0") != 0)
+    {
+      vtkBVHVolumeObjectFactory::InstallOverride();
+      std::cerr << "BVHVolumePlugin: BVHV_OVERRIDE_GPU_MAPPER=" << value
+                << ": ParaView's Volume representation renders with vtkBVHVolumeMapper\n";
+    }
+  }
+} overrideFromEnvironment;
 
 // The colour array: its name (null if none) and whether it is cell data.
 const char* colorArray(vtkInformation* info, bool& cells)

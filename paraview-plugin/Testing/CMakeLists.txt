@@ -62,6 +62,15 @@ if(BVHV_WRAP_PYTHON)
     --out ${_out}/statistics --bvhvolume-python "${CMAKE_BINARY_DIR}/${BVHV_PYTHON_DESTINATION}")
 endif()
 
+# BVHV_OVERRIDE_GPU_MAPPER=1: ParaView's own "Volume" renders with our mapper
+# (vtkBVHVolumeObjectFactory), image data and partitioned datasets.
+if(BVHV_WRAP_PYTHON)
+  bvhv_pv_test(bvhv_pv_override 300
+    ${BVHV_PVBATCH} ${_py}/TestOverride.py --plugin ${_plugin} ${_common}
+    --out ${_out}/override --bvhvolume-python "${CMAKE_BINARY_DIR}/${BVHV_PYTHON_DESTINATION}")
+  set_property(TEST bvhv_pv_override APPEND PROPERTY ENVIRONMENT "BVHV_OVERRIDE_GPU_MAPPER=1")
+endif()
+
 # Distributed: mpirun -np 1|2 pvbatch (IceT), a 2-rank pvserver + pvpython;
 # --strict: 2-rank = 1-rank within 2/255 with FXAA off (see README).
 if(BVHV_MPIRUN AND BVHV_PVSERVER)

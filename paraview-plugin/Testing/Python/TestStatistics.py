@@ -45,6 +45,9 @@ c.check(s["SkippingStatus"] != "not rendered yet" and s["NumberOfRenders"] >= 1,
 if args.bvhvolume_python:
     sys.path.insert(0, args.bvhvolume_python)
 import bvhvolume  # noqa: E402
+
+c.check(not bvhvolume.vtkBVHVolumeObjectFactory.IsOverrideInstalled(),
+        "without BVHV_OVERRIDE_GPU_MAPPER the plugin leaves vtkGPUVolumeRayCastMapper alone")
 from vtkmodules.vtkIOImage import vtkMetaImageReader  # noqa: E402
 from vtkmodules.vtkRenderingCore import vtkVolume, vtkVolumeProperty, vtkRenderer, vtkRenderWindow  # noqa: E402
 import vtkmodules.vtkRenderingOpenGL2  # noqa: E402,F401
