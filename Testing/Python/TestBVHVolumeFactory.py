@@ -22,7 +22,7 @@ from vtkmodules.vtkRenderingVolumeOpenGL2 import vtkMultiBlockVolumeMapper, vtkS
 import bvhvolume
 
 sys.path.insert(0, os.path.dirname(__file__))
-from TestBVHVolumeAPI import Scene, make_property, max_diff, read_stent  # noqa: E402
+from TestBVHVolumeAPI import Scene, StentCase, make_property, max_diff  # noqa: E402
 
 FACTORY = bvhvolume.vtkBVHVolumeObjectFactory
 STOCK = "vtkOpenGLGPUVolumeRayCastMapper"
@@ -87,12 +87,7 @@ def sample_total(scene, gpu):
                for i in range(0, len(counts), 4) if counts[i + 3])
 
 
-class Factory(unittest.TestCase):
-    @classmethod
-    def setUpClass(cls):
-        cls.image = read_stent()
-        cls.lo, cls.hi = cls.image.GetScalarRange()
-
+class Factory(StentCase):
     def tearDown(self):
         FACTORY.RemoveOverride()
 
