@@ -13,7 +13,9 @@
  * @code{.py}
  * import bvhvolume
  * bvhvolume.vtkBVHVolumeObjectFactory.InstallOverride()
- * mapper = vtkSmartVolumeMapper()   # mapper.GetGPUMapper() is a vtkBVHVolumeMapper
+ * mapper = vtkSmartVolumeMapper()   # its GPU mappers are vtkBVHVolumeMapper
+ * n = bvhvolume.vtkBVHVolumeObjectFactory.GetNumberOfMappers()
+ * gpu = bvhvolume.vtkBVHVolumeObjectFactory.GetMapper(n - 2)   # its full-resolution one
  * @endcode
  *
  * VTK asks its registered object factories in the order they were registered
@@ -23,8 +25,9 @@
  * vtkGPUVolumeRayCastMapper, then registers this factory; RemoveOverride()
  * unregisters it and turns those overrides back on. Mappers that already
  * exist keep their class (a vtkSmartVolumeMapper made before the call keeps
- * the stock GPU mapper); GetMapper() lists those it made. Calls are idempotent. Not thread-safe, as VTK's
- * factory registry is not: call it before rendering starts.
+ * the stock GPU mapper); GetMapper() lists those it made. Calls are
+ * idempotent. Not thread-safe, as VTK's factory registry is not: call it
+ * before rendering starts.
  */
 #ifndef vtkBVHVolumeObjectFactory_h
 #define vtkBVHVolumeObjectFactory_h
