@@ -113,16 +113,22 @@ def render(mapper, image, prop):
     return Scene(mapper, image, prop).render()
 
 
-def pixel_counts(m, image, prop, mode):
+def drawn_counts(m, mode, draw):
     """The exact per-pixel counts of diagnostic `mode` (DiagnosticCounts: a
-    24-bit integer in RGB), for the pixels a ray ran in; the mode is off after."""
+    24-bit integer in RGB) in the frame draw() returns, for the pixels a ray
+    ran in; the mode is off after."""
     m.SetDiagnosticMode(mode)
     m.DiagnosticCountsOn()
-    counts = render(m, image, prop)
+    counts = draw()
     m.SetDiagnosticMode(m.DIAGNOSTIC_OFF)
     m.DiagnosticCountsOff()
     return [counts[i] + 256 * counts[i + 1] + 65536 * counts[i + 2]
             for i in range(0, len(counts), 4) if counts[i + 3]]
+
+
+def pixel_counts(m, image, prop, mode):
+    """drawn_counts of `m` in its own single-view scene of `image`."""
+    return drawn_counts(m, mode, lambda: render(m, image, prop))
 
 
 def max_diff(a, b):

@@ -22,7 +22,7 @@ from vtkmodules.vtkRenderingVolumeOpenGL2 import vtkMultiBlockVolumeMapper, vtkS
 import bvhvolume
 
 sys.path.insert(0, os.path.dirname(__file__))
-from TestBVHVolumeAPI import Scene, StentCase, make_property, max_diff  # noqa: E402
+from TestBVHVolumeAPI import Scene, StentCase, drawn_counts, make_property, max_diff  # noqa: E402
 
 FACTORY = bvhvolume.vtkBVHVolumeObjectFactory
 STOCK = "vtkOpenGLGPUVolumeRayCastMapper"
@@ -78,13 +78,7 @@ def made_mappers():
 
 def sample_total(scene, gpu):
     """Samples the frame takes, from the DIAGNOSTIC_SAMPLES counts."""
-    gpu.SetDiagnosticMode(gpu.DIAGNOSTIC_SAMPLES)
-    gpu.DiagnosticCountsOn()
-    counts = scene.render()
-    gpu.SetDiagnosticMode(gpu.DIAGNOSTIC_OFF)
-    gpu.DiagnosticCountsOff()
-    return sum(counts[i] + 256 * counts[i + 1] + 65536 * counts[i + 2]
-               for i in range(0, len(counts), 4) if counts[i + 3])
+    return sum(drawn_counts(gpu, gpu.DIAGNOSTIC_SAMPLES, scene.render))
 
 
 class Factory(StentCase):
