@@ -43,12 +43,8 @@ def rendered_since(before):
     return [m for m in made()[before:] if m.GetBVHBuilds() > 0]
 
 
-def volume_view(source, name, rng):
-    view = T.make_view(args.size)
-    display = simple.Show(source, view)
-    display.Representation = "Volume"
-    simple.ColorBy(display, ("POINTS", name))
-    T.set_tf(display, name, 0.15, 0.25, scalar_range=rng)
+def volume_view(source):
+    view = T.Scene(args, "Volume", source).view
     view.CameraPosition = [-300.0, -600.0, 250.0]
     view.CameraFocalPoint = [122.0, 122.0, 80.0]
     view.CameraViewUp = [0.0, 0.0, 1.0]
@@ -57,10 +53,10 @@ def volume_view(source, name, rng):
     return view, T.capture(view)
 
 
-def ours_then_stock(label, source, name, rng, expect_mappers):
+def ours_then_stock(label, source, expect_mappers):
     F.InstallOverride()
     before = len(made())
-    _, ours = volume_view(source, name, rng)
+    _, ours = volume_view(source)
     mappers = rendered_since(before)
     status = [(m.GetSkippingStatus(), m.GetNumberOfActiveRegions(), m.GetNumberOfRegions())
               for m in mappers]
@@ -73,7 +69,7 @@ def ours_then_stock(label, source, name, rng, expect_mappers):
     c.check(len(mappers) > 0 and len(off) == 0, "%s: skipping on" % label)
     F.RemoveOverride()
     count = len(made())
-    _, stock = volume_view(source, name, rng)
+    _, stock = volume_view(source)
     c.check(len(made()) == count, "%s: after RemoveOverride 'Volume' uses the stock mapper" % label)
     T.save_png(ours, os.path.join(args.out, "%s_override.png" % label))
     T.save_png(stock, os.path.join(args.out, "%s_stock.png" % label))
@@ -83,10 +79,7 @@ def ours_then_stock(label, source, name, rng, expect_mappers):
 
 
 path = os.path.join(args.data, "cthead.mha")
-reader = T.open_volume(path)
-name = T.scalar_name(reader)
-rng = reader.PointData[name].GetRange()
-ours_then_stock("cthead", reader, name, rng, 1)
+ours_then_stock("cthead", T.open_volume(path), 1)
 
 # Two partitions: the volume's lower and upper halves in z (sharing a slice).
 halves = simple.ProgrammableSource(OutputDataSetType="vtkPartitionedDataSet")
@@ -109,6 +102,6 @@ for i, (z0, z1) in enumerate(((0, nz // 2), (nz // 2, nz - 1))):
     out.SetPartition(i, piece)
 """ % path
 halves.UpdatePipeline()
-ours_then_stock("cthead_partitioned", halves, name, rng, 2)
+ours_then_stock("cthead_partitioned", halves, 2)
 
 c.finish()

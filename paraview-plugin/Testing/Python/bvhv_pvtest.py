@@ -85,12 +85,13 @@ def set_tf(display, name, lo_frac, hi_frac, peak=0.8, scalar_range=None):
 
 
 class Scene:
-    """The tests' common start: cthead.mha shown in a new view with the given
-    representation, coloured by its scalars, with set_tf(0.15, 0.25)."""
+    """The tests' common start: cthead.mha (or `source`) shown in a new view
+    with the given representation, coloured by its scalars, with
+    set_tf(0.15, 0.25)."""
 
-    def __init__(self, args, representation):
+    def __init__(self, args, representation, source=None):
         from paraview import simple
-        self.reader = open_volume(os.path.join(args.data, "cthead.mha"))
+        self.reader = source or open_volume(os.path.join(args.data, "cthead.mha"))
         self.name = scalar_name(self.reader)
         self.range = self.reader.PointData[self.name].GetRange()
         self.view = make_view(args.size)
