@@ -1,6 +1,7 @@
 # BVHVolume::Rendering: vtkBVHVolumeMapper, a VTK module (wrapped for Python
 # as bvhvolume.vtkBVHVolumeMapper by the root CMakeLists.txt).
 set(classes
+  vtkBVHMultiBlockVolumeMapper
   vtkBVHVolumeMapper
   vtkBVHVolumeObjectFactory)
 

@@ -30,6 +30,7 @@ struct OverrideState
   vtkSmartPointer<vtkBVHVolumeObjectFactory> Factory; // ours, while installed
   std::vector<TurnedOff> TurnedOffOverrides;
   std::vector<vtkWeakPointer<vtkBVHVolumeMapper>> Made; // live ones, oldest first
+  vtkBVHVolumeObjectFactory::CreationCallback OnCreate;
 };
 
 OverrideState& state()
@@ -51,6 +52,11 @@ vtkObject* createMapper()
   vtkBVHVolumeMapper* m = vtkBVHVolumeMapper::New();
   pruneMade();
   state().Made.emplace_back(m);
+  const auto& onCreate = state().OnCreate;
+  if (onCreate.Callback)
+  {
+    onCreate.Callback(m, onCreate.Data);
+  }
   return m;
 }
 
@@ -164,4 +170,12 @@ vtkBVHVolumeMapper* vtkBVHVolumeObjectFactory::GetMapper(int index)
     return nullptr;
   }
   return made[index];
+}
+
+vtkBVHVolumeObjectFactory::CreationCallback vtkBVHVolumeObjectFactory::SetCreationCallback(
+  const CreationCallback& callback)
+{
+  CreationCallback previous = state().OnCreate;
+  state().OnCreate = callback;
+  return previous;
 }

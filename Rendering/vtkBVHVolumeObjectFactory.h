@@ -65,6 +65,22 @@ public:
   static vtkBVHVolumeMapper* GetMapper(int index);
   ///@}
 
+#ifndef __VTK_WRAP__
+  ///@{
+  /// C++ only: `Callback(mapper, Data)` runs on every mapper the override
+  /// makes, right after it is made (before its first render), until another
+  /// is set. SetCreationCallback() returns the one it replaces, so a caller
+  /// can put it back (vtkBVHMultiBlockVolumeMapper sets one for the span of
+  /// its Render()).
+  struct CreationCallback
+  {
+    void (*Callback)(vtkBVHVolumeMapper* mapper, void* data) = nullptr;
+    void* Data = nullptr;
+  };
+  static CreationCallback SetCreationCallback(const CreationCallback& callback);
+  ///@}
+#endif
+
 protected:
   vtkBVHVolumeObjectFactory();
   ~vtkBVHVolumeObjectFactory() override = default;

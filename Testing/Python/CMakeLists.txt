@@ -21,6 +21,9 @@ set_tests_properties(Python.Rectilinear PROPERTIES LABELS "python;rendering" TIM
 # The opt-in object-factory override: vtkSmartVolumeMapper's GPU mapper becomes ours.
 add_test(NAME Python.Factory COMMAND "${Python3_EXECUTABLE}" "${CMAKE_CURRENT_SOURCE_DIR}/TestBVHVolumeFactory.py")
 set_tests_properties(Python.Factory PROPERTIES LABELS "python;rendering" TIMEOUT 600 ENVIRONMENT "${env}")
+# vtkBVHMultiBlockVolumeMapper: a multi-block dataset of images, each block skipped.
+add_test(NAME Python.MultiBlock COMMAND "${Python3_EXECUTABLE}" "${CMAKE_CURRENT_SOURCE_DIR}/TestBVHMultiBlock.py")
+set_tests_properties(Python.MultiBlock PROPERTIES LABELS "python;rendering" TIMEOUT 600 ENVIRONMENT "${env}")
 # WholeVolumeExtent: two pieces rendered apart and composited = the whole volume.
 add_test(NAME Python.WholeVolumeLattice
   COMMAND "${Python3_EXECUTABLE}" "${CMAKE_CURRENT_SOURCE_DIR}/TestWholeVolumeLattice.py")

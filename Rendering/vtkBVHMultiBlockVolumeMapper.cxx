@@ -1,0 +1,212 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "vtkBVHMultiBlockVolumeMapper.h"
+
+#include "vtkBVHVolumeMapper.h"
+#include "vtkBVHVolumeObjectFactory.h"
+#include "vtkCommand.h"
+#include "vtkObjectFactory.h"
+
+#include <algorithm>
+
+vtkStandardNewMacro(vtkBVHMultiBlockVolumeMapper);
+
+namespace
+{
+/// For the span of one Render(): the override installed (unless it already
+/// was) and the creation callback set; both put back as they were.
+class OverrideScope
+{
+public:
+  OverrideScope(const vtkBVHVolumeObjectFactory::CreationCallback& callback)
+    : InstalledHere(!vtkBVHVolumeObjectFactory::IsOverrideInstalled())
+  {
+    if (this->InstalledHere)
+    {
+      vtkBVHVolumeObjectFactory::InstallOverride();
+    }
+    this->Previous = vtkBVHVolumeObjectFactory::SetCreationCallback(callback);
+  }
+  ~OverrideScope()
+  {
+    vtkBVHVolumeObjectFactory::SetCreationCallback(this->Previous);
+    if (this->InstalledHere)
+    {
+      vtkBVHVolumeObjectFactory::RemoveOverride();
+    }
+  }
+  OverrideScope(const OverrideScope&) = delete;
+  OverrideScope& operator=(const OverrideScope&) = delete;
+
+private:
+  bool InstalledHere;
+  vtkBVHVolumeObjectFactory::CreationCallback Previous;
+};
+}
+
+//------------------------------------------------------------------------------
+vtkBVHMultiBlockVolumeMapper::vtkBVHMultiBlockVolumeMapper()
+  : Prototype(vtkSmartPointer<vtkBVHVolumeMapper>::New())
+{
+}
+
+//------------------------------------------------------------------------------
+vtkBVHMultiBlockVolumeMapper::~vtkBVHMultiBlockVolumeMapper()
+{
+  // A block mapper can outlive this mapper (a script holding it): its
+  // observer must not call back into a deleted one.
+  for (const Block& block : this->Blocks)
+  {
+    if (block.Mapper)
+    {
+      block.Mapper->RemoveObserver(block.Observer);
+    }
+  }
+}
+
+//------------------------------------------------------------------------------
+void vtkBVHMultiBlockVolumeMapper::SetPrototype(vtkBVHVolumeMapper* prototype)
+{
+  if (!prototype)
+  {
+    vtkErrorMacro("SetPrototype: a vtkBVHVolumeMapper is needed (got null); keeping the current one");
+    return;
+  }
+  if (this->Prototype != prototype)
+  {
+    this->Prototype = prototype;
+    this->Modified();
+  }
+}
+
+//------------------------------------------------------------------------------
+vtkBVHVolumeMapper* vtkBVHMultiBlockVolumeMapper::GetPrototype()
+{
+  return this->Prototype;
+}
+
+//------------------------------------------------------------------------------
+void vtkBVHMultiBlockVolumeMapper::CopySkippingSettings(
+  vtkBVHVolumeMapper* from, vtkBVHVolumeMapper* to)
+{
+  if (!from || !to || from == to)
+  {
+    return;
+  }
+  // The setters leave the MTime alone when the value does not change.
+  to->SetEmptySpaceSkipping(from->GetEmptySpaceSkipping());
+  to->SetRegionSize(from->GetRegionSize());
+  to->SetRegionSizeByCost(from->GetRegionSizeByCost());
+  to->SetCostModelNodeWeight(from->GetCostModelNodeWeight());
+  to->SetClusteringMethod(from->GetClusteringMethod());
+  to->SetMaxEmptyFraction(from->GetMaxEmptyFraction());
+  to->SetTightBoxes(from->GetTightBoxes());
+  to->SetMaxActiveFraction(from->GetMaxActiveFraction());
+  to->SetThreading(from->GetThreading());
+  to->SetDiagnosticMode(from->GetDiagnosticMode());
+  to->SetDiagnosticScale(from->GetDiagnosticScale());
+  to->SetDiagnosticCounts(from->GetDiagnosticCounts());
+  to->SetInLoopRequery(from->GetInLoopRequery());
+  to->SetExactSamplePositions(from->GetExactSamplePositions());
+  to->SetIntervalsPerQuery(from->GetIntervalsPerQuery());
+  to->SetIntervalMergeGap(from->GetIntervalMergeGap());
+}
+
+//------------------------------------------------------------------------------
+void vtkBVHMultiBlockVolumeMapper::OnMapperCreated(vtkBVHVolumeMapper* mapper, void* data)
+{
+  auto self = static_cast<vtkBVHMultiBlockVolumeMapper*>(data);
+  CopySkippingSettings(self->Prototype, mapper);
+  Block block;
+  block.Mapper = mapper;
+  block.Observer = mapper->AddObserver(
+    vtkCommand::VolumeMapperRenderEndEvent, self, &vtkBVHMultiBlockVolumeMapper::OnBlockRendered);
+  self->PruneBlockMappers();
+  self->Blocks.push_back(block);
+}
+
+//------------------------------------------------------------------------------
+void vtkBVHMultiBlockVolumeMapper::OnBlockRendered(vtkObject* caller, unsigned long, void*)
+{
+  if (this->InRender)
+  {
+    this->Rendered.emplace_back(static_cast<vtkBVHVolumeMapper*>(caller));
+  }
+}
+
+//------------------------------------------------------------------------------
+void vtkBVHMultiBlockVolumeMapper::PruneBlockMappers()
+{
+  this->Blocks.erase(std::remove_if(this->Blocks.begin(), this->Blocks.end(),
+                       [](const Block& b) { return !b.Mapper; }),
+    this->Blocks.end());
+}
+
+//------------------------------------------------------------------------------
+void vtkBVHMultiBlockVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
+{
+  this->Rendered.clear();
+  // The superclass dereferences the input unchecked.
+  if (this->GetNumberOfInputConnections(0) < 1 || !this->GetInputDataObject(0, 0))
+  {
+    vtkErrorMacro("Render: no input (a vtkMultiBlockDataSet or vtkPartitionedDataSet of images)");
+    return;
+  }
+  this->PruneBlockMappers();
+  for (const Block& block : this->Blocks)
+  {
+    CopySkippingSettings(this->Prototype, block.Mapper);
+  }
+  this->InRender = true;
+  {
+    OverrideScope scope({ &vtkBVHMultiBlockVolumeMapper::OnMapperCreated, this });
+    this->Superclass::Render(ren, vol);
+  }
+  this->InRender = false;
+}
+
+//------------------------------------------------------------------------------
+int vtkBVHMultiBlockVolumeMapper::GetNumberOfBlockMappers()
+{
+  this->PruneBlockMappers();
+  return static_cast<int>(this->Blocks.size());
+}
+
+//------------------------------------------------------------------------------
+vtkBVHVolumeMapper* vtkBVHMultiBlockVolumeMapper::GetBlockMapper(int index)
+{
+  this->PruneBlockMappers();
+  if (index < 0 || index >= static_cast<int>(this->Blocks.size()))
+  {
+    vtkErrorMacro("GetBlockMapper(" << index << "): " << this->Blocks.size()
+                                    << " block mappers exist");
+    return nullptr;
+  }
+  return this->Blocks[index].Mapper;
+}
+
+//------------------------------------------------------------------------------
+int vtkBVHMultiBlockVolumeMapper::GetNumberOfRenderedMappers()
+{
+  return static_cast<int>(this->Rendered.size());
+}
+
+//------------------------------------------------------------------------------
+vtkBVHVolumeMapper* vtkBVHMultiBlockVolumeMapper::GetRenderedMapper(int index)
+{
+  if (index < 0 || index >= static_cast<int>(this->Rendered.size()))
+  {
+    vtkErrorMacro("GetRenderedMapper(" << index << "): " << this->Rendered.size()
+                                       << " block mappers rendered last frame");
+    return nullptr;
+  }
+  return this->Rendered[index];
+}
+
+//------------------------------------------------------------------------------
+void vtkBVHMultiBlockVolumeMapper::PrintSelf(ostream& os, vtkIndent indent)
+{
+  this->Superclass::PrintSelf(os, indent);
+  os << indent << "BlockMappers: " << this->GetNumberOfBlockMappers() << "\n";
+  os << indent << "RenderedMappers: " << this->Rendered.size() << "\n";
+  os << indent << "Prototype: " << this->Prototype.Get() << "\n";
+}
