@@ -156,12 +156,14 @@ void vtkBVHMultiBlockVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
   {
     CopySkippingSettings(this->Prototype, block.Mapper);
   }
+  this->InvokeEvent(vtkCommand::VolumeMapperRenderStartEvent, nullptr);
   this->InRender = true;
   {
     OverrideScope scope({ &vtkBVHMultiBlockVolumeMapper::OnMapperCreated, this });
     this->Superclass::Render(ren, vol);
   }
   this->InRender = false;
+  this->InvokeEvent(vtkCommand::VolumeMapperRenderEndEvent, nullptr);
 }
 
 //------------------------------------------------------------------------------

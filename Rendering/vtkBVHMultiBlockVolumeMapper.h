@@ -79,6 +79,9 @@ public:
   vtkBVHVolumeMapper* GetRenderedMapper(int index);
   ///@}
 
+  /// The superclass's Render() between a VolumeMapperRenderStartEvent and a
+  /// VolumeMapperRenderEndEvent (as vtkGPUVolumeRayCastMapper fires them),
+  /// with the override in place. No input: an error, nothing drawn.
   void Render(vtkRenderer* ren, vtkVolume* vol) override;
 
 protected:

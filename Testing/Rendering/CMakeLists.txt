@@ -36,7 +36,7 @@ add_executable(TestStiffCases TestStiffCases.cxx TestBadInput.cxx TestLifecycle.
   StiffCaseHelpers.cxx StiffCaseHelpers.h RenderHelpers.h)
 target_link_libraries(TestStiffCases PRIVATE
   BVHVolume::Rendering BVHVolumeTestData GTest::gtest GTest::gtest_main
-  VTK::CommonCore VTK::CommonDataModel VTK::CommonTransforms VTK::FiltersSources
+  VTK::CommonCore VTK::CommonDataModel VTK::CommonTransforms VTK::FiltersSources VTK::ImagingCore
   VTK::RenderingCore VTK::RenderingOpenGL2 VTK::RenderingVolumeOpenGL2 VTK::InteractionStyle
   VTK::glew VTK::opengl)
 vtk_module_autoinit(TARGETS TestStiffCases MODULES

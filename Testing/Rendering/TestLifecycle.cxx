@@ -4,12 +4,19 @@
 // release, share and toggle. Host and GPU memory stay flat over a thousand
 // transfer function edits; after a release, a remove and re-add, an ESS
 // toggle, and in two windows sharing one mapper, every frame equals the stock
-// vtkOpenGLGPUVolumeRayCastMapper's.
+// vtkOpenGLGPUVolumeRayCastMapper's. vtkBVHMultiBlockVolumeMapper equals
+// vtkMultiBlockVolumeMapper, and a block mapper it made outlives it safely.
 #include "StiffCaseHelpers.h"
 
+#include "vtkBVHMultiBlockVolumeMapper.h"
 #include "vtkBVHVolumeMapper.h"
+#include "vtkBVHVolumeObjectFactory.h"
 
+#include <vtkExtractVOI.h>
+#include <vtkMultiBlockDataSet.h>
+#include <vtkMultiBlockVolumeMapper.h>
 #include <vtkOpenGLGPUVolumeRayCastMapper.h>
+#include <vtkSmartVolumeMapper.h>
 
 #include <gtest/gtest.h>
 
@@ -206,6 +213,75 @@ TEST(Lifecycle, TwoWindowsShareOneMapper)
   std::printf("[lifecycle] uploads over 4 frames in 2 windows: %lld\n",
     (long long)mapper->GetBVHUploads());
   r1->RemoveAllViewProps();
+}
+
+TEST(Lifecycle, MultiBlockMapperAndItsBlockMappers)
+{
+  // The blob volume as two blocks (halves in x): vtkBVHMultiBlockVolumeMapper
+  // = vtkMultiBlockVolumeMapper, each block skipping; then a block mapper it
+  // made, kept after it is deleted, renders alone (its observer is gone:
+  // AddressSanitizer would see a call into the deleted mapper).
+  Case s = syntheticSetup(48);
+  const double dir[3] = { 0.5, 0.6, -0.6 };
+  lookAt(s.camera, s.image, dir);
+  vtkNew<vtkMultiBlockDataSet> blocks;
+  const int* dims = s.image->GetDimensions();
+  for (int b = 0; b < 2; ++b)
+  {
+    vtkNew<vtkExtractVOI> voi;
+    voi->SetInputData(s.image);
+    const int mid = dims[0] / 2;
+    voi->SetVOI(b == 0 ? 0 : mid, b == 0 ? mid : dims[0] - 1, 0, dims[1] - 1, 0, dims[2] - 1);
+    voi->Update();
+    blocks->SetBlock(b, voi->GetOutput());
+  }
+  vtkRenderWindow* window = sharedWindow(kWindow);
+  vtkRenderer* renderer = sharedRenderer(window);
+  auto draw = [&](vtkVolumeMapper* mapper) {
+    renderer->RemoveAllViewProps();
+    vtkNew<vtkVolume> volume;
+    volume->SetMapper(mapper);
+    volume->SetProperty(s.property);
+    renderer->AddVolume(volume);
+    renderer->SetActiveCamera(s.camera);
+    renderer->ResetCameraClippingRange();
+    window->Render();
+    std::vector<unsigned char> pixels = grabRGBA(window);
+    renderer->RemoveAllViewProps();
+    return pixels;
+  };
+  vtkNew<vtkMultiBlockVolumeMapper> stock;
+  stock->SetInputDataObject(blocks);
+  stock->SetRequestedRenderMode(vtkSmartVolumeMapper::GPURenderMode);
+  const std::vector<unsigned char> reference = draw(stock);
+
+  vtkSmartPointer<vtkBVHVolumeMapper> kept;
+  {
+    vtkNew<vtkBVHMultiBlockVolumeMapper> ours;
+    ours->SetInputDataObject(blocks);
+    ours->SetRequestedRenderMode(vtkSmartVolumeMapper::GPURenderMode);
+    ours->GetPrototype()->SetMaxActiveFraction(1.0);
+    const ImageDiff d = compareImages(draw(ours), reference);
+    std::printf("[lifecycle] multi-block, 2 blocks: vs vtkMultiBlockVolumeMapper max %d, "
+                "%d block mappers, %d rendered\n",
+      d.maxAbs, ours->GetNumberOfBlockMappers(), ours->GetNumberOfRenderedMappers());
+    EXPECT_EQ(d.maxAbs, 0);
+    EXPECT_GT(d.covered, 0);
+    EXPECT_FALSE(vtkBVHVolumeObjectFactory::IsOverrideInstalled());
+    ASSERT_EQ(ours->GetNumberOfRenderedMappers(), 2);
+    for (int i = 0; i < 2; ++i)
+    {
+      vtkBVHVolumeMapper* m = ours->GetRenderedMapper(i);
+      EXPECT_TRUE(m->GetSkippingActive()) << m->GetSkippingStatus();
+      EXPECT_EQ(m->GetMaxActiveFraction(), 1.0) << "the prototype's setting";
+    }
+    kept = ours->GetRenderedMapper(0);
+  }
+  kept->SetInputData(s.image);
+  kept->SetAutoAdjustSampleDistances(0);
+  const std::vector<unsigned char> alone = draw(kept);
+  EXPECT_GT(compareImages(alone, reference).covered, 0);
+  EXPECT_TRUE(kept->GetSkippingActive()) << kept->GetSkippingStatus();
 }
 
 } // namespace

@@ -6,4 +6,6 @@ vtk_module_add_module(BVHVolume::PVRepresentation
   FORCE_STATIC
   CLASSES
     vtkBVHVolumeRepresentation
-    vtkSMBVHVolumeRepresentationProxy)
+    vtkSMBVHVolumeRepresentationProxy
+  SOURCES
+    vtkBVHVolumeRepresentationStatistics.cxx)

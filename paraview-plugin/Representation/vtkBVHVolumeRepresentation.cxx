@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "vtkBVHVolumeRepresentation.h"
 
+#include "vtkBVHMultiBlockVolumeMapper.h"
 #include "vtkBVHVolumeMapper.h"
 #include "vtkBVHVolumeObjectFactory.h"
 #include "vtkCellData.h"
@@ -11,9 +12,11 @@
 #include "vtkImageData.h"
 #include "vtkImageMagnitude.h"
 #include "vtkInformation.h"
+#include "vtkInformationVector.h"
 #include "vtkMultiProcessController.h"
 #include "vtkNew.h"
 #include "vtkObjectFactory.h"
+#include "vtkPartitionedDataSet.h"
 #include "vtkPVRenderView.h"
 #include "vtkPointData.h"
 #include "vtkPiecewiseFunction.h"
@@ -119,29 +122,88 @@ vtkBVHVolumeRepresentation::vtkBVHVolumeRepresentation()
     &vtkBVHVolumeRepresentation::OnMapperRenderStart);
   mapper->AddObserver(
     vtkCommand::VolumeMapperRenderEndEvent, this, &vtkBVHVolumeRepresentation::OnMapperRenderEnd);
+  this->ImageMapper = mapper;
+  // Partitions: ParaView's multi-block path, each partition's GPU mapper a
+  // vtkBVHVolumeMapper with the image mapper's skipping settings.
+  this->PartitionMapper = vtkSmartPointer<vtkBVHMultiBlockVolumeMapper>::New();
+  this->PartitionMapper->SetPrototype(mapper);
+  this->PartitionMapper->AddObserver(
+    vtkCommand::VolumeMapperRenderEndEvent, this, &vtkBVHVolumeRepresentation::OnMapperRenderEnd);
   this->VolumeMapper = mapper;
 }
 
 //------------------------------------------------------------------------------
 vtkBVHVolumeRepresentation::~vtkBVHVolumeRepresentation()
 {
-  if (this->VolumeMapper)
-  {
-    this->VolumeMapper->RemoveObservers(vtkCommand::VolumeMapperRenderStartEvent);
-    this->VolumeMapper->RemoveObservers(vtkCommand::VolumeMapperRenderEndEvent);
-  }
+  this->ImageMapper->RemoveObservers(vtkCommand::VolumeMapperRenderStartEvent);
+  this->ImageMapper->RemoveObservers(vtkCommand::VolumeMapperRenderEndEvent);
+  this->PartitionMapper->RemoveObservers(vtkCommand::VolumeMapperRenderEndEvent);
 }
 
 //------------------------------------------------------------------------------
 vtkBVHVolumeMapper* vtkBVHVolumeRepresentation::GetBVHMapper()
 {
-  return vtkBVHVolumeMapper::SafeDownCast(this->VolumeMapper);
+  return this->ImageMapper;
+}
+
+//------------------------------------------------------------------------------
+vtkBVHMultiBlockVolumeMapper* vtkBVHVolumeRepresentation::GetPartitionMapper()
+{
+  return this->PartitionMapper;
+}
+
+//------------------------------------------------------------------------------
+std::vector<vtkBVHVolumeMapper*> vtkBVHVolumeRepresentation::GetRenderedMappers()
+{
+  std::vector<vtkBVHVolumeMapper*> mappers;
+  if (this->VolumeMapper == this->PartitionMapper)
+  {
+    for (int i = 0; i < this->PartitionMapper->GetNumberOfRenderedMappers(); ++i)
+    {
+      mappers.push_back(this->PartitionMapper->GetRenderedMapper(i));
+    }
+  }
+  else
+  {
+    mappers.push_back(this->ImageMapper);
+  }
+  return mappers;
+}
+
+//------------------------------------------------------------------------------
+void vtkBVHVolumeRepresentation::ChooseMapper(vtkDataObject* input)
+{
+  vtkVolumeMapper* wanted = nullptr;
+  if (vtkPartitionedDataSet::SafeDownCast(input))
+  {
+    wanted = this->PartitionMapper;
+  }
+  else if (vtkImageData::SafeDownCast(input))
+  {
+    wanted = this->ImageMapper;
+  }
+  if (!wanted || wanted == this->VolumeMapper)
+  {
+    return;
+  }
+  // The other mapper's textures (the whole volume's) go now, not at exit.
+  auto view = vtkPVRenderView::SafeDownCast(this->GetView());
+  if (vtkRenderWindow* window = view ? view->GetRenderWindow() : nullptr)
+  {
+    this->VolumeMapper->ReleaseGraphicsResources(window);
+  }
+  this->VolumeMapper->RemoveAllInputs();
+  this->VolumeMapper = wanted;
 }
 
 //------------------------------------------------------------------------------
 void vtkBVHVolumeRepresentation::UpdateMapperParameters()
 {
   this->Superclass::UpdateMapperParameters();
+  if (this->VolumeMapper != this->ImageMapper)
+  {
+    return; // partitions: the superclass set up the multi-block mapper
+  }
   this->ApplyVectorMode();
 
   // vtkSmartVolumeMapper's default sample distance: half the mean spacing.
@@ -178,6 +240,10 @@ void vtkBVHVolumeRepresentation::UpdateMapperParameters()
 int vtkBVHVolumeRepresentation::RequestData(
   vtkInformation* request, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
 {
+  if (inputVector[0]->GetNumberOfInformationObjects() == 1)
+  {
+    this->ChooseMapper(vtkDataObject::GetData(inputVector[0], 0));
+  }
   const int ok = this->Superclass::RequestData(request, inputVector, outputVector);
   this->MagnitudeSourceArray.clear();
   this->MagnitudeArrayName.clear();
@@ -291,125 +357,9 @@ void vtkBVHVolumeRepresentation::OnMapperRenderStart()
 void vtkBVHVolumeRepresentation::OnMapperRenderEnd()
 {
   ++this->NumberOfRenders;
-  if (this->PrintStatistics && this->GetBVHMapper())
+  if (this->PrintStatistics)
   {
     std::cout << this->StatisticsLine() << std::endl;
-  }
-}
-
-//------------------------------------------------------------------------------
-namespace
-{
-// The figures gathered per rank, in this order.
-enum StatisticsSlots
-{
-  S_EXTENT = 0, // 6 values
-  S_SKIPPING = 6,
-  S_REGIONS,
-  S_ACTIVE,
-  S_CLUSTERS,
-  S_NODES,
-  S_REGION_SIZE, // 3 values
-  S_ACTIVITY_MS = S_REGION_SIZE + 3,
-  S_CLUSTERING_MS,
-  S_BVH_MS,
-  S_RENDERS,
-  S_COUNT
-};
-
-void FillStatistics(vtkBVHVolumeMapper* mapper, vtkIdType renders, double* values)
-{
-  std::fill(values, values + S_COUNT, 0.0);
-  int extent[6] = { 0, -1, 0, -1, 0, -1 };
-  if (auto image = mapper ? vtkImageData::SafeDownCast(mapper->GetInput()) : nullptr)
-  {
-    image->GetExtent(extent);
-  }
-  std::copy(extent, extent + 6, values + S_EXTENT);
-  values[S_RENDERS] = static_cast<double>(renders);
-  if (!mapper)
-  {
-    return;
-  }
-  values[S_SKIPPING] = mapper->GetSkippingActive() ? 1.0 : 0.0;
-  values[S_REGIONS] = static_cast<double>(mapper->GetNumberOfRegions());
-  values[S_ACTIVE] = static_cast<double>(mapper->GetNumberOfActiveRegions());
-  values[S_CLUSTERS] = static_cast<double>(mapper->GetNumberOfClusters());
-  values[S_NODES] = static_cast<double>(mapper->GetNumberOfBVHNodes());
-  const int* rs = mapper->GetEffectiveRegionSize();
-  std::copy(rs, rs + 3, values + S_REGION_SIZE);
-  values[S_ACTIVITY_MS] = mapper->GetLastActivityTime();
-  values[S_CLUSTERING_MS] = mapper->GetLastClusteringTime();
-  values[S_BVH_MS] = mapper->GetLastBVHBuildTime();
-}
-
-std::string FormatStatistics(int rank, int ranks, const double* v)
-{
-  std::ostringstream line;
-  const auto i = [v](int slot) { return static_cast<long long>(v[slot]); };
-  line << "[BVHVolume rank " << rank << "/" << ranks << "] renders " << i(S_RENDERS) << " extent "
-       << i(S_EXTENT) << "-" << i(S_EXTENT + 1) << "," << i(S_EXTENT + 2) << "-"
-       << i(S_EXTENT + 3) << "," << i(S_EXTENT + 4) << "-" << i(S_EXTENT + 5) << " skipping "
-       << (v[S_SKIPPING] != 0.0 ? "on" : "off") << " region " << i(S_REGION_SIZE) << "x"
-       << i(S_REGION_SIZE + 1) << "x" << i(S_REGION_SIZE + 2) << " regions " << i(S_REGIONS)
-       << " active " << i(S_ACTIVE) << " clusters " << i(S_CLUSTERS) << " nodes " << i(S_NODES)
-       << " rebuild_ms " << (v[S_ACTIVITY_MS] + v[S_CLUSTERING_MS] + v[S_BVH_MS])
-       << " (activity " << v[S_ACTIVITY_MS] << " + clustering " << v[S_CLUSTERING_MS]
-       << " + bvh " << v[S_BVH_MS] << ")";
-  return line.str();
-}
-
-void RankAndSize(int& rank, int& ranks)
-{
-  rank = 0;
-  ranks = 1;
-  if (auto controller = vtkMultiProcessController::GetGlobalController())
-  {
-    rank = controller->GetLocalProcessId();
-    ranks = controller->GetNumberOfProcesses();
-  }
-}
-}
-
-//------------------------------------------------------------------------------
-std::string vtkBVHVolumeRepresentation::StatisticsLine()
-{
-  double values[S_COUNT];
-  FillStatistics(this->GetBVHMapper(), this->NumberOfRenders, values);
-  int rank, ranks;
-  RankAndSize(rank, ranks);
-  std::string line = FormatStatistics(rank, ranks, values);
-  if (auto mapper = this->GetBVHMapper())
-  {
-    line += std::string(" status '") + mapper->GetSkippingStatus() + "'";
-  }
-  return line;
-}
-
-//------------------------------------------------------------------------------
-void vtkBVHVolumeRepresentation::GatherStatistics()
-{
-  double local[S_COUNT];
-  FillStatistics(this->GetBVHMapper(), this->NumberOfRenders, local);
-  int rank, ranks;
-  RankAndSize(rank, ranks);
-  std::vector<double> all(static_cast<size_t>(S_COUNT) * ranks, 0.0);
-  auto controller = vtkMultiProcessController::GetGlobalController();
-  if (controller && ranks > 1)
-  {
-    controller->Gather(local, all.data(), S_COUNT, 0);
-  }
-  else
-  {
-    std::copy(local, local + S_COUNT, all.begin());
-  }
-  this->AllRanksStatistics.clear();
-  if (rank == 0)
-  {
-    for (int r = 0; r < ranks; ++r)
-    {
-      this->AllRanksStatistics += FormatStatistics(r, ranks, all.data() + r * S_COUNT) + "\n";
-    }
   }
 }
 
@@ -445,85 +395,25 @@ BVHV_FORWARD(int, Threading)
 #undef BVHV_FORWARD
 
 //------------------------------------------------------------------------------
-void vtkBVHVolumeRepresentation::SetRequestedRenderMode(int)
+void vtkBVHVolumeRepresentation::SetRequestedRenderMode(int mode)
 {
-  // One GPU ray caster: nothing to choose.
+  // The image mapper is one GPU ray caster: nothing to choose. Partitions
+  // go through vtkSmartVolumeMappers, as in "Volume".
+  this->PartitionMapper->SetRequestedRenderMode(mode);
 }
 
 //------------------------------------------------------------------------------
 void vtkBVHVolumeRepresentation::SetGlobalIlluminationReach(float reach)
 {
-  if (auto mapper = this->GetBVHMapper())
-  {
-    mapper->SetGlobalIlluminationReach(reach);
-  }
+  this->ImageMapper->SetGlobalIlluminationReach(reach);
+  this->PartitionMapper->SetGlobalIlluminationReach(reach);
 }
 
 //------------------------------------------------------------------------------
 void vtkBVHVolumeRepresentation::SetVolumetricScatteringBlending(float blending)
 {
-  if (auto mapper = this->GetBVHMapper())
-  {
-    mapper->SetVolumetricScatteringBlending(blending);
-  }
-}
-
-//------------------------------------------------------------------------------
-// Statistics.
-#define BVHV_STAT(type, name)                                                                      \
-  type vtkBVHVolumeRepresentation::Get##name()                                                     \
-  {                                                                                                \
-    auto mapper = this->GetBVHMapper();                                                            \
-    return mapper ? static_cast<type>(mapper->Get##name()) : type();                               \
-  }
-
-BVHV_STAT(int, SkippingActive)
-BVHV_STAT(vtkIdType, NumberOfRegions)
-BVHV_STAT(vtkIdType, NumberOfActiveRegions)
-BVHV_STAT(vtkIdType, NumberOfClusters)
-BVHV_STAT(vtkIdType, NumberOfBVHNodes)
-BVHV_STAT(double, LastRegionGridTime)
-BVHV_STAT(double, LastActivityTime)
-BVHV_STAT(double, LastClusteringTime)
-BVHV_STAT(double, LastBVHBuildTime)
-BVHV_STAT(double, LastUploadTime)
-BVHV_STAT(vtkIdType, RegionGridBuilds)
-BVHV_STAT(vtkIdType, ActivityPasses)
-BVHV_STAT(vtkIdType, ClusteringPasses)
-BVHV_STAT(vtkIdType, BVHBuilds)
-#undef BVHV_STAT
-
-//------------------------------------------------------------------------------
-const char* vtkBVHVolumeRepresentation::GetSkippingStatus()
-{
-  auto mapper = this->GetBVHMapper();
-  return mapper ? mapper->GetSkippingStatus() : "";
-}
-
-//------------------------------------------------------------------------------
-const char* vtkBVHVolumeRepresentation::GetThreadingDescription()
-{
-  auto mapper = this->GetBVHMapper();
-  return mapper ? mapper->GetThreadingDescription() : "";
-}
-
-//------------------------------------------------------------------------------
-int* vtkBVHVolumeRepresentation::GetEffectiveRegionSize()
-{
-  if (auto mapper = this->GetBVHMapper())
-  {
-    mapper->GetEffectiveRegionSize(this->EffectiveRegionSize);
-  }
-  return this->EffectiveRegionSize;
-}
-
-//------------------------------------------------------------------------------
-double vtkBVHVolumeRepresentation::GetLastRebuildTime()
-{
-  auto mapper = this->GetBVHMapper();
-  return mapper ? mapper->GetLastActivityTime() + mapper->GetLastClusteringTime() +
-      mapper->GetLastBVHBuildTime()
-                : 0.0;
+  this->ImageMapper->SetVolumetricScatteringBlending(blending);
+  this->PartitionMapper->SetVolumetricScatteringBlending(blending);
 }
 
 //------------------------------------------------------------------------------
@@ -532,9 +422,7 @@ void vtkBVHVolumeRepresentation::PrintSelf(ostream& os, vtkIndent indent)
   this->Superclass::PrintSelf(os, indent);
   os << indent << "PrintStatistics: " << this->PrintStatistics << "\n";
   os << indent << "NumberOfRenders: " << this->NumberOfRenders << "\n";
-  if (auto mapper = this->GetBVHMapper())
-  {
-    os << indent << "BVHMapper:\n";
-    mapper->PrintSelf(os, indent.GetNextIndent());
-  }
+  os << indent << "Mapper in use: " << (this->VolumeMapper == this->PartitionMapper ? "partitions" : "image") << "\n";
+  os << indent << "BVHMapper (the image mapper; the partitions' prototype):\n";
+  this->ImageMapper->PrintSelf(os, indent.GetNextIndent());
 }

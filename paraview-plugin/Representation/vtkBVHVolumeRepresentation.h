@@ -14,8 +14,16 @@
  * jittering on, sample distance locked to the input spacing, automatic
  * sample-distance adjustment only during interactive renders.
  *
+ * A vtkPartitionedDataSet of images (several per rank) renders with a
+ * vtkBVHMultiBlockVolumeMapper instead: ParaView's "Volume" path
+ * (vtkMultiBlockVolumeMapper, a vtkSmartVolumeMapper per partition) with a
+ * vtkBVHVolumeMapper per partition, whose skipping settings are those of
+ * the image mapper (its Prototype).
+ *
  * The mapper settings are forwarded; the statistics of the mapper's last
- * render are exposed read-only (information properties in the proxy XML).
+ * render are exposed read-only (information properties in the proxy XML);
+ * for partitions they are the sums over the partitions drawn (region size:
+ * the first one's; status: one entry per partition).
  * No skipping code lives here: it is all in BVHVolume::Rendering.
  */
 #ifndef vtkBVHVolumeRepresentation_h
@@ -23,9 +31,12 @@
 
 #include "vtkBVHVolumePVRepresentationModule.h" // for export macro
 #include "vtkImageVolumeRepresentation.h"
+#include "vtkSmartPointer.h" // for vtkSmartPointer
 
 #include <string> // for std::string
+#include <vector> // for std::vector
 
+class vtkBVHMultiBlockVolumeMapper;
 class vtkBVHVolumeMapper;
 
 class VTKBVHVOLUMEPVREPRESENTATION_EXPORT vtkBVHVolumeRepresentation
@@ -68,10 +79,10 @@ public:
 
   ///@{
   /// vtkImageVolumeRepresentation forwards these only to vtkSmartVolumeMapper
-  /// and vtkMultiBlockVolumeMapper; here they go to the GPU ray caster itself.
-  /// (Same names, so the client-server wrapping of this class calls these.)
-  /// The requested render mode has no meaning for a single GPU mapper and is
-  /// ignored.
+  /// and vtkMultiBlockVolumeMapper; here they go to the GPU ray caster itself
+  /// and to the partition mapper. (Same names, so the client-server wrapping
+  /// of this class calls these.) The requested render mode has no meaning
+  /// for a single GPU mapper: it applies to partitions only.
   void SetRequestedRenderMode(int mode);
   void SetGlobalIlluminationReach(float reach);
   void SetVolumetricScatteringBlending(float blending);
@@ -134,8 +145,16 @@ public:
   const char* GetAllRanksStatistics() { return this->AllRanksStatistics.c_str(); }
   ///@}
 
-  /// The mapper (C++ access; not a proxy).
+  /// The image mapper (C++ access; not a proxy): it renders image data, and
+  /// its skipping settings are every partition's.
   vtkBVHVolumeMapper* GetBVHMapper();
+  /// The mapper of partitioned datasets (C++ access).
+  vtkBVHMultiBlockVolumeMapper* GetPartitionMapper();
+#ifndef __VTK_WRAP__
+  /// The vtkBVHVolumeMapper(s) that drew the last frame: the image mapper,
+  /// or the partitions' (empty before the first render of partitions).
+  std::vector<vtkBVHVolumeMapper*> GetRenderedMappers();
+#endif
 
 protected:
   vtkBVHVolumeRepresentation();
@@ -162,11 +181,18 @@ protected:
   void OnMapperRenderEnd();
   /// This process's statistics as one line.
   std::string StatisticsLine();
+  /// The image mapper for image data, the partition mapper for partitioned
+  /// datasets (the superclass renders those only with a multi-block mapper);
+  /// the one left releases its graphics resources.
+  void ChooseMapper(vtkDataObject* input);
 
   bool PrintStatistics = false;
   bool WholeVolumeLattice = true;
   int EffectiveRegionSize[3] = { 0, 0, 0 };
   std::string AllRanksStatistics;
+  std::string SkippingStatus;
+  vtkSmartPointer<vtkBVHVolumeMapper> ImageMapper;
+  vtkSmartPointer<vtkBVHMultiBlockVolumeMapper> PartitionMapper;
   vtkIdType NumberOfRenders = 0;
   /// The colour array the magnitude was computed from, and its name in the cache.
   std::string MagnitudeSourceArray;

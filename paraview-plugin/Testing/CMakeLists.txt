@@ -71,6 +71,13 @@ if(BVHV_WRAP_PYTHON)
   set_property(TEST bvhv_pv_override APPEND PROPERTY ENVIRONMENT "BVHV_OVERRIDE_GPU_MAPPER=1")
 endif()
 
+# "BVH Volume" on a vtkPartitionedDataSet of images = "Volume", each partition skipped.
+if(BVHV_WRAP_PYTHON)
+  bvhv_pv_test(bvhv_pv_partitioned 300
+    ${BVHV_PVBATCH} ${_py}/TestPartitioned.py --plugin ${_plugin} ${_common}
+    --out ${_out}/partitioned --bvhvolume-python "${CMAKE_BINARY_DIR}/${BVHV_PYTHON_DESTINATION}")
+endif()
+
 # Distributed: mpirun -np 1|2 pvbatch (IceT), a 2-rank pvserver + pvpython;
 # --strict: 2-rank = 1-rank within 2/255 with FXAA off (see README).
 if(BVHV_MPIRUN AND BVHV_PVSERVER)

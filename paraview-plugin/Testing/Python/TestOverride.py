@@ -82,26 +82,7 @@ path = os.path.join(args.data, "cthead.mha")
 ours_then_stock("cthead", T.open_volume(path), 1)
 
 # Two partitions: the volume's lower and upper halves in z (sharing a slice).
-halves = simple.ProgrammableSource(OutputDataSetType="vtkPartitionedDataSet")
-halves.Script = """
-from vtkmodules.vtkIOImage import vtkMetaImageReader
-from vtkmodules.vtkImagingCore import vtkExtractVOI
-from vtkmodules.vtkCommonDataModel import vtkImageData
-r = vtkMetaImageReader()
-r.SetFileName(%r)
-r.Update()
-nx, ny, nz = r.GetOutput().GetDimensions()
-out = self.GetOutput()
-for i, (z0, z1) in enumerate(((0, nz // 2), (nz // 2, nz - 1))):
-    voi = vtkExtractVOI()
-    voi.SetInputData(r.GetOutput())
-    voi.SetVOI(0, nx - 1, 0, ny - 1, z0, z1)
-    voi.Update()
-    piece = vtkImageData()
-    piece.ShallowCopy(voi.GetOutput())
-    out.SetPartition(i, piece)
-""" % path
-halves.UpdatePipeline()
+halves = T.partitioned_halves(path)
 ours_then_stock("cthead_partitioned", halves, 2)
 
 c.finish()

@@ -102,6 +102,33 @@ class Scene:
         self.view.ResetCamera()
 
 
+def partitioned_halves(path):
+    """A Programmable Source whose output is a vtkPartitionedDataSet of two
+    images: the .mha volume's lower and upper halves in z (sharing a slice)."""
+    from paraview import simple
+    halves = simple.ProgrammableSource(OutputDataSetType="vtkPartitionedDataSet")
+    halves.Script = """
+from vtkmodules.vtkIOImage import vtkMetaImageReader
+from vtkmodules.vtkImagingCore import vtkExtractVOI
+from vtkmodules.vtkCommonDataModel import vtkImageData
+r = vtkMetaImageReader()
+r.SetFileName(%r)
+r.Update()
+nx, ny, nz = r.GetOutput().GetDimensions()
+out = self.GetOutput()
+for i, (z0, z1) in enumerate(((0, nz // 2), (nz // 2, nz - 1))):
+    voi = vtkExtractVOI()
+    voi.SetInputData(r.GetOutput())
+    voi.SetVOI(0, nx - 1, 0, ny - 1, z0, z1)
+    voi.Update()
+    piece = vtkImageData()
+    piece.ShallowCopy(voi.GetOutput())
+    out.SetPartition(i, piece)
+""" % path
+    halves.UpdatePipeline()
+    return halves
+
+
 _capture_count = [0]
 
 
