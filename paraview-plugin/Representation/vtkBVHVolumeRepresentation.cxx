@@ -13,7 +13,6 @@
 #include "vtkImageMagnitude.h"
 #include "vtkInformation.h"
 #include "vtkInformationVector.h"
-#include "vtkMultiProcessController.h"
 #include "vtkNew.h"
 #include "vtkObjectFactory.h"
 #include "vtkPartitionedDataSet.h"
@@ -24,13 +23,13 @@
 #include "vtkRenderWindow.h"
 #include "vtkScalarsToColors.h"
 #include "vtkSmartPointer.h"
+#include "vtkSmartVolumeMapper.h"
 #include "vtkVolumeProperty.h"
 
 #include <algorithm>
 #include <cstdlib>
 #include <cstring>
 #include <iostream>
-#include <sstream>
 #include <vector>
 
 vtkStandardNewMacro(vtkBVHVolumeRepresentation);
@@ -127,6 +126,7 @@ vtkBVHVolumeRepresentation::vtkBVHVolumeRepresentation()
   // vtkBVHVolumeMapper with the image mapper's skipping settings.
   this->PartitionMapper = vtkSmartPointer<vtkBVHMultiBlockVolumeMapper>::New();
   this->PartitionMapper->SetPrototype(mapper);
+  this->PartitionMapper->SetRequestedRenderMode(vtkSmartVolumeMapper::GPURenderMode);
   this->PartitionMapper->AddObserver(
     vtkCommand::VolumeMapperRenderEndEvent, this, &vtkBVHVolumeRepresentation::OnMapperRenderEnd);
   this->VolumeMapper = mapper;
@@ -395,11 +395,10 @@ BVHV_FORWARD(int, Threading)
 #undef BVHV_FORWARD
 
 //------------------------------------------------------------------------------
-void vtkBVHVolumeRepresentation::SetRequestedRenderMode(int mode)
+void vtkBVHVolumeRepresentation::SetRequestedRenderMode(int)
 {
-  // The image mapper is one GPU ray caster: nothing to choose. Partitions
-  // go through vtkSmartVolumeMappers, as in "Volume".
-  this->PartitionMapper->SetRequestedRenderMode(mode);
+  // "BVH Volume" is the GPU ray caster: the image mapper is one, and the
+  // partitions' smart mappers are held to their GPU mode (constructor).
 }
 
 //------------------------------------------------------------------------------

@@ -81,8 +81,9 @@ public:
   /// vtkImageVolumeRepresentation forwards these only to vtkSmartVolumeMapper
   /// and vtkMultiBlockVolumeMapper; here they go to the GPU ray caster itself
   /// and to the partition mapper. (Same names, so the client-server wrapping
-  /// of this class calls these.) The requested render mode has no meaning
-  /// for a single GPU mapper: it applies to partitions only.
+  /// of this class calls these.) The requested render mode is ignored: "BVH
+  /// Volume" is the GPU ray caster, for partitions too (their smart mappers
+  /// are held to GPURenderMode).
   void SetRequestedRenderMode(int mode);
   void SetGlobalIlluminationReach(float reach);
   void SetVolumetricScatteringBlending(float blending);

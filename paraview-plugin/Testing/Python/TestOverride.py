@@ -8,8 +8,8 @@ vtkBVHVolumeMapper (vtkBVHVolumeObjectFactory). Checks, on cthead.mha: the
 override is installed when the plugin loads; 'Volume' then skips, and its
 image equals 'Volume' drawn by the stock mapper after RemoveOverride() in a
 new view (max |diff| <= 2/255); the same for a vtkPartitionedDataSet of two
-halves of the volume (which 'BVH Volume' does not render), each partition
-with its own skipping mapper.
+halves of the volume, each partition with its own skipping mapper
+(bvhv_pv_partitioned tests 'BVH Volume' on the same data).
 """
 import os
 import sys

@@ -6,8 +6,9 @@ partition whose GPU mapper is vtkBVHVolumeMapper) against ParaView's own
 'Volume' (stock mappers) in the same view: max |diff| <= 2/255, printed.
 Checks that both partitions skip, that the statistics are the sums over the
 two, that the Region Size property reaches both partitions, that an opacity
-edit reruns their passes and still gives the stock image, and that the
-factory override is not left installed.
+edit reruns their passes and still gives the stock image, that the
+factory override is not left installed, and that the display follows its
+source's output from partitions to one image and back.
 """
 import os
 import sys
@@ -84,4 +85,42 @@ c.check(s2["ActivityPasses"] > s16["ActivityPasses"], "the edit reran the activi
 c.check(s2["NumberOfActiveRegions"] != s["NumberOfActiveRegions"], "the active regions changed")
 c.check(T.diff(ours, ours2)[0] > 0, "the edit changed the image")
 c.image_equal("after the edit: 'BVH Volume' vs 'Volume'", ours2, stock2)
+
+# The same source switched to one image, then back: the display's mapper
+# follows the data type (the image mapper, then the partitions' again).
+script = halves.Script
+halves.OutputDataSetType = "vtkImageData"
+# (An image source must announce its extent, or the pipeline asks it for none.)
+halves.ScriptRequestInformation = """
+from vtkmodules.vtkIOImage import vtkMetaImageReader
+from vtkmodules.vtkCommonExecutionModel import vtkStreamingDemandDrivenPipeline as SDDP
+r = vtkMetaImageReader()
+r.SetFileName(%r)
+r.UpdateInformation()
+self.GetOutputInformation(0).Set(SDDP.WHOLE_EXTENT(), r.GetOutputInformation(0).Get(SDDP.WHOLE_EXTENT()), 6)
+""" % os.path.join(args.data, "cthead.mha")
+halves.Script = """
+from vtkmodules.vtkIOImage import vtkMetaImageReader
+r = vtkMetaImageReader()
+r.SetFileName(%r)
+r.Update()
+self.GetOutput().ShallowCopy(r.GetOutput())
+""" % os.path.join(args.data, "cthead.mha")
+halves.UpdatePipeline()
+ours3, stock3, s3 = both()
+print("switched to vtkImageData:", T.format_stats(s3))
+c.check(not s3["SkippingStatus"].startswith("2 partitions"), "one image: the image mapper's status ('%s')"
+        % s3["SkippingStatus"])
+c.check(s3["SkippingActive"] == 1, "one image: skipping on")
+c.check(T.nonblack(stock3) > 0.05, "one image: the stock image shows the volume (%.1f%% non-black)"
+        % (100 * T.nonblack(stock3)))
+c.image_equal("one image: 'BVH Volume' vs 'Volume'", ours3, stock3)
+halves.OutputDataSetType = "vtkPartitionedDataSet"
+halves.ScriptRequestInformation = ""
+halves.Script = script
+halves.UpdatePipeline()
+ours4, stock4, s4 = both()
+c.check(s4["SkippingStatus"].startswith("2 partitions drawn"), "back to partitions: '%s'" % s4["SkippingStatus"])
+c.check(T.nonblack(stock4) > 0.05, "back to partitions: the stock image shows the volume")
+c.image_equal("back to 2 partitions: 'BVH Volume' vs 'Volume'", ours4, stock4)
 c.finish()
