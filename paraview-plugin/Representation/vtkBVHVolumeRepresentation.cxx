@@ -8,6 +8,7 @@
 #include "vtkCellDataToPointData.h"
 #include "vtkColorTransferFunction.h"
 #include "vtkCommand.h"
+#include "vtkCompositeDataSet.h"
 #include "vtkDataArray.h"
 #include "vtkImageData.h"
 #include "vtkImageMagnitude.h"
@@ -15,7 +16,6 @@
 #include "vtkInformationVector.h"
 #include "vtkNew.h"
 #include "vtkObjectFactory.h"
-#include "vtkPartitionedDataSet.h"
 #include "vtkPVRenderView.h"
 #include "vtkPointData.h"
 #include "vtkPiecewiseFunction.h"
@@ -173,8 +173,11 @@ std::vector<vtkBVHVolumeMapper*> vtkBVHVolumeRepresentation::GetRenderedMappers(
 //------------------------------------------------------------------------------
 void vtkBVHVolumeRepresentation::ChooseMapper(vtkDataObject* input)
 {
+  // Composite inputs (a vtkPartitionedDataSet, or a vtkMultiBlockDataSet of
+  // images, which the superclass turns into one) render through the
+  // multi-block path.
   vtkVolumeMapper* wanted = nullptr;
-  if (vtkPartitionedDataSet::SafeDownCast(input))
+  if (vtkCompositeDataSet::SafeDownCast(input))
   {
     wanted = this->PartitionMapper;
   }

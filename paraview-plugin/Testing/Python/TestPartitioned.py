@@ -1,4 +1,4 @@
-"""'BVH Volume' renders a vtkPartitionedDataSet of images as 'Volume' does.
+"""'BVH Volume' renders partitioned and multi-block images as 'Volume' does.
 
 cthead.mha as two partitions (its halves in z, from a Programmable Source):
 'BVH Volume' (a vtkBVHMultiBlockVolumeMapper: a vtkSmartVolumeMapper per
@@ -8,7 +8,8 @@ Checks that both partitions skip, that the statistics are the sums over the
 two, that the Region Size property reaches both partitions, that an opacity
 edit reruns their passes and still gives the stock image, that the
 factory override is not left installed, and that the display follows its
-source's output from partitions to one image and back.
+source's output from partitions to one image and back. The same for a
+vtkMultiBlockDataSet of the two images.
 """
 import os
 import sys
@@ -38,7 +39,7 @@ view.CameraViewUp = [0.0, 0.0, 1.0]
 view.ResetCamera()
 
 
-def both():
+def both(display=display, view=view):
     """'BVH Volume', then 'Volume' (stock) of the same display and view."""
     display.Representation = "BVH Volume"
     simple.Render(view)
@@ -123,4 +124,19 @@ ours4, stock4, s4 = both()
 c.check(s4["SkippingStatus"].startswith("2 partitions drawn"), "back to partitions: '%s'" % s4["SkippingStatus"])
 c.check(T.nonblack(stock4) > 0.05, "back to partitions: the stock image shows the volume")
 c.image_equal("back to 2 partitions: 'BVH Volume' vs 'Volume'", ours4, stock4)
+
+# A vtkMultiBlockDataSet of the same two images (the superclass caches it as
+# a vtkPartitionedDataSet): before 2026-12-21 'BVH Volume' drew nothing.
+blocks = T.partitioned_halves(os.path.join(args.data, "cthead.mha"), multiblock=True)
+mb = T.Scene(args, "BVH Volume", blocks)
+mb.view.CameraPosition = view.CameraPosition
+mb.view.CameraFocalPoint = view.CameraFocalPoint
+mb.view.CameraViewUp = view.CameraViewUp
+mb.view.ResetCamera()
+ours5, stock5, s5 = both(mb.display, mb.view)
+print("vtkMultiBlockDataSet of 2 images:", T.format_stats(s5))
+c.check(T.nonblack(stock5) > 0.05, "multi-block: the stock image shows the volume")
+c.check(s5["SkippingStatus"].startswith("2 partitions drawn") and s5["SkippingActive"] == 1,
+        "multi-block: both blocks skip ('%s')" % s5["SkippingStatus"])
+c.image_equal("multi-block: 'BVH Volume' vs 'Volume'", ours5, stock5)
 c.finish()

@@ -102,11 +102,13 @@ class Scene:
         self.view.ResetCamera()
 
 
-def partitioned_halves(path):
-    """A Programmable Source whose output is a vtkPartitionedDataSet of two
-    images: the .mha volume's lower and upper halves in z (sharing a slice)."""
+def partitioned_halves(path, multiblock=False):
+    """A Programmable Source whose output is a vtkPartitionedDataSet (or, with
+    `multiblock`, a vtkMultiBlockDataSet) of two images: the .mha volume's
+    lower and upper halves in z (sharing a slice)."""
     from paraview import simple
-    halves = simple.ProgrammableSource(OutputDataSetType="vtkPartitionedDataSet")
+    kind = "vtkMultiblockDataSet" if multiblock else "vtkPartitionedDataSet"  # ParaView's spelling
+    halves = simple.ProgrammableSource(OutputDataSetType=kind)
     halves.Script = """
 from vtkmodules.vtkIOImage import vtkMetaImageReader
 from vtkmodules.vtkImagingCore import vtkExtractVOI
@@ -123,8 +125,8 @@ for i, (z0, z1) in enumerate(((0, nz // 2), (nz // 2, nz - 1))):
     voi.Update()
     piece = vtkImageData()
     piece.ShallowCopy(voi.GetOutput())
-    out.SetPartition(i, piece)
-""" % path
+    out.%s(i, piece)
+""" % (path, "SetBlock" if multiblock else "SetPartition")
     halves.UpdatePipeline()
     return halves
 
