@@ -27,7 +27,8 @@
  * exist keep their class (a vtkSmartVolumeMapper made before the call keeps
  * the stock GPU mapper); GetMapper() lists those it made. Calls are
  * idempotent. Not thread-safe, as VTK's factory registry is not: call it
- * before rendering starts.
+ * before rendering starts. vtkBVHMultiBlockVolumeMapper uses the override
+ * for the span of its own Render() only.
  */
 #ifndef vtkBVHVolumeObjectFactory_h
 #define vtkBVHVolumeObjectFactory_h
