@@ -52,8 +52,10 @@ vtkBVHMultiBlockVolumeMapper::vtkBVHMultiBlockVolumeMapper()
 //------------------------------------------------------------------------------
 vtkBVHMultiBlockVolumeMapper::~vtkBVHMultiBlockVolumeMapper()
 {
-  // A block mapper can outlive this mapper (a script holding it): its
-  // observer must not call back into a deleted one.
+  // A block mapper can outlive this mapper (a script holding it): take the
+  // observer off it. (VTK's member-function observers hold a weak pointer to
+  // this object, so a left-over one would do nothing; this keeps the block
+  // mapper's observer list clean.)
   for (const Block& block : this->Blocks)
   {
     if (block.Mapper)

@@ -153,7 +153,7 @@ class MultiBlockTest(StentCase):
         BlockScene(mapper, self.blocks, self.prop).render()
         block = mapper.GetRenderedMapper(0)
         del mapper
-        # Its render-end observer is gone with the multi-block mapper.
+        # It renders alone once the multi-block mapper is gone.
         image = Scene(block, self.image, self.prop).render()
         self.assertGreater(sum(image[3::4]), 0)
 

@@ -5,7 +5,7 @@
 // transfer function edits; after a release, a remove and re-add, an ESS
 // toggle, and in two windows sharing one mapper, every frame equals the stock
 // vtkOpenGLGPUVolumeRayCastMapper's. vtkBVHMultiBlockVolumeMapper equals
-// vtkMultiBlockVolumeMapper, and a block mapper it made outlives it safely.
+// vtkMultiBlockVolumeMapper, and a block mapper it made outlives it.
 #include "StiffCaseHelpers.h"
 
 #include "vtkBVHMultiBlockVolumeMapper.h"
@@ -219,8 +219,7 @@ TEST(Lifecycle, MultiBlockMapperAndItsBlockMappers)
 {
   // The blob volume as two blocks (halves in x): vtkBVHMultiBlockVolumeMapper
   // = vtkMultiBlockVolumeMapper, each block skipping; then a block mapper it
-  // made, kept after it is deleted, renders alone (its observer is gone:
-  // AddressSanitizer would see a call into the deleted mapper).
+  // made, kept after it is deleted, renders the whole volume alone.
   Case s = syntheticSetup(48);
   const double dir[3] = { 0.5, 0.6, -0.6 };
   lookAt(s.camera, s.image, dir);
