@@ -1,7 +1,7 @@
 # SPDX-License-Identifier: BSD-3-Clause
 """vtkBVHMultiBlockVolumeMapper: a vtkMultiBlockDataSet of images (the stent
-in two halves) renders as vtkMultiBlockVolumeMapper renders it, max diff
-printed, before and after a TF edit, with every block skipping and fewer
+in two halves; also as a vtkPartitionedDataSet) renders as
+vtkMultiBlockVolumeMapper renders it, max diff printed, before and after a TF edit, with every block skipping and fewer
 samples than with skipping off; the Prototype's settings reach every block;
 the factory override is in place only during its Render() (one installed
 before stays); bad calls get a VTK error, not a crash.
@@ -13,7 +13,7 @@ import sys
 import unittest
 
 from vtkmodules.vtkCommonCore import vtkCommand
-from vtkmodules.vtkCommonDataModel import vtkMultiBlockDataSet
+from vtkmodules.vtkCommonDataModel import vtkMultiBlockDataSet, vtkPartitionedDataSet
 from vtkmodules.vtkImagingCore import vtkExtractVOI
 from vtkmodules.vtkRenderingCore import vtkCamera, vtkRenderer, vtkVolume
 from vtkmodules.vtkRenderingVolume import vtkGPUVolumeRayCastMapper
@@ -124,6 +124,25 @@ class MultiBlockTest(StentCase):
         self.assertLessEqual(second, 2)
         self.assertGreater(skipping, 0)
         self.assertLess(skipping, every)
+
+    def test_partitioned_dataset(self):
+        """A vtkPartitionedDataSet of the same two images (what ParaView
+        hands its volume mappers)."""
+        parts = vtkPartitionedDataSet()
+        for i in range(2):
+            parts.SetPartition(i, self.blocks.GetBlock(i))
+        a = BlockScene(vtkMultiBlockVolumeMapper(), parts, self.prop).render()
+        mapper = MultiBlock()
+        b = BlockScene(mapper, parts, self.prop).render()
+        drawn = rendered(mapper)
+        print("vtkPartitionedDataSet of 2 images: max diff %d against vtkMultiBlockVolumeMapper, "
+              "%d partitions drawn, skipping %s" % (max_diff(a, b), len(drawn),
+                                                    [m.GetSkippingActive() for m in drawn]))
+        self.assertGreater(sum(a[3::4]), 0)
+        self.assertEqual(len(drawn), 2)
+        for m in drawn:
+            self.assertTrue(m.GetSkippingActive(), m.GetSkippingStatus())
+        self.assertLessEqual(max_diff(a, b), 2)
 
     def test_prototype_settings_reach_the_blocks(self):
         mapper = MultiBlock()
