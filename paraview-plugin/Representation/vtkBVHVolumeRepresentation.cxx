@@ -88,8 +88,10 @@ struct OverrideFromEnvironment
     if (value && value[0] && std::strcmp(value, "0") != 0)
     {
       vtkBVHVolumeObjectFactory::InstallOverride();
-      std::cerr << "BVHVolumePlugin: BVHV_OVERRIDE_GPU_MAPPER=" << value
-                << ": ParaView's Volume representation renders with vtkBVHVolumeMapper\n";
+      // One write, so that the lines of several ranks do not interleave.
+      const std::string line = std::string("BVHVolumePlugin: BVHV_OVERRIDE_GPU_MAPPER=") +
+        value + ": ParaView's Volume representation renders with vtkBVHVolumeMapper\n";
+      std::cerr << line << std::flush;
     }
   }
 } overrideFromEnvironment;

@@ -86,6 +86,10 @@ if(BVHV_MPIRUN AND BVHV_PVSERVER)
     --out ${_out}/distributed --ranks 2 --mpirun ${BVHV_MPIRUN} --pvbatch ${BVHV_PVBATCH}
     --pvpython ${BVHV_PVPYTHON} --pvserver ${BVHV_PVSERVER} --strict)
   set_property(TEST bvhv_pv_distributed APPEND PROPERTY LABELS "mpi")
+  if(BVHV_WRAP_PYTHON)
+    set_property(TEST bvhv_pv_distributed APPEND PROPERTY ENVIRONMENT
+      "BVHV_PYTHON_PACKAGE_DIR=${CMAKE_BINARY_DIR}/${BVHV_PYTHON_DESTINATION}")
+  endif()
 endif()
 
 # The GUI under Xvfb: "BVH Volume" chosen in the Properties panel, screenshot

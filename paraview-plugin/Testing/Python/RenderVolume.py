@@ -69,6 +69,14 @@ simple.Render(view)
 image = T.capture(view)
 T.save_png(image, args.image)
 print("image: %s, %.1f%% non-black" % (args.image, 100 * T.nonblack(image)), flush=True)
+if os.environ.get("BVHV_OVERRIDE_GPU_MAPPER") == "1" and os.environ.get("BVHV_PYTHON_PACKAGE_DIR"):
+    # This process's (rank 0's) mappers made by the override.
+    sys.path.insert(0, os.environ["BVHV_PYTHON_PACKAGE_DIR"])
+    import bvhvolume
+    F = bvhvolume.vtkBVHVolumeObjectFactory
+    drawn = [F.GetMapper(i) for i in range(F.GetNumberOfMappers()) if F.GetMapper(i).GetBVHBuilds() > 0]
+    print("override on rank 0: %d vtkBVHVolumeMapper rendered, skipping %s"
+          % (len(drawn), [int(m.GetSkippingActive()) for m in drawn]), flush=True)
 if args.representation == "BVH Volume":
     print("statistics (data-server root):", T.format_stats(T.stats(display)), flush=True)
     # Collective on all ranks that hold data; rank 0 keeps one line per rank.

@@ -14,6 +14,8 @@ Checks: on 1 rank 'BVH Volume' equals 'Volume' within 2/255; with N ranks
 its own piece and its own BVH; the N-rank image against the 1-rank image is
 printed (max and mean |diff|) for both, with ParaView's default FXAA on and
 with FXAA off, and must not be worse for 'BVH Volume' than for 'Volume';
+ParaView's own 'Volume' with BVHV_OVERRIDE_GPU_MAPPER=1 on N ranks equals
+stock 'Volume' on N ranks, the override installed on every rank.
 --strict requires the N-rank 'BVH Volume' image (whole-volume sample lattice,
 WholeVolumeLattice on) to equal the 1-rank image within 2/255 with FXAA off.
 With FXAA on the N-rank image of either representation differs from the
@@ -106,7 +108,7 @@ def run(cmd, label, timeout=300, check=True):
     print("--- %s (%.1f s, rc %d): %s" % (label, time.time() - t, proc.returncode, " ".join(cmd)),
           flush=True)
     for line in text.splitlines():
-        if line.startswith(("data:", "image:", "statistics", "[BVHVolume", "per-rank")):
+        if line.startswith(("data:", "image:", "statistics", "[BVHVolume", "per-rank", "override")):
             print("    " + line, flush=True)
     if check:
         c.check(proc.returncode == 0, "%s exits 0" % label)
@@ -180,6 +182,30 @@ if all(("np%d_%s%s" % (n, r.replace(" ", ""), "".join(e).replace("--", "_"))) in
                       images[bvhN], images["np1_BVHVolume"])
 else:
     c.check(False, "all pvbatch images were written")
+
+# 2b. ParaView's own "Volume" with BVHV_OVERRIDE_GPU_MAPPER=1 on N ranks:
+#     the plugin installs the factory override on every rank when it loads,
+#     each rank's smart mapper renders its piece with vtkBVHVolumeMapper (the
+#     stock piece rays: "Volume" knows no WholeVolumeLattice), and the
+#     composited image is stock "Volume"'s on N ranks.
+tag = "np%d_Volume_override" % N
+path = os.path.join(args.out, tag + ".png")
+if os.path.exists(path):
+    os.remove(path)
+env["BVHV_OVERRIDE_GPU_MAPPER"] = "1"
+text = run(mpi + ["-np", str(N), args.pvbatch] + render_args("Volume", path), "pvbatch_" + tag)
+del env["BVHV_OVERRIDE_GPU_MAPPER"]
+# (Counted by the line's start: the ranks share one stderr.)
+loads = text.count("BVHVolumePlugin: BVHV_OVERRIDE_GPU_MAPPER=1")
+c.check(loads == N, "the override is installed on each of the %d ranks (%d load messages)"
+        % (N, loads))
+if os.environ.get("BVHV_PYTHON_PACKAGE_DIR"):
+    c.check("override on rank 0: 1 vtkBVHVolumeMapper rendered, skipping [1]" in text,
+            "rank 0's piece rendered by one skipping vtkBVHVolumeMapper")
+if os.path.exists(path) and volN in images:
+    c.image_equal("%d ranks: Volume with the override vs Volume" % N, T.read_png(path), images[volN])
+else:
+    c.check(False, "the override run wrote its image")
 
 # 3. Every rank builds skipping for its own piece.
 ranks = per_rank.get(N, {})
