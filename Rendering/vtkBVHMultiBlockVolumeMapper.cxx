@@ -4,7 +4,12 @@
 #include "vtkBVHVolumeMapper.h"
 #include "vtkBVHVolumeObjectFactory.h"
 #include "vtkCommand.h"
+#include "vtkCompositeDataIterator.h"
+#include "vtkCompositeDataSet.h"
+#include "vtkImageData.h"
 #include "vtkObjectFactory.h"
+#include "vtkRectilinearGrid.h"
+#include "vtkSmartPointer.h"
 
 #include <algorithm>
 
@@ -12,6 +17,29 @@ vtkStandardNewMacro(vtkBVHMultiBlockVolumeMapper);
 
 namespace
 {
+/// Leaves of a composite input that are neither images nor rectilinear
+/// grids (empty leaves are skipped, as the superclass skips them).
+int CountUnsupportedBlocks(vtkDataObject* input)
+{
+  auto composite = vtkCompositeDataSet::SafeDownCast(input);
+  if (!composite)
+  {
+    return 0;
+  }
+  int count = 0;
+  vtkSmartPointer<vtkCompositeDataIterator> it;
+  it.TakeReference(composite->NewIterator());
+  for (it->InitTraversal(); !it->IsDoneWithTraversal(); it->GoToNextItem())
+  {
+    vtkDataObject* block = it->GetCurrentDataObject();
+    if (block && !vtkImageData::SafeDownCast(block) && !vtkRectilinearGrid::SafeDownCast(block))
+    {
+      ++count;
+    }
+  }
+  return count;
+}
+
 /// For the span of one Render(): the override installed (unless it already
 /// was) and the creation callback set; both put back as they were.
 class OverrideScope
@@ -147,10 +175,29 @@ void vtkBVHMultiBlockVolumeMapper::PruneBlockMappers()
 void vtkBVHMultiBlockVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
 {
   this->Rendered.clear();
-  // The superclass dereferences the input unchecked.
-  if (this->GetNumberOfInputConnections(0) < 1 || !this->GetInputDataObject(0, 0))
+  // The superclass dereferences the input unchecked, and a null image for
+  // the second block that is not an image (VTK 9.1 and 9.2: a crash).
+  vtkDataObject* input =
+    this->GetNumberOfInputConnections(0) < 1 ? nullptr : this->GetInputDataObject(0, 0);
+  if (!input)
   {
     vtkErrorMacro("Render: no input (a vtkMultiBlockDataSet or vtkPartitionedDataSet of images)");
+    return;
+  }
+  if (input->GetMTime() != this->CheckedInputTime)
+  {
+    this->CheckedInputTime = input->GetMTime();
+    this->UnsupportedBlocks = CountUnsupportedBlocks(input);
+    if (this->UnsupportedBlocks > 1)
+    {
+      vtkErrorMacro("Render: " << this->UnsupportedBlocks
+                               << " blocks of the input are neither vtkImageData nor "
+                                  "vtkRectilinearGrid; vtkMultiBlockVolumeMapper cannot skip "
+                                  "more than one such block: nothing is drawn");
+    }
+  }
+  if (this->UnsupportedBlocks > 1)
+  {
     return;
   }
   this->PruneBlockMappers();

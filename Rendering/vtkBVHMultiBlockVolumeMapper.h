@@ -81,7 +81,10 @@ public:
 
   /// The superclass's Render() between a VolumeMapperRenderStartEvent and a
   /// VolumeMapperRenderEndEvent (as vtkGPUVolumeRayCastMapper fires them),
-  /// with the override in place. No input: an error, nothing drawn.
+  /// with the override in place. No input, or an input with more than one
+  /// block that is neither an image nor a rectilinear grid (where
+  /// vtkMultiBlockVolumeMapper dereferences a null image): an error, nothing
+  /// drawn. One such block is ignored with the superclass's error.
   void Render(vtkRenderer* ren, vtkVolume* vol) override;
 
 protected:
@@ -107,6 +110,8 @@ private:
   std::vector<Block> Blocks;
   std::vector<vtkWeakPointer<vtkBVHVolumeMapper>> Rendered;
   bool InRender = false;
+  vtkMTimeType CheckedInputTime = 0;
+  int UnsupportedBlocks = 0;
 };
 
 #endif

@@ -13,7 +13,7 @@ import sys
 import unittest
 
 from vtkmodules.vtkCommonCore import vtkCommand
-from vtkmodules.vtkCommonDataModel import vtkMultiBlockDataSet, vtkPartitionedDataSet
+from vtkmodules.vtkCommonDataModel import vtkMultiBlockDataSet, vtkPartitionedDataSet, vtkPolyData
 from vtkmodules.vtkImagingCore import vtkExtractVOI
 from vtkmodules.vtkRenderingCore import vtkCamera, vtkRenderer, vtkVolume
 from vtkmodules.vtkRenderingVolume import vtkGPUVolumeRayCastMapper
@@ -185,6 +185,28 @@ class MultiBlockTest(StentCase):
         self.assertIsNone(mapper.GetRenderedMapper(0))
         self.assertIsNone(mapper.GetBlockMapper(-1))
         self.assertEqual(len(errors.messages), 4)
+
+    def test_blocks_that_are_not_images(self):
+        """Two polydata blocks beside an image: vtkMultiBlockVolumeMapper
+        crashes (VTK 9.1, 9.2); ours reports an error once and draws nothing."""
+        blocks = vtkMultiBlockDataSet()
+        blocks.SetBlock(0, vtkPolyData())
+        blocks.SetBlock(1, vtkPolyData())
+        blocks.SetBlock(2, self.image)
+        mapper = MultiBlock()
+        errors = ErrorCatcher(mapper)
+        scene = BlockScene(mapper, blocks, self.prop)
+        first = scene.render()
+        scene.render()
+        self.assertEqual(len(errors.messages), 1)
+        self.assertEqual(sum(first[3::4]), 0)
+        self.assertEqual(mapper.GetNumberOfRenderedMappers(), 0)
+        # The input fixed: drawn again.
+        blocks.SetBlock(0, self.blocks.GetBlock(0))
+        blocks.SetBlock(1, self.blocks.GetBlock(1))
+        blocks.SetBlock(2, None)
+        self.assertGreater(sum(scene.render()[3::4]), 0)
+        self.assertEqual(mapper.GetNumberOfRenderedMappers(), 2)
 
 
 if __name__ == "__main__":
