@@ -220,11 +220,13 @@ public:
   vtkGetMacro(InLoopRequery, int);
   /// On (default): a jump lands bit-for-bit where the stock ray's float
   /// additions land, so every sample is a stock sample (measured: identical
-  /// images on llvmpipe and on an NVIDIA H100). Jumps of 32+ steps take the
-  /// additions in whole-binade runs, one integer addition on the position's
-  /// bits per run (Module/ExactSteps.h; needs GL_ARB_shader_bit_encoding,
-  /// else every addition is made). Off: one multiply-add per jump, images
-  /// equal up to float rounding of the sample positions.
+  /// images on llvmpipe and on an NVIDIA H100). On software GL jumps of 32+
+  /// steps take the additions in whole-binade runs, one integer addition on
+  /// the position's bits per run (Module/ExactSteps.h; needs
+  /// GL_ARB_shader_bit_encoding, else every addition is made); on hardware
+  /// GL every addition is made, which an H100 ran faster (issue 7's notes,
+  /// 2026-12-21). Off: one multiply-add per jump, images equal up to float
+  /// rounding of the sample positions.
   vtkSetMacro(ExactSamplePositions, bool);
   vtkGetMacro(ExactSamplePositions, bool);
   vtkBooleanMacro(ExactSamplePositions, bool);
@@ -296,10 +298,11 @@ public:
   /// node's successors before testing it. The benchmark probe
   /// BVHV_NODE_LAYOUT (0-2) overrides the default. Same samples, same image.
   vtkGetMacro(NodeLayoutActive, int);
-  /// How the last render's exact jumps were coded: 3 (default where the
-  /// context has GL_ARB_shader_bit_encoding) = jumps of 32+ steps in
-  /// whole-binade runs (Module/ExactSteps.h); 0 = one float addition per
-  /// step skipped (also when skipping or ExactSamplePositions is off); 1, 2
+  /// How the last render's exact jumps were coded: 3 (default on software GL
+  /// with GL_ARB_shader_bit_encoding) = jumps of 32+ steps in whole-binade
+  /// runs (Module/ExactSteps.h); 0 = one float addition per step skipped
+  /// (default on hardware GL; also when skipping or ExactSamplePositions is
+  /// off); 1, 2
   /// = benchmark probes (BVHV_JUMP_MODE). Same samples, same image.
   vtkGetMacro(JumpCodingActive, int);
   ///@}

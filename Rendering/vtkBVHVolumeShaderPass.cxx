@@ -26,11 +26,15 @@ vtkStandardNewMacro(vtkBVHVolumeShaderPass);
 
 namespace
 {
-// How an exact jump is coded, read once per shader build. 3 (the default
-// where the context has GL_ARB_shader_bit_encoding, which VTK's #version 150
-// shaders need for floatBitsToUint) = jumps of 32+ steps in whole-binade
-// runs (Module/ExactSteps.h), shorter ones as 0; 0 = one addition per
-// iteration, each position kept alive by a compare. Benchmark probe
+// How an exact jump is coded, read once per shader build. 3 = jumps of 32+
+// steps in whole-binade runs (Module/ExactSteps.h), shorter ones as 0; it
+// needs GL_ARB_shader_bit_encoding (VTK's #version 150 shaders need it for
+// floatBitsToUint). 0 = one addition per iteration, each position kept alive
+// by a compare. The default is 3 on software GL (llvmpipe, softpipe, SWR),
+// 0 on hardware GL: on an NVIDIA H100 (2026-12-21, issue 7's notes) mode 0
+// rendered the same images (max diff 0 against stock, five volumes) in less
+// time than mode 3, geometric mean of the speedups over stock 2.89x against
+// 2.38x at 2048x2048 and 2.48x against 2.15x at 1024x1024. Benchmark probe
 // BVHV_JUMP_MODE (issue 7): 0-3, where 1 = four additions per iteration and
 // 2 = four per iteration on a `precise` position (GL_ARB_gpu_shader5).
 int jumpMode()
@@ -39,8 +43,9 @@ int jumpMode()
   {
     return std::max(0, std::min(3, std::atoi(v)));
   }
-  // glew's flag for the current context (the shader is built while it is current).
-  return GLEW_ARB_shader_bit_encoding ? 3 : 0;
+  // glew's flag and the renderer of the current context (the shader is
+  // built while it is current).
+  return GLEW_ARB_shader_bit_encoding && vtkBVHVolumeShaderPass::IsSoftwareGL() ? 3 : 0;
 }
 // Benchmark probe BVHV_QUERY_END (issue 7): 1 (the default) ends a BVH query
 // one step past the ray's exit from the texture box; 0 at
