@@ -184,7 +184,10 @@ void vtkBVHMultiBlockVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
     vtkErrorMacro("Render: no input (a vtkMultiBlockDataSet or vtkPartitionedDataSet of images)");
     return;
   }
-  if (input->GetMTime() != this->CheckedInputTime)
+  // The superclass makes its smart mappers (and so their GPU mappers) only
+  // when the input's MTime moved since it last loaded it.
+  const bool reload = input->GetMTime() != this->CheckedInputTime;
+  if (reload)
   {
     this->CheckedInputTime = input->GetMTime();
     this->UnsupportedBlocks = CountUnsupportedBlocks(input);
@@ -207,8 +210,13 @@ void vtkBVHMultiBlockVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
   }
   this->InvokeEvent(vtkCommand::VolumeMapperRenderStartEvent, nullptr);
   this->InRender = true;
+  if (reload)
   {
     OverrideScope scope({ &vtkBVHMultiBlockVolumeMapper::OnMapperCreated, this });
+    this->Superclass::Render(ren, vol);
+  }
+  else
+  {
     this->Superclass::Render(ren, vol);
   }
   this->InRender = false;

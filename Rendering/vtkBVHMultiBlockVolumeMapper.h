@@ -7,9 +7,10 @@
  * with vtkMultiBlockVolumeMapper: a vtkSmartVolumeMapper per block, drawn
  * back to front. This subclass is that mapper, unchanged, except that the
  * GPU mappers of its smart mappers are vtkBVHVolumeMapper (empty-space
- * skipping per block): during its Render() (where the superclass makes its
- * smart mappers, when the input changes) vtkBVHVolumeObjectFactory's
- * override is installed, and removed again unless it was installed before.
+ * skipping per block): during a Render() that follows a change of the
+ * input (where the superclass makes its smart mappers)
+ * vtkBVHVolumeObjectFactory's override is installed, and removed again
+ * unless it was installed before; other renders leave the factories alone.
  * Nothing else in the process is affected.
  *
  * The skipping settings of every block mapper are those of the Prototype, a
