@@ -199,11 +199,11 @@ int vtkBVHVolumeRepresentation::GetSkippingActive()
 //------------------------------------------------------------------------------
 const char* vtkBVHVolumeRepresentation::GetSkippingStatus()
 {
-  const Mappers mappers = this->GetRenderedMappers();
   if (this->VolumeMapper == this->ImageMapper)
   {
     return this->ImageMapper->GetSkippingStatus();
   }
+  const Mappers mappers = this->GetRenderedMappers();
   std::ostringstream status;
   status << mappers.size() << (mappers.size() == 1 ? " partition" : " partitions") << " drawn";
   for (size_t i = 0; i < mappers.size(); ++i)
