@@ -213,6 +213,17 @@ void vtkBVHVolumeShaderPass::AttachTo(vtkVolume* volume)
 
 bool vtkBVHVolumeShaderPass::IsSoftwareGL()
 {
+  // Test probe: BVHV_GL_CLASS=hardware (or software) picks the per-renderer
+  // defaults of the other class, so that llvmpipe runs can test the shaders
+  // a GPU gets (ctest's *.HardwareDefaults cases).
+  if (const char* v = std::getenv("BVHV_GL_CLASS"))
+  {
+    const std::string glClass = v;
+    if (glClass == "hardware" || glClass == "software")
+    {
+      return glClass == "software";
+    }
+  }
   const char* renderer = reinterpret_cast<const char*>(glGetString(GL_RENDERER));
   const std::string name = renderer ? renderer : "";
   return name.find("llvmpipe") != std::string::npos ||
@@ -254,7 +265,14 @@ bool vtkBVHVolumeShaderPass::PreReplaceShaderValues(std::string&, std::string&,
       "\n#define BVH_QUERY_END " + std::to_string(queryEnd()) + "\n" +
       vtkBVHVolumeQueryFS + "\n" + vtkBVHVolumeDecFS +
       (this->Rectilinear ? std::string("\n") + vtkBVHVolumeRectilinearFS : std::string());
-    insertAfter(fs, "//VTK::Termination::Dec", dec);
+    ++this->SkippingBuilds;
+    // Test probe: BVHV_TEST_BREAK_SHADER=1 makes the skipping shader fail to
+    // compile, as a driver that rejects it would (the mapper's fallback).
+    const char* breakShader = std::getenv("BVHV_TEST_BREAK_SHADER");
+    insertAfter(fs, "//VTK::Termination::Dec",
+      breakShader && std::string(breakShader) == "1"
+        ? dec + "\n#error BVHV_TEST_BREAK_SHADER=1 (test probe)\n"
+        : dec);
     insertAfter(fs, "//VTK::Shading::Init", vtkBVHVolumeInitFS);
     insertAfter(fs, "//VTK::Base::Impl", vtkBVHVolumeStepFS);
     insertAfter(fs, "//VTK::Picking::Exit", vtkBVHVolumeExitFS);
@@ -289,15 +307,28 @@ bool vtkBVHVolumeShaderPass::PostReplaceShaderValues(std::string&, std::string&,
     this->LastInjectionOk = false;
     return true;
   }
-  if ((this->JumpMode == 2 || this->JumpMode == 3) && this->ExactPositions)
+  // Extension directives go before any other token: right after the
+  // version block VTK puts in place of this tag (preprocessor lines only).
+  // VTK's shaders are #version 150, where the float/uint bit casts need
+  // GL_ARB_shader_bit_encoding: the binade-run jumps use them, and so does
+  // the rectilinear node read (bounds stored as float bits), whatever the
+  // jump coding. (Until 2026-12-21 the directive came only with the jumps;
+  // with additions, the hardware-GL default since then, the rectilinear
+  // shader failed to compile on an H100.)
+  const bool exactJumps = (this->JumpMode == 2 || this->JumpMode == 3) && this->ExactPositions;
+  std::string extensions;
+  if (exactJumps || this->Rectilinear)
   {
-    // Extension directives go before any other token: right after the
-    // version block VTK puts in place of this tag (preprocessor lines only).
-    vtkShaderProgram::Substitute(fs, "//VTK::System::Dec",
-      std::string("//VTK::System::Dec\n#extension ") +
-        (this->JumpMode == 2 ? "GL_ARB_gpu_shader5" : "GL_ARB_shader_bit_encoding") +
-        " : enable\n",
-      false);
+    extensions += "#extension GL_ARB_shader_bit_encoding : enable\n";
+  }
+  if (exactJumps && this->JumpMode == 2)
+  {
+    extensions += "#extension GL_ARB_gpu_shader5 : enable\n";
+  }
+  if (!extensions.empty())
+  {
+    vtkShaderProgram::Substitute(
+      fs, "//VTK::System::Dec", "//VTK::System::Dec\n" + extensions, false);
   }
   if (this->DiagnosticMode == 3 || this->DiagnosticMode == 4)
   {
@@ -330,6 +361,10 @@ bool vtkBVHVolumeShaderPass::PostReplaceShaderValues(std::string&, std::string&,
 bool vtkBVHVolumeShaderPass::SetShaderParameters(
   vtkShaderProgram* program, vtkAbstractMapper* mapper, vtkProp*, vtkOpenGLVertexArrayObject*)
 {
+  if (this->Acts(mapper))
+  {
+    ++this->ParameterCalls;
+  }
   if (this->Acts(mapper) && ((this->Skipping && this->LastInjectionOk) || (this->Lattice && this->LastLatticeOk)))
   {
     this->Owner->SetShaderParameters(program);

@@ -47,6 +47,8 @@ public:
 
   /// Whether the current context's GL_RENDERER is a software rasteriser
   /// (llvmpipe, softpipe, SWR), which runs masked code on every step.
+  /// The environment variable BVHV_GL_CLASS=hardware|software overrides the
+  /// answer (a test probe for the per-renderer defaults).
   static bool IsSoftwareGL();
 
   /// Shader variant; a change makes the mapper rebuild its shader.
@@ -108,6 +110,11 @@ public:
   bool GetLastInjectionOk() const { return this->LastInjectionOk; }
   /// Same for the lattice's insertion points.
   bool GetLastLatticeOk() const { return this->LastLatticeOk; }
+  /// How many skipping shaders this pass has built into, and how many times
+  /// VTK has asked it for uniforms (only with a program that compiled and
+  /// linked): a build with no uniform call after it is a shader that failed.
+  unsigned long GetSkippingBuildCount() const { return this->SkippingBuilds; }
+  unsigned long GetParameterCount() const { return this->ParameterCalls; }
 
   void Render(const vtkRenderState*) override {}
   bool PreReplaceShaderValues(std::string& vertexShader, std::string& geometryShader,
@@ -143,6 +150,8 @@ private:
   int JumpMode = 0;
   int NodeLayout = 0;
   bool Rectilinear = false;
+  unsigned long SkippingBuilds = 0;
+  unsigned long ParameterCalls = 0;
   vtkTimeStamp ShaderStage;
 };
 

@@ -18,6 +18,13 @@ set_tests_properties(Python.Scenes PROPERTIES LABELS "python;rendering" TIMEOUT 
 # vtkRectilinearGrid inputs: skipping in the grid's coordinates against every sample taken.
 add_test(NAME Python.Rectilinear COMMAND "${Python3_EXECUTABLE}" "${CMAKE_CURRENT_SOURCE_DIR}/TestBVHVolumeRectilinear.py")
 set_tests_properties(Python.Rectilinear PROPERTIES LABELS "python;rendering" TIMEOUT 900 ENVIRONMENT "${env}")
+# The same with the defaults a GPU gets (BVHV_GL_CLASS=hardware: jumps by
+# additions, in-loop re-collect), whose shader llvmpipe would not build
+# otherwise: on 2026-12-21 that shader failed to compile on an H100 only.
+add_test(NAME Python.Rectilinear.HardwareDefaults
+  COMMAND "${Python3_EXECUTABLE}" "${CMAKE_CURRENT_SOURCE_DIR}/TestBVHVolumeRectilinear.py")
+set_tests_properties(Python.Rectilinear.HardwareDefaults PROPERTIES LABELS "python;rendering"
+  TIMEOUT 900 ENVIRONMENT "${env};BVHV_GL_CLASS=hardware")
 # The opt-in object-factory override: vtkSmartVolumeMapper's GPU mapper becomes ours.
 add_test(NAME Python.Factory COMMAND "${Python3_EXECUTABLE}" "${CMAKE_CURRENT_SOURCE_DIR}/TestBVHVolumeFactory.py")
 set_tests_properties(Python.Factory PROPERTIES LABELS "python;rendering" TIMEOUT 600 ENVIRONMENT "${env}")

@@ -27,6 +27,12 @@ add_test(NAME LosslessStepJumps
   COMMAND TestLossless "--gtest_filter=*cthead*:*stent*:*lung1*")
 set_tests_properties(LosslessStepJumps PROPERTIES LABELS rendering TIMEOUT 900
   ENVIRONMENT "BVHV_JUMP_MODE=0;BVHV_LOSSLESS_BOUND=0")
+# Every default a GPU gets (BVHV_GL_CLASS=hardware: jumps by additions,
+# in-loop re-collect), held to max diff 0, on three volumes.
+add_test(NAME LosslessHardwareDefaults
+  COMMAND TestLossless "--gtest_filter=*cthead*:*stent*:*frog*")
+set_tests_properties(LosslessHardwareDefaults PROPERTIES LABELS rendering TIMEOUT 900
+  ENVIRONMENT "BVHV_GL_CLASS=hardware;BVHV_LOSSLESS_BOUND=0")
 
 # Stiff and extreme cases, bad input and lifecycle (issue 6): ESS on = ESS off
 # = stock on each, clear errors on bad input; the Threading setting's loop.
@@ -64,6 +70,12 @@ foreach(c IN LISTS bvhv_regression_cases)
     COMMAND TestRegressionImages ${c} -V "${bvhv_baselines}/${c}.png"
       -T "${CMAKE_BINARY_DIR}/Testing/Temporary")
   set_tests_properties(Regression.${c} PROPERTIES LABELS rendering TIMEOUT 300)
+  # The same case with the defaults a GPU gets (see LosslessHardwareDefaults).
+  add_test(NAME RegressionHardwareDefaults.${c}
+    COMMAND TestRegressionImages ${c} -V "${bvhv_baselines}/${c}.png"
+      -T "${CMAKE_BINARY_DIR}/Testing/Temporary")
+  set_tests_properties(RegressionHardwareDefaults.${c} PROPERTIES LABELS rendering TIMEOUT 300
+    ENVIRONMENT "BVHV_GL_CLASS=hardware")
 endforeach()
 # Regenerates the baselines (stock mapper): cmake --build . --target bvhv_make_baselines
 add_custom_target(bvhv_make_baselines
