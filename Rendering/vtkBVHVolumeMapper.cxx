@@ -44,6 +44,9 @@ double msSince(std::chrono::steady_clock::time_point t0)
     .count();
 }
 
+const std::string shaderFailure =
+  "the skipping ray-cast shader did not compile on this GL (VTK's error above has the log)";
+
 } // namespace
 
 class vtkBVHVolumeMapper::vtkInternals
@@ -112,6 +115,9 @@ public:
   float PadSteps = 0.f;
   float MergeGap = 1.f;
   int SoftwareGL = -1; // unknown until the first render
+  // The skipping shader did not compile or link on this GL: skipping stays
+  // off until the graphics resources are released (a new context).
+  bool ShaderFailed = false;
 
   /// Whether this mapper's GL is a software rasteriser (asked once; it runs
   /// masked code on every step: see vtkBVHVolumeStepFS.glsl).
@@ -154,6 +160,7 @@ void vtkBVHVolumeMapper::ReleaseGraphicsResources(vtkWindow* window)
     this->Internals->NodeTexture = nullptr; // it was this frame's
   }
   this->GPUMemoryBytes = this->Internals->Textures.bytes();
+  this->Internals->ShaderFailed = false; // a new context tries the skipping shader again
   this->Superclass::ReleaseGraphicsResources(window);
 }
 
@@ -199,6 +206,11 @@ void vtkBVHVolumeMapper::UpdateSkipping(vtkRenderer* ren, vtkVolume* vol)
     // ends (g_dataPos after the loop); a skipping ray ends elsewhere when it
     // leaves through empty space, so selection renders the stock rays.
     this->SkippingOff("off for this render: a vtkHardwareSelector pass (stock rays)");
+    return;
+  }
+  if (in.ShaderFailed)
+  {
+    this->SkippingOff("off: " + shaderFailure);
     return;
   }
   std::string problem = this->UnsupportedReason(vol);
@@ -561,7 +573,21 @@ void vtkBVHVolumeMapper::GPURender(vtkRenderer* ren, vtkVolume* vol)
     }
   }
   this->KeepVolumeTexture(vol);
+  vtkBVHVolumeShaderPass* pass = this->Internals->Pass;
+  const unsigned long builds = pass->GetSkippingBuildCount();
+  const unsigned long calls = pass->GetParameterCount();
   this->Superclass::GPURender(ren, vol);
+  if (this->SkippingActive && pass->GetSkippingBuildCount() != builds &&
+    pass->GetParameterCount() == calls)
+  {
+    // VTK built a skipping shader this frame and never asked for its
+    // uniforms: the program did not compile or link (VTK printed the log)
+    // and nothing was drawn. Draw this frame again with the stock shader.
+    this->Internals->ShaderFailed = true;
+    this->WarnOnce(shaderFailure);
+    this->SkippingOff("off: " + shaderFailure);
+    this->Superclass::GPURender(ren, vol);
+  }
   this->JumpCodingActive = this->SkippingActive && this->ExactSamplePositions
     ? this->Internals->Pass->GetJumpMode()
     : 0;

@@ -25,8 +25,11 @@
 // EglBenchCommon.h says which file holds what.
 #include "EglBenchCommon.h"
 
+#include <vtkCallbackCommand.h>
+#include <vtkCommand.h>
 #include <vtkGenericOpenGLRenderWindow.h>
 #include <vtkNew.h>
+#include <vtkOutputWindow.h>
 #include <vtkRenderer.h>
 
 #include <algorithm>
@@ -40,6 +43,29 @@ using namespace bvhv::eglbench;
 
 namespace
 {
+
+/// VTK errors printed during the run (a shader that fails to compile only
+/// prints one and leaves the image black): the exit code says whether any came.
+int vtkErrorCount = 0;
+
+void countError(vtkObject*, unsigned long, void*, void*)
+{
+  ++vtkErrorCount;
+}
+
+/// The exit code of a run that got to its end: 3 when VTK printed errors.
+int finish(int rc)
+{
+  if (vtkErrorCount > 0)
+  {
+    std::printf("\nFAILED: VTK printed %d error(s) during the run (above); the figures of the "
+                "rows they concern are not valid\n",
+      vtkErrorCount);
+    std::fflush(stdout);
+    return rc != 0 ? rc : 3;
+  }
+  return rc;
+}
 
 std::vector<std::string> split(const std::string& s)
 {
@@ -211,6 +237,9 @@ int main(int argc, char* argv[])
     return rc;
   }
   const int maxSize = *std::max_element(o.sizes.begin(), o.sizes.end());
+  vtkNew<vtkCallbackCommand> onError;
+  onError->SetCallback(countError);
+  vtkOutputWindow::GetInstance()->AddObserver(vtkCommand::ErrorEvent, onError);
 
   Egl egl;
   if (!makeEglContext(egl, o.platform, o.eglDevice, maxSize, maxSize))
@@ -239,19 +268,19 @@ int main(int argc, char* argv[])
   if (o.rectilinear)
   {
     runRectilinear(o, window, renderer, volumes);
-    return 0;
+    return finish(0);
   }
   if (!o.variants.empty())
   {
     runVariants(o, window, renderer, volumes);
-    return 0;
+    return finish(0);
   }
 
   std::vector<double> speedAuto, speedZero;
   runTables(o, window, renderer, volumes, speedAuto, speedZero);
   if (!o.csvPath.empty() && runCsv(o, window, renderer, volumes) != 0)
   {
-    return 1;
+    return finish(1);
   }
   std::printf("\ngeometric mean speedup over stock (median frame times, every size and volume): "
               "ESS on (exact positions) %.2fx; fast positions %.2fx (%zu cases)\n",
@@ -261,5 +290,5 @@ int main(int argc, char* argv[])
   renderer->RemoveAllViewProps();
   window->Finalize();
   destroyEglContext(egl);
-  return 0;
+  return finish(0);
 }

@@ -12,7 +12,7 @@ import os
 import sys
 import unittest
 
-from vtkmodules.vtkCommonCore import vtkFloatArray, vtkLongLongArray, vtkObject
+from vtkmodules.vtkCommonCore import vtkFloatArray, vtkLongLongArray, vtkObject, vtkOutputWindow
 from vtkmodules.vtkCommonDataModel import vtkImageData, vtkPiecewiseFunction
 from vtkmodules.vtkIOImage import vtkMetaImageReader
 from vtkmodules.vtkRenderingCore import (vtkCamera, vtkColorTransferFunction,
@@ -543,6 +543,36 @@ class Api(StentCase):
         self.assertLessEqual(max_diff(second, ref), 2)
         self.assertFalse(m.GetSkippingActive())
         self.assertIn("partitioned", m.GetSkippingStatus())
+
+    def test_shader_failure_falls_back(self):
+        # A GL that rejects the skipping shader (BVHV_TEST_BREAK_SHADER=1
+        # adds an #error, as a driver's compiler would refuse it) gets VTK's
+        # compile error and the stock image in the same frame, not a black
+        # one; skipping stays off for that mapper, and the next frames print
+        # nothing more.
+        prop = make_property(self.lo, self.hi)
+        ref = render(vtkOpenGLGPUVolumeRayCastMapper(), self.image, prop)
+        errors = []
+        out = vtkOutputWindow.GetInstance()
+        tag = out.AddObserver("ErrorEvent", lambda o, e: errors.append(e))
+        try:
+            with probe_env("BVHV_TEST_BREAK_SHADER", "1"):
+                m = bvhvolume.vtkBVHVolumeMapper()
+                scene = Scene(m, self.image, prop)
+                first = scene.render()
+                failed = len(errors)
+                second = scene.render()
+        finally:
+            out.RemoveObserver(tag)
+        self.assertGreater(failed, 0)
+        self.assertEqual(len(errors), failed, "the second frame printed errors")
+        self.assertEqual(max_diff(first, ref), 0)
+        self.assertEqual(max_diff(second, ref), 0)
+        self.assertFalse(m.GetSkippingActive())
+        self.assertIn("did not compile", m.GetSkippingStatus())
+        fresh = bvhvolume.vtkBVHVolumeMapper()
+        self.assertEqual(max_diff(render(fresh, self.image, prop), ref), 0)
+        self.assertTrue(fresh.GetSkippingActive(), fresh.GetSkippingStatus())
 
     def test_unsupported_scalar_type_falls_back(self):
         img = vtkImageData()
