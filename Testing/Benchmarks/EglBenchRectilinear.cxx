@@ -5,7 +5,8 @@
 // sample (DIAGNOSTIC_WALK_ONLY: the normal image from our shader, whose
 // coordinate lookup is a binary search instead of VTK's walk); ours with
 // skipping. Median frame times over the orbit, and the image differences
-// (skipping against every sample, and against VTK's mapper).
+// (skipping against every sample, and against VTK's mapper); --dump DIR
+// writes the first view of VTK's and of ours (skipping) as PNG.
 #include "EglBenchCommon.h"
 
 #include "vtkBVHVolumeMapper.h"
@@ -82,6 +83,12 @@ void runRectilinear(const Options& o, vtkGenericOpenGLRenderWindow* window,
       bench.beforeRemove = {};
       vtkNew<vtkBVHVolumeMapper> check;
       const long long missed = bench.count(check, grid, l.prop, vtkBVHVolumeMapper::DIAGNOSTIC_MISSED_SAMPLES);
+      if (!o.dumpDir.empty() && !ref.frames.empty() && !on.frames.empty())
+      {
+        const std::string stem = o.dumpDir + "/" + l.name + "_" + std::to_string(size) + "_rect_";
+        writePng(stem + "stock.png", ref.frames.front(), size);
+        writePng(stem + "bvh.png", on.frames.front(), size);
+      }
       const Diff toEvery = diffImages(on.frames, all.frames);
       const Diff toStock = diffImages(on.frames, ref.frames);
       long long drawn = 0; // pixels covered (alpha > 0) over every frame of ESS on
