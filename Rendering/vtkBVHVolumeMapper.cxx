@@ -115,9 +115,10 @@ public:
   float PadSteps = 0.f;
   float MergeGap = 1.f;
   int SoftwareGL = -1; // unknown until the first render
-  // The skipping shader did not compile or link on this GL: skipping stays
-  // off until the graphics resources are released (a new context).
-  bool ShaderFailed = false;
+  // The render window whose GL did not compile or link the skipping shader,
+  // for a vtkImageData or a vtkRectilinearGrid input: skipping stays off
+  // there for that kind of input (another window tries again).
+  vtkWeakPointer<vtkWindow> ShaderFailedWindow[2];
 
   /// Whether this mapper's GL is a software rasteriser (asked once; it runs
   /// masked code on every step: see vtkBVHVolumeStepFS.glsl).
@@ -160,7 +161,6 @@ void vtkBVHVolumeMapper::ReleaseGraphicsResources(vtkWindow* window)
     this->Internals->NodeTexture = nullptr; // it was this frame's
   }
   this->GPUMemoryBytes = this->Internals->Textures.bytes();
-  this->Internals->ShaderFailed = false; // a new context tries the skipping shader again
   this->Superclass::ReleaseGraphicsResources(window);
 }
 
@@ -208,16 +208,17 @@ void vtkBVHVolumeMapper::UpdateSkipping(vtkRenderer* ren, vtkVolume* vol)
     this->SkippingOff("off for this render: a vtkHardwareSelector pass (stock rays)");
     return;
   }
-  if (in.ShaderFailed)
-  {
-    this->SkippingOff("off: " + shaderFailure);
-    return;
-  }
   std::string problem = this->UnsupportedReason(vol);
   vtkDataSet* input = this->GetInput();
   vtkImageData* image = vtkImageData::SafeDownCast(input);
   vtkRectilinearGrid* rectilinear = vtkRectilinearGrid::SafeDownCast(input);
   in.Rectilinear = rectilinear != nullptr;
+  vtkWindow* failed = in.ShaderFailedWindow[in.Rectilinear ? 1 : 0];
+  if (failed && ren && failed == ren->GetRenderWindow())
+  {
+    this->SkippingOff("off: " + shaderFailure);
+    return;
+  }
   vtkDataArray* scalars = nullptr;
   bvhv::VolumeView view;
   if (problem.empty())
@@ -583,7 +584,8 @@ void vtkBVHVolumeMapper::GPURender(vtkRenderer* ren, vtkVolume* vol)
     // VTK built a skipping shader this frame and never asked for its
     // uniforms: the program did not compile or link (VTK printed the log)
     // and nothing was drawn. Draw this frame again with the stock shader.
-    this->Internals->ShaderFailed = true;
+    this->Internals->ShaderFailedWindow[this->Internals->Rectilinear ? 1 : 0] =
+      ren->GetRenderWindow();
     this->WarnOnce(shaderFailure);
     this->SkippingOff("off: " + shaderFailure);
     this->Superclass::GPURender(ren, vol);

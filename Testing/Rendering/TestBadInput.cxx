@@ -23,6 +23,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <cstdlib>
 #include <functional>
 #include <string>
 #include <vector>
@@ -237,6 +238,37 @@ TEST(BadInput, MissingTransferFunctions)
   const double dir[3] = { 0.2, -0.9, 0.3 };
   lookAt(s.camera, s.image, dir);
   checkCase("no transfer functions set", s);
+}
+
+TEST(BadInput, SkippingShaderThatDoesNotCompile)
+{
+  // A GL that refuses the skipping shader (the BVHV_TEST_BREAK_SHADER probe
+  // adds an #error): VTK's compile error, then the stock shader draws the
+  // same frame (the mapper renders it again), so the image is stock's.
+  Case s = syntheticSetup(40);
+  const double dir[3] = { 0.4, 0.5, -0.8 };
+  lookAt(s.camera, s.image, dir);
+  vtkRenderWindow* window = sharedWindow(kWindow);
+  vtkNew<vtkOpenGLGPUVolumeRayCastMapper> stock;
+  const Rendered ref = renderWith(stock, s, window);
+  CaptureOutput* out = capture();
+  out->Clear();
+  setenv("BVHV_TEST_BREAK_SHADER", "1", 1);
+  vtkNew<vtkBVHVolumeMapper> ours;
+  const Rendered broken = renderWith(ours, s, window);
+  const int errors = out->Errors;
+  const Rendered again = renderWith(ours, s, window);
+  unsetenv("BVHV_TEST_BREAK_SHADER");
+  const ImageDiff d = compareImages(ref.pixels, broken.pixels);
+  std::printf("[bad] %-34s ours: %d errors, status '%s', max diff %d to stock (%ld pixels)\n",
+    "skipping shader does not compile", errors, broken.status.c_str(), d.maxAbs, d.covered);
+  EXPECT_GT(errors, 0);
+  EXPECT_EQ(out->Errors, errors) << "the second frame printed errors";
+  EXPECT_GT(d.covered, 0);
+  EXPECT_EQ(d.maxAbs, 0);
+  EXPECT_EQ(compareImages(ref.pixels, again.pixels).maxAbs, 0);
+  EXPECT_FALSE(broken.skipping);
+  EXPECT_NE(broken.status.find("did not compile"), std::string::npos) << broken.status;
 }
 
 } // namespace
