@@ -6,6 +6,10 @@ endif()
 set(env ${BVHV_PYTHON_TEST_ENV}) # Testing/CMakeLists.txt
 add_test(NAME Python.API COMMAND "${Python3_EXECUTABLE}" "${CMAKE_CURRENT_SOURCE_DIR}/TestBVHVolumeAPI.py")
 set_tests_properties(Python.API PROPERTIES LABELS "python;rendering" TIMEOUT 600 ENVIRONMENT "${env}")
+# The same with the defaults a GPU gets (BVHV_GL_CLASS=hardware: see Python.Rectilinear.HardwareDefaults).
+add_test(NAME Python.API.HardwareDefaults COMMAND "${Python3_EXECUTABLE}" "${CMAKE_CURRENT_SOURCE_DIR}/TestBVHVolumeAPI.py")
+set_tests_properties(Python.API.HardwareDefaults PROPERTIES LABELS "python;rendering" TIMEOUT 600
+  ENVIRONMENT "${env};BVHV_GL_CLASS=hardware")
 # Threading: the CPU passes under vtkSMPTools' Sequential and STDThread backends.
 add_test(NAME Python.Threading COMMAND "${Python3_EXECUTABLE}" "${CMAKE_CURRENT_SOURCE_DIR}/TestBVHVolumeThreading.py")
 set_tests_properties(Python.Threading PROPERTIES LABELS "python;rendering" TIMEOUT 600 ENVIRONMENT "${env}")

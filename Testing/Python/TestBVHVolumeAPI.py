@@ -407,10 +407,12 @@ class Api(StentCase):
         self.assertLess(m.GetHostMemoryBytes(), host / 2)
 
     def test_jump_coding(self):
-        # Exact jumps in whole-binade runs are the default where the context
-        # has GL_ARB_shader_bit_encoding (Mesa's llvmpipe has it);
+        # Exact jumps in whole-binade runs are the default on software GL
+        # where the context has GL_ARB_shader_bit_encoding (Mesa's llvmpipe
+        # has it), additions on hardware GL (BVHV_GL_CLASS=hardware here);
         # BVHV_JUMP_MODE=0 makes every addition; both give the stock image
         # and the same samples. Fast positions report 0 (no exact jump).
+        default = 0 if os.environ.get("BVHV_GL_CLASS") == "hardware" else 3
         prop = make_property(self.lo, self.hi)
         ref = render(vtkOpenGLGPUVolumeRayCastMapper(), self.image, prop)
         samples = {}
@@ -419,7 +421,7 @@ class Api(StentCase):
                 m = bvhvolume.vtkBVHVolumeMapper()
                 im = render(m, self.image, prop)
                 self.assertTrue(m.GetSkippingActive(), m.GetSkippingStatus())
-                self.assertEqual(m.GetJumpCodingActive(), 3 if mode is None else 0)
+                self.assertEqual(m.GetJumpCodingActive(), default if mode is None else 0)
                 self.assertEqual(max_diff(im, ref), 0, "jump mode %s" % mode)
                 samples[mode] = sum(pixel_counts(m, self.image, prop, m.DIAGNOSTIC_SAMPLES))
         self.assertEqual(samples[None], samples["0"])
