@@ -55,6 +55,15 @@ int queryEnd()
   const char* v = std::getenv("BVHV_QUERY_END");
   return v && std::atoi(v) == 0 ? 0 : 1;
 }
+// Benchmark probe BVHV_RECT_CHECK=1 (issue 7, vtkRectilinearGrid input):
+// each sample also runs VTK's own coordinate walk, and the image shows the
+// first sample per ray where the two lookups disagree (an encoding, not a
+// rendering: vtkBVHVolumeRectilinearFS.glsl).
+bool rectilinearCheck()
+{
+  const char* v = std::getenv("BVHV_RECT_CHECK");
+  return v && std::atoi(v) == 1;
+}
 // Inserts `code` after the first occurrence of `tag`, keeping the tag.
 bool insertAfter(std::string& source, const std::string& tag, const std::string& code)
 {
@@ -262,7 +271,8 @@ bool vtkBVHVolumeShaderPass::PreReplaceShaderValues(std::string&, std::string&,
       "\n#define BVH_JUMP_MODE " + std::to_string(this->JumpMode) +
       "\n#define BVH_NODE_LAYOUT " + std::to_string(this->NodeLayout) +
       "\n#define BVH_RECTILINEAR " + (this->Rectilinear ? "1" : "0") +
-      "\n#define BVH_QUERY_END " + std::to_string(queryEnd()) + "\n" +
+      "\n#define BVH_QUERY_END " + std::to_string(queryEnd()) +
+      "\n#define BVH_RECT_CHECK " + (this->Rectilinear && rectilinearCheck() ? "1" : "0") + "\n" +
       vtkBVHVolumeQueryFS + "\n" + vtkBVHVolumeDecFS +
       (this->Rectilinear ? std::string("\n") + vtkBVHVolumeRectilinearFS : std::string());
     ++this->SkippingBuilds;

@@ -38,3 +38,12 @@
 #endif
   }
 #endif
+#if BVH_RECT_CHECK
+  // The probe BVHV_RECT_CHECK=1 (vtkBVHVolumeRectilinearFS.glsl): rays where
+  // the lookups agree everywhere are blank; others carry the first
+  // disagreement (R: axis and flags; G, B: stock's and our index + 1, low
+  // byte; A: 128 + the high bits, stock's in 0-7, ours times 8).
+  g_fragColor = g_bvhRectDiff.w == 0 ? vec4(0.0)
+    : vec4(float(g_bvhRectDiff.x), float(g_bvhRectDiff.y % 256), float(g_bvhRectDiff.z % 256),
+        float(128 + (g_bvhRectDiff.y / 256) % 8 + 8 * ((g_bvhRectDiff.z / 256) % 8))) / 255.0;
+#endif

@@ -56,8 +56,69 @@ float bvhRectilinearAxis(float p, int j, int sz)
   return (ijk + pc) / in_coordTexSizes[j];
 }
 
+#if BVH_RECT_CHECK
+// The probe BVHV_RECT_CHECK=1: VTK 9.1/9.2's walk for axis j, verbatim but
+// for the names, returning its texture coordinate and index; the first
+// sample of a ray where it differs from the search is kept in
+// g_bvhRectDiff (0: none) and drawn by vtkBVHVolumeExitFS.glsl.
+ivec4 g_bvhRectDiff = ivec4(0);
+
+float bvhStockAxis(float p, int j, int sz, out int index)
+{
+  vec3 xPrev = texture1D(in_coordTexs, 0.0).xyz;
+  vec3 xNext = texture1D(in_coordTexs, (in_coordTexSizes[j] - 1) / sz).xyz;
+  if (xNext[j] < xPrev[j])
+  {
+    vec3 tmp = xNext;
+    xNext = xPrev;
+    xPrev = tmp;
+  }
+  int ijk = 0;
+  float pc = 0.0;
+  for (int i = 0; i < int(in_coordTexSizes[j]); i++)
+  {
+    xNext = texture1D(in_coordTexs, (i + 0.5) / sz).xyz;
+    if (p >= xPrev[j] && p < xNext[j])
+    {
+      ijk = i - 1;
+      pc = (p - xPrev[j]) / (xNext[j] - xPrev[j]);
+      break;
+    }
+    else if (p == xNext[j])
+    {
+      ijk = i - 1;
+      pc = 1.0;
+      break;
+    }
+    xPrev = xNext;
+  }
+  index = ijk;
+  return (ijk + pc) / in_coordTexSizes[j];
+}
+#endif
+
 vec3 bvhRectilinearTexCoord(vec3 p, int sz)
 {
-  return vec3(bvhRectilinearAxis(p.x, 0, sz), bvhRectilinearAxis(p.y, 1, sz),
+  vec3 t = vec3(bvhRectilinearAxis(p.x, 0, sz), bvhRectilinearAxis(p.y, 1, sz),
     bvhRectilinearAxis(p.z, 2, sz));
+#if BVH_RECT_CHECK
+  for (int j = 0; j < 3 && g_bvhRectDiff.x == 0; ++j)
+  {
+    int stockIndex;
+    float s = bvhStockAxis(p[j], j, sz, stockIndex);
+    if (s != t[j])
+    {
+      int n = int(in_coordTexSizes[j]);
+      float first = texture1D(in_coordTexs, 0.0)[j];
+      float last = bvhCoordAt(n - 1, j, sz);
+      // x: axis + 1, and where p lies (4 below the first coordinate, 8 above
+      // the last, 16 on the first, 32 on the last); y, z: stock's index + 1
+      // and ours (floor of our texture coordinate times n) + 1; w: 1.
+      g_bvhRectDiff = ivec4(j + 1 + (p[j] < first ? 4 : 0) + (p[j] > last ? 8 : 0) +
+          (p[j] == first ? 16 : 0) + (p[j] == last ? 32 : 0),
+        stockIndex + 1, int(floor(t[j] * in_coordTexSizes[j])) + 1, 1);
+    }
+  }
+#endif
+  return t;
 }
