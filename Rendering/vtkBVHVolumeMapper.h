@@ -114,7 +114,9 @@ public:
   vtkGetMacro(RegionSizeByCost, bool);
   vtkBooleanMacro(RegionSizeByCost, bool);
   /// Cost of one BVH node visit in samples, 0..1000 (default 1.24: fitted on
-  /// llvmpipe, five real volumes, issue 7's notes; not yet fitted on a GPU).
+  /// llvmpipe, five real volumes, issue 7's notes; 3.48 fitted on an NVIDIA
+  /// H100, 2026-12-21, where the cost model with it was 2% faster than the
+  /// automatic size over four sparse volumes at 2048x2048).
   vtkSetClampMacro(CostModelNodeWeight, double, 0.0, 1000.0);
   vtkGetMacro(CostModelNodeWeight, double);
   /// Milliseconds of the last choice (all candidates' passes and counts).
