@@ -45,6 +45,14 @@ bvhv_pv_test(bvhv_pv_compare_volume 300
   ${BVHV_PVPYTHON} ${_py}/TestCompareVolume.py --plugin ${_plugin} ${_common}
   --out ${_out}/compare)
 
+# The same with the defaults a GPU gets (BVHV_GL_CLASS=hardware: jumps by
+# additions, in-loop re-collect; Testing/Rendering's LosslessHardwareDefaults).
+bvhv_pv_test(bvhv_pv_compare_volume_hardware_defaults 300
+  ${BVHV_PVPYTHON} ${_py}/TestCompareVolume.py --plugin ${_plugin} ${_common}
+  --out ${_out}/compare_hw)
+set_property(TEST bvhv_pv_compare_volume_hardware_defaults APPEND PROPERTY
+  ENVIRONMENT "BVHV_GL_CLASS=hardware")
+
 # Vector arrays: Magnitude and each component, point and cell data.
 bvhv_pv_test(bvhv_pv_vector_modes 300
   ${BVHV_PVPYTHON} ${_py}/TestVectorModes.py --plugin ${_plugin} ${_common}
