@@ -12,6 +12,7 @@
 #include "vtkSmartPointer.h"
 
 #include <algorithm>
+#include <optional>
 
 vtkStandardNewMacro(vtkBVHMultiBlockVolumeMapper);
 
@@ -210,13 +211,13 @@ void vtkBVHMultiBlockVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
   }
   this->InvokeEvent(vtkCommand::VolumeMapperRenderStartEvent, nullptr);
   this->InRender = true;
-  if (reload)
   {
-    OverrideScope scope({ &vtkBVHMultiBlockVolumeMapper::OnMapperCreated, this });
-    this->Superclass::Render(ren, vol);
-  }
-  else
-  {
+    std::optional<OverrideScope> scope;
+    if (reload)
+    {
+      scope.emplace(vtkBVHVolumeObjectFactory::CreationCallback{
+        &vtkBVHMultiBlockVolumeMapper::OnMapperCreated, this });
+    }
     this->Superclass::Render(ren, vol);
   }
   this->InRender = false;
