@@ -188,6 +188,7 @@ void vtkBVHVolumeMapper::UpdateSkipping(vtkRenderer* ren, vtkVolume* vol)
 {
   vtkInternals& in = *this->Internals;
   in.Pass->AttachTo(vol);
+  in.Pass->SetSoftwareGL(in.Software());
   in.TakeAllSamples = false;
   if (!this->EmptySpaceSkipping)
   {

@@ -37,15 +37,15 @@ namespace
 // 2.38x at 2048x2048 and 2.48x against 2.15x at 1024x1024. Benchmark probe
 // BVHV_JUMP_MODE (issue 7): 0-3, where 1 = four additions per iteration and
 // 2 = four per iteration on a `precise` position (GL_ARB_gpu_shader5).
-int jumpMode()
+int jumpMode(bool softwareGL)
 {
   if (const char* v = std::getenv("BVHV_JUMP_MODE"))
   {
     return std::max(0, std::min(3, std::atoi(v)));
   }
-  // glew's flag and the renderer of the current context (the shader is
-  // built while it is current).
-  return GLEW_ARB_shader_bit_encoding && vtkBVHVolumeShaderPass::IsSoftwareGL() ? 3 : 0;
+  // glew's flag for the current context (the shader is built while it is
+  // current) and the mapper's answer for its renderer.
+  return GLEW_ARB_shader_bit_encoding && softwareGL ? 3 : 0;
 }
 // Benchmark probe BVHV_QUERY_END (issue 7): 1 (the default) ends a BVH query
 // one step past the ray's exit from the texture box; 0 at
@@ -260,7 +260,7 @@ bool vtkBVHVolumeShaderPass::PreReplaceShaderValues(std::string&, std::string&,
   this->LastInjectionOk = tagsPresent;
   if (this->Skipping && tagsPresent)
   {
-    this->JumpMode = jumpMode();
+    this->JumpMode = jumpMode(this->SoftwareGL);
     const std::string dec = "#define BVH_DIAGNOSTIC " + std::to_string(this->DiagnosticMode) +
       "\n#define BVH_DIAGNOSTIC_COUNT " + (this->DiagnosticCounts ? "1" : "0") +
       "\n#define BVH_INLOOP_REQUERY " + (this->InLoopRequery ? "1" : "0") +

@@ -90,6 +90,17 @@ public:
     }
   }
 
+  /// The mapper's GL is a software rasteriser (its cached IsSoftwareGL()):
+  /// the jump coding's default follows it, as InLoopRequery's does.
+  void SetSoftwareGL(bool software)
+  {
+    if (software != this->SoftwareGL)
+    {
+      this->SoftwareGL = software;
+      this->ShaderStage.Modified();
+    }
+  }
+
   /// Rays walk the BVH in a vtkRectilinearGrid's dataset coordinates, with
   /// node bounds already mapped there (BVH_RECTILINEAR, vtkBVHVolumeRectilinear.h).
   void SetRectilinear(bool rectilinear)
@@ -150,6 +161,7 @@ private:
   int JumpMode = 0;
   int NodeLayout = 0;
   bool Rectilinear = false;
+  bool SoftwareGL = false;
   unsigned long SkippingBuilds = 0;
   unsigned long ParameterCalls = 0;
   vtkTimeStamp ShaderStage;
