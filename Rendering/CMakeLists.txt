@@ -14,6 +14,7 @@ set(private_sources
   vtkBVHVolumeLattice.cxx
   vtkBVHVolumeMapperInput.cxx
   vtkBVHVolumeMapperPrint.cxx
+  vtkBVHVolumeMapperRender.cxx
   vtkBVHVolumeNodeTextures.cxx
   vtkBVHVolumeRectilinear.cxx
   vtkBVHVolumeThreads.cxx)
@@ -21,6 +22,7 @@ set(private_headers
   vtkBVHVolumeActivity.h
   vtkBVHVolumeCostModel.h
   vtkBVHVolumeLattice.h
+  vtkBVHVolumeMapperInternals.h
   vtkBVHVolumeNodeTextures.h
   vtkBVHVolumeRectilinear.h
   vtkBVHVolumeThreads.h)
