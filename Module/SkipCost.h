@@ -123,7 +123,8 @@ struct RegionChoiceConfig
   std::vector<int> candidates = { 4, 8, 16, 32 };
   /// Cost of one BVH node visit in samples: frame time ~ samples + nodeWeight
   /// * nodes. 1.24 = 13.8 / 11.1 ms per M, fitted on llvmpipe (384^2, five
-  /// real volumes, gpu-opt-notes-2026-12-18.md); not yet fitted on a GPU.
+  /// real volumes, gpu-opt-notes-2026-12-18.md); the mapper gives 3.48 on
+  /// hardware GL (fitted on an NVIDIA H100, gpu-opt-notes-2026-12-21.md).
   double nodeWeight = 1.24;
   bool tightBoxes = true; ///< as the mapper's TightBoxes (tightBoxesApply decides per size)
   int apron = 1;          ///< RegionGridConfig::apron

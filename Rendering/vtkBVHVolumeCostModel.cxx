@@ -176,7 +176,9 @@ RegionChoiceConfig choiceConfig(vtkBVHVolumeMapper* m, vtkVolumeProperty* prop,
   const VolumeView& view, const ActivityParams& params, bool softwareGL)
 {
   RegionChoiceConfig config;
-  config.nodeWeight = m->GetCostModelNodeWeight();
+  // Negative: the weight fitted for this class of GL (the header's comment).
+  config.nodeWeight = m->GetCostModelNodeWeight() >= 0.0 ? m->GetCostModelNodeWeight()
+    : (softwareGL ? kNodeWeightSoftwareGL : kNodeWeightHardwareGL);
   config.tightBoxes = m->GetTightBoxes();
   config.apron = needsGradients(prop, view.components) ? 2 : 1;
   config.clustering.method = m->GetClusteringMethod() == vtkBVHVolumeMapper::SAT_CUBES

@@ -34,6 +34,12 @@ namespace bvhv
 namespace rendering
 {
 
+/// CostModelNodeWeight's per-renderer defaults (samples per BVH node visit):
+/// fitted on an NVIDIA H100 at 1024^2 (gpu-opt-notes-2026-12-21.md) and on
+/// llvmpipe at 384^2 (gpu-opt-notes-2026-12-18.md), five real volumes each.
+constexpr double kNodeWeightHardwareGL = 3.48;
+constexpr double kNodeWeightSoftwareGL = 1.24;
+
 /// `n` x `n` rays over the renderer's viewport in voxel index space of
 /// `input` (whose voxel grid has `dims` points), one sample of
 /// `sampleDistance` (the volume's local units) per unit t, each starting

@@ -190,7 +190,10 @@ int vtkBVHVolumeMapper::ChooseRegionSize(vtkRenderer* ren, vtkVolume* vol, vtkIm
   const std::string& key)
 {
   vtkInternals& in = *this->Internals;
-  if (this->RegionSize > 0 || !this->RegionSizeByCost)
+  // RegionSizeByCost -1: the cost model on hardware GL only.
+  const bool byCost =
+    this->RegionSizeByCost < 0 ? !in.Software() : this->RegionSizeByCost > 0;
+  if (this->RegionSize > 0 || !byCost)
   {
     in.Cost.clear(); // the candidates' grids are not needed
     return this->RegionSize > 0 ? this->RegionSize : bvhv::automaticRegionSize(view.dims);

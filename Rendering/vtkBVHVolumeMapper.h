@@ -99,25 +99,30 @@ public:
   ///@}
 
   ///@{
-  /// Cost model for the region size (default off; applies when RegionSize
-  /// is 0). On every transfer-function or data change, each of the region
-  /// edges 4, 8, 16, 32 (those whose grid stays within 2^21 regions) gets
-  /// its own activity, clusters and BVH, and the samples and BVH node visits
-  /// of the shader's skipping loop are counted on the CPU (Module/SkipCost.h)
-  /// for 64 x 64 rays of the current view, composite rays stopping where
-  /// the opacity saturates. The size with the least samples +
+  /// Cost model for the region size (applies when RegionSize is 0). On
+  /// every transfer-function or data change, each of the region edges 4, 8,
+  /// 16, 32 (those whose grid stays within 2^21 regions) gets its own
+  /// activity, clusters and BVH, and the samples and BVH node visits of the
+  /// shader's skipping loop are counted on the CPU (Module/SkipCost.h) for
+  /// 64 x 64 rays of the current view, composite rays stopping where the
+  /// opacity saturates. The size with the least samples +
   /// CostModelNodeWeight x nodes is rendered. The image is the same for
   /// every size (lossless); only time differs. It costs host memory (a grid
   /// per candidate, in HostMemoryBytes) and time per TF edit
   /// (LastRegionChoiceTime). Camera moves alone do not re-choose.
-  vtkSetMacro(RegionSizeByCost, bool);
-  vtkGetMacro(RegionSizeByCost, bool);
-  vtkBooleanMacro(RegionSizeByCost, bool);
-  /// Cost of one BVH node visit in samples, 0..1000 (default 1.24: fitted on
-  /// llvmpipe, five real volumes, issue 7's notes; 3.48 fitted on an NVIDIA
-  /// H100, 2026-12-21, where the cost model with it was 2% faster than the
-  /// automatic size over four sparse volumes at 2048x2048).
-  vtkSetClampMacro(CostModelNodeWeight, double, 0.0, 1000.0);
+  /// 1 on, 0 off, -1 (default) on for hardware GL and off on
+  /// llvmpipe/softpipe/SWR: on NVIDIA H200s it was 1.5-2% faster than the
+  /// automatic size over four sparse volumes in three runs (all of it from
+  /// one volume, 8% faster at 4^3), at 1-4 ms more per TF edit; on
+  /// llvmpipe its choice costs more than the frames it saves on interaction.
+  vtkSetClampMacro(RegionSizeByCost, int, -1, 1);
+  vtkGetMacro(RegionSizeByCost, int);
+  void RegionSizeByCostOn() { this->SetRegionSizeByCost(1); }
+  void RegionSizeByCostOff() { this->SetRegionSizeByCost(0); }
+  /// Cost of one BVH node visit in samples, 0..1000, or -1 (default): 3.48
+  /// on hardware GL (fitted on an NVIDIA H100, 2026-12-21) and 1.24 on
+  /// software GL (fitted on llvmpipe, five real volumes, issue 7's notes).
+  vtkSetClampMacro(CostModelNodeWeight, double, -1.0, 1000.0);
   vtkGetMacro(CostModelNodeWeight, double);
   /// Milliseconds of the last choice (all candidates' passes and counts).
   vtkGetMacro(LastRegionChoiceTime, double);
@@ -326,8 +331,8 @@ protected:
 
   bool EmptySpaceSkipping = true;
   int RegionSize = 0;
-  bool RegionSizeByCost = false;
-  double CostModelNodeWeight = 1.24;
+  int RegionSizeByCost = -1;
+  double CostModelNodeWeight = -1.0;
   double LastRegionChoiceTime = 0.0;
   double EstimatedSamples = 0.0;
   double EstimatedNodeVisits = 0.0;

@@ -55,6 +55,14 @@ int queryEnd()
   const char* v = std::getenv("BVHV_QUERY_END");
   return v && std::atoi(v) == 0 ? 0 : 1;
 }
+// Benchmark probe BVHV_WALK_LEAN=1 (issue 7): one-texel nodes walked by
+// rays without a zero direction component skip the flat-axis terms of the
+// slab test and keep the K-th entry in a register (vtkBVHVolumeQueryFS).
+int walkLean()
+{
+  const char* v = std::getenv("BVHV_WALK_LEAN");
+  return v && std::atoi(v) == 1 ? 1 : 0;
+}
 // Benchmark probe BVHV_RECT_CHECK=1 (issue 7, vtkRectilinearGrid input):
 // each sample also runs VTK's own coordinate walk, and the image shows the
 // first sample per ray where the two lookups disagree (an encoding, not a
@@ -272,6 +280,7 @@ bool vtkBVHVolumeShaderPass::PreReplaceShaderValues(std::string&, std::string&,
       "\n#define BVH_NODE_LAYOUT " + std::to_string(this->NodeLayout) +
       "\n#define BVH_RECTILINEAR " + (this->Rectilinear ? "1" : "0") +
       "\n#define BVH_QUERY_END " + std::to_string(queryEnd()) +
+      "\n#define BVH_WALK_LEAN " + std::to_string(walkLean()) +
       "\n#define BVH_RECT_CHECK " + (this->Rectilinear && rectilinearCheck() ? "1" : "0") + "\n" +
       vtkBVHVolumeQueryFS + "\n" + vtkBVHVolumeDecFS +
       (this->Rectilinear ? std::string("\n") + vtkBVHVolumeRectilinearFS : std::string());

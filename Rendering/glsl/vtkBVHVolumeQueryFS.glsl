@@ -251,6 +251,45 @@ float bvhKthEnter()
   return g_bvhLeafCount == BVH_K ? g_bvhLeaves[BVH_K - 1].x : 3.0e38;
 }
 
+#ifndef BVH_WALK_LEAN
+#define BVH_WALK_LEAN 0
+#endif
+#if BVH_WALK_LEAN && BVH_NODE_LAYOUT == 1
+// The walk below for a ray with no zero direction component (almost every
+// ray), one-texel nodes: the slab test without the flat-axis terms (they
+// select the plain slab there: mix(x, y, false) is x, so the floats are the
+// same) and the K-th entry kept in a register (bvhKthEnter reads the list,
+// which lives in memory where it is indexed at run time). The same leaves,
+// the same intervals, bit for bit.
+void bvhFirstLeavesLean(vec3 o, vec3 invD, float t, float tmax, uint end)
+{
+  float kth = 3.0e38;
+  uint i = 0u;
+  while (i != end)
+  {
+    ++g_bvhNodesVisited;
+    vec3 lo;
+    vec3 hi;
+    bool leaf;
+    uint skip;
+    bvhDecodeCompact(bvhTexel(int(i)), lo, hi, leaf, skip);
+    vec3 t0 = (lo - o) * invD;
+    vec3 t1 = (hi - o) * invD;
+    vec3 tn = min(t0, t1);
+    vec3 tf = max(t0, t1);
+    float enter = max(t, max(tn.x, max(tn.y, tn.z)));
+    float exit = min(tmax, min(tf.x, min(tf.y, tf.z)));
+    bool entered = enter < exit && !any(greaterThan(lo, hi)) && enter < kth;
+    if (entered && leaf)
+    {
+      bvhInsertLeaf(vec2(enter, exit));
+      kth = bvhKthEnter();
+    }
+    i = (entered && !leaf) ? i + 1u : skip;
+  }
+}
+#endif
+
 void bvhFirstLeaves(vec3 o, vec3 d, float t, float tmax)
 {
   g_bvhLeafCount = 0;
@@ -264,6 +303,13 @@ void bvhFirstLeaves(vec3 o, vec3 d, float t, float tmax)
   // or jump over it (its skip index).
   uint end = bvhNodeCount();
   uint i = 0u;
+#if BVH_WALK_LEAN && BVH_NODE_LAYOUT == 1
+  if (!any(flatAxis))
+  {
+    bvhFirstLeavesLean(o, invD, t, tmax, end);
+    return;
+  }
+#endif
 #if BVH_NODE_LAYOUT == 2
   uvec4 cur = bvhTexel(0);
   while (i != end)

@@ -12,9 +12,12 @@
 // how exact jumps are coded, see vtkBVHVolumeShaderPass.cxx), nN
 // (BVHV_NODE_LAYOUT=N: 1 = one-texel nodes, 2 = one-texel nodes and the
 // successor prefetch, see vtkBVHVolumeQueryFS.glsl), vo (BVHV_VIEW_ORDER=1:
-// the node array re-laid near child first for each view), cm
-// (RegionSizeByCost: the cost model picks the region size per TF), wN
-// (CostModelNodeWeight N/100), qN (BVHV_QUERY_END=N: 0 = BVH queries run to
+// the node array re-laid near child first for each view), lean
+// (BVHV_WALK_LEAN=1: the one-texel walk without the flat-axis terms, the
+// K-th entry in a register; see vtkBVHVolumeQueryFS.glsl), cm
+// (RegionSizeByCost 1: the cost model picks the region size per TF; the
+// default on hardware GL since 2026-12-22), nocm (RegionSizeByCost 0: the
+// automatic size), wN (RegionSizeByCost 1, CostModelNodeWeight N/100), qN (BVHV_QUERY_END=N: 0 = BVH queries run to
 // g_terminatePointMax, the rule before 2026-12-19; 1 = to the ray's exit),
 // smp (Threading THREADING_VTK_SMP: the CPU passes on vtkSMPTools whatever
 // its backend; against base, what the own threads buy where it is Sequential).
@@ -57,11 +60,13 @@ bool parseVariant(const std::string& text, VariantSpec& v)
     else if (t == "noreq") { v.requery = 0; }
     else if (t == "req") { v.requery = 1; }
     else if (t == "vo") { v.viewOrder = true; }
+    else if (t == "lean") { v.lean = true; }
     else if (t == "walk") { v.walk = true; }
     else if (t == "empty") { v.empty = true; }
-    else if (t == "cm") { v.costModel = true; }
+    else if (t == "cm") { v.costModel = 1; }
+    else if (t == "nocm") { v.costModel = 0; }
     else if (t == "smp") { v.vtkSmp = true; }
-    else if (t.size() > 1 && t[0] == 'w') { v.costModel = true; v.nodeWeight = std::atof(num) / 100.0; }
+    else if (t.size() > 1 && t[0] == 'w') { v.costModel = 1; v.nodeWeight = std::atof(num) / 100.0; }
     else if (t.size() > 1 && t[0] == 'j') { v.jump = std::atoi(num); }
     else if (t.size() > 1 && t[0] == 'n') { v.layout = std::atoi(num); }
     else if (t.size() > 1 && t[0] == 'q') { v.queryEnd = std::atoi(num); }
@@ -130,6 +135,7 @@ void configure(vtkBVHVolumeMapper* m, const VariantSpec& v)
 {
   setProbe("BVHV_JUMP_MODE", v.jump);
   setProbe("BVHV_VIEW_ORDER", v.viewOrder ? 1 : -1);
+  setProbe("BVHV_WALK_LEAN", v.lean ? 1 : -1);
   setProbe("BVHV_NODE_LAYOUT", v.layout);
   setProbe("BVHV_QUERY_END", v.queryEnd);
   m->SetEmptySpaceSkipping(v.ess);
@@ -173,7 +179,7 @@ void printNotes(vtkBVHVolumeMapper* m, const VariantSpec& v)
       m->GetLastRegionGridTime(), static_cast<long long>(m->GetRegionGridBuilds()),
       m->GetThreadingDescription());
   }
-  if (v.costModel && m->GetSkippingActive())
+  if (m->GetLastRegionChoiceTime() > 0.0 && m->GetSkippingActive())
   {
     std::printf("(%s: the cost model chose %d^3 in %.1f ms; it estimated %.0f samples and "
                 "%.0f node visits for the first view; the renderer's region grid %.1f ms, "

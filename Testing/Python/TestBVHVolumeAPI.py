@@ -197,6 +197,10 @@ class Api(StentCase):
     def test_edit_counters(self):
         prop = make_property(self.lo, self.hi)
         m = bvhvolume.vtkBVHVolumeMapper()
+        # The automatic region size: the cost model (the default on hardware
+        # GL) builds its own grids and rebuilds its candidates per edit
+        # (test_region_size_by_cost counts those).
+        m.RegionSizeByCostOff()
         scene = Scene(m, self.image, prop)
         scene.render()
         c0 = counters(m)
@@ -278,6 +282,7 @@ class Api(StentCase):
         samples = {}
         for gap in (-1, 0, 40):
             m = bvhvolume.vtkBVHVolumeMapper()
+            m.RegionSizeByCostOff()  # one region size for every gap (the cost model's choice moves with it)
             m.SetIntervalMergeGap(gap)
             im = render(m, self.image, prop)
             self.assertTrue(m.GetSkippingActive(), m.GetSkippingStatus())
@@ -352,10 +357,30 @@ class Api(StentCase):
         prop = make_property(self.lo, self.hi)
         ref = render(vtkOpenGLGPUVolumeRayCastMapper(), self.image, prop)
         m = bvhvolume.vtkBVHVolumeMapper()
-        self.assertFalse(m.GetRegionSizeByCost())  # the default
-        self.assertAlmostEqual(m.GetCostModelNodeWeight(), 1.24)
+        # The defaults: -1, per renderer: on with node weight 3.48 on
+        # hardware GL (BVHV_GL_CLASS=hardware here), off on llvmpipe.
+        self.assertEqual(m.GetRegionSizeByCost(), -1)
+        self.assertEqual(m.GetCostModelNodeWeight(), -1.0)
+        hardware = os.environ.get("BVHV_GL_CLASS") == "hardware"
+        scene = Scene(m, self.image, prop)
+        self.assertEqual(max_diff(scene.render(), ref), 0)
+        self.assertTrue(m.GetSkippingActive(), m.GetSkippingStatus())
+        self.assertEqual(m.GetLastRegionChoiceTime() > 0.0, hardware)
+        default_size = m.GetEffectiveRegionSize()[0]
+        if not hardware:
+            self.assertEqual(default_size, 8)  # the automatic size on this volume
+        # Automatic weight = the class's fitted weight: the same choice and estimates.
+        w = bvhvolume.vtkBVHVolumeMapper()
+        w.RegionSizeByCostOn()
+        w.SetCostModelNodeWeight(3.48 if hardware else 1.24)
+        Scene(w, self.image, prop).render()
+        m.RegionSizeByCostOn()  # on llvmpipe: the first choice, with weight -1
+        Scene(m, self.image, prop).render()  # w's view (a Scene turns its camera once)
+        self.assertEqual(m.GetEffectiveRegionSize()[0], w.GetEffectiveRegionSize()[0])
+        self.assertEqual(m.GetEstimatedSamples(), w.GetEstimatedSamples())
+        self.assertEqual(m.GetEstimatedNodeVisits(), w.GetEstimatedNodeVisits())
         chosen = {}
-        for weight in (0.0, 1.24, 1000.0):
+        for weight in (0.0, 1.24, 3.48, 1000.0):
             m = bvhvolume.vtkBVHVolumeMapper()
             m.RegionSizeByCostOn()
             m.SetCostModelNodeWeight(weight)

@@ -28,7 +28,7 @@ add_test(NAME LosslessStepJumps
 set_tests_properties(LosslessStepJumps PROPERTIES LABELS rendering TIMEOUT 900
   ENVIRONMENT "BVHV_JUMP_MODE=0;BVHV_LOSSLESS_BOUND=0")
 # Every default a GPU gets (BVHV_GL_CLASS=hardware: jumps by additions,
-# in-loop re-collect), held to max diff 0, on three volumes.
+# in-loop re-collect, the region size by the cost model), held to max diff 0, on three volumes.
 add_test(NAME LosslessHardwareDefaults
   COMMAND TestLossless "--gtest_filter=*cthead*:*stent*:*frog*")
 set_tests_properties(LosslessHardwareDefaults PROPERTIES LABELS rendering TIMEOUT 900

@@ -95,29 +95,35 @@
                          label="Region Size By Cost"
                          command="SetRegionSizeByCost"
                          number_of_elements="1"
-                         default_values="0"
+                         default_values="-1"
                          panel_visibility="advanced">
-        <BooleanDomain name="bool" />
+        <EnumerationDomain name="enum">
+          <Entry value="-1" text="Automatic" />
+          <Entry value="0" text="Off" />
+          <Entry value="1" text="On" />
+        </EnumerationDomain>
         <Documentation>
           With Region Size 0: on every opacity or data change, try region
           edges 4, 8, 16 and 32, count on the CPU the samples and BVH node
           visits of 64 x 64 rays of the current view for each, and render
           the cheapest (samples + Cost Model Node Weight x nodes). Same
           image for any choice; costs host memory (a grid per candidate)
-          and tens of ms per opacity edit. Camera moves alone do not
-          re-choose.
+          and a few ms per opacity edit on a GPU workstation (tens of ms on
+          two cores). Camera moves alone do not re-choose. Automatic: on
+          for hardware OpenGL, off on llvmpipe/softpipe/SWR.
         </Documentation>
       </IntVectorProperty>
       <DoubleVectorProperty name="CostModelNodeWeight"
                             label="Cost Model Node Weight"
                             command="SetCostModelNodeWeight"
                             number_of_elements="1"
-                            default_values="1.24"
+                            default_values="-1"
                             panel_visibility="advanced">
-        <DoubleRangeDomain name="range" min="0" max="1000" />
+        <DoubleRangeDomain name="range" min="-1" max="1000" />
         <Documentation>
-          Cost of one BVH node visit in samples for Region Size By Cost
-          (1.24: fitted on llvmpipe; not yet fitted on a GPU).
+          Cost of one BVH node visit in samples for Region Size By Cost;
+          -1 (default): 3.48 on hardware OpenGL (fitted on an NVIDIA H100),
+          1.24 on software OpenGL (fitted on llvmpipe).
         </Documentation>
       </DoubleVectorProperty>
       <DoubleVectorProperty name="MaxActiveFraction"

@@ -59,8 +59,8 @@ public:
   double GetMaxEmptyFraction();
   void SetTightBoxes(bool value);
   bool GetTightBoxes();
-  void SetRegionSizeByCost(bool value);
-  bool GetRegionSizeByCost();
+  void SetRegionSizeByCost(int value);
+  int GetRegionSizeByCost();
   void SetCostModelNodeWeight(double value);
   double GetCostModelNodeWeight();
   void SetMaxActiveFraction(double value);

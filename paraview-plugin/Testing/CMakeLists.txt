@@ -46,7 +46,7 @@ bvhv_pv_test(bvhv_pv_compare_volume 300
   --out ${_out}/compare)
 
 # The same with the defaults a GPU gets (BVHV_GL_CLASS=hardware: jumps by
-# additions, in-loop re-collect; Testing/Rendering's LosslessHardwareDefaults).
+# additions, in-loop re-collect, the cost model; Testing/Rendering's LosslessHardwareDefaults).
 bvhv_pv_test(bvhv_pv_compare_volume_hardware_defaults 300
   ${BVHV_PVPYTHON} ${_py}/TestCompareVolume.py --plugin ${_plugin} ${_common}
   --out ${_out}/compare_hw)
@@ -58,33 +58,39 @@ bvhv_pv_test(bvhv_pv_vector_modes 300
   ${BVHV_PVPYTHON} ${_py}/TestVectorModes.py --plugin ${_plugin} ${_common}
   --out ${_out}/vector)
 
-# Transfer-function and setting edits from Python.
-bvhv_pv_test(bvhv_pv_tf_edit 300
-  ${BVHV_PVPYTHON} ${_py}/TestTransferFunctionEdit.py --plugin ${_plugin} ${_common}
-  --out ${_out}/tf_edit)
+# The next four, each also with the defaults a GPU gets (suffix
+# _hardware_defaults, BVHV_GL_CLASS=hardware: jumps by additions, in-loop
+# re-collect, the region size by the cost model).
+foreach(_hw "" _hardware_defaults)
+  # Transfer-function and setting edits from Python.
+  bvhv_pv_test(bvhv_pv_tf_edit${_hw} 300
+    ${BVHV_PVPYTHON} ${_py}/TestTransferFunctionEdit.py --plugin ${_plugin} ${_common}
+    --out ${_out}/tf_edit${_hw})
+  set(_tests bvhv_pv_tf_edit${_hw})
 
-# Statistics properties = a standalone vtkBVHVolumeMapper's figures.
-if(BVHV_WRAP_PYTHON)
-  bvhv_pv_test(bvhv_pv_statistics 300
-    ${BVHV_PVPYTHON} ${_py}/TestStatistics.py --plugin ${_plugin} ${_common}
-    --out ${_out}/statistics --bvhvolume-python "${CMAKE_BINARY_DIR}/${BVHV_PYTHON_DESTINATION}")
-endif()
-
-# BVHV_OVERRIDE_GPU_MAPPER=1: ParaView's own "Volume" renders with our mapper
-# (vtkBVHVolumeObjectFactory), image data and partitioned datasets.
-if(BVHV_WRAP_PYTHON)
-  bvhv_pv_test(bvhv_pv_override 300
-    ${BVHV_PVBATCH} ${_py}/TestOverride.py --plugin ${_plugin} ${_common}
-    --out ${_out}/override --bvhvolume-python "${CMAKE_BINARY_DIR}/${BVHV_PYTHON_DESTINATION}")
-  set_property(TEST bvhv_pv_override APPEND PROPERTY ENVIRONMENT "BVHV_OVERRIDE_GPU_MAPPER=1")
-endif()
-
-# "BVH Volume" on a vtkPartitionedDataSet of images = "Volume", each partition skipped.
-if(BVHV_WRAP_PYTHON)
-  bvhv_pv_test(bvhv_pv_partitioned 300
-    ${BVHV_PVBATCH} ${_py}/TestPartitioned.py --plugin ${_plugin} ${_common}
-    --out ${_out}/partitioned --bvhvolume-python "${CMAKE_BINARY_DIR}/${BVHV_PYTHON_DESTINATION}")
-endif()
+  if(BVHV_WRAP_PYTHON)
+    set(_pkg --bvhvolume-python "${CMAKE_BINARY_DIR}/${BVHV_PYTHON_DESTINATION}")
+    # Statistics properties = a standalone vtkBVHVolumeMapper's figures.
+    bvhv_pv_test(bvhv_pv_statistics${_hw} 300
+      ${BVHV_PVPYTHON} ${_py}/TestStatistics.py --plugin ${_plugin} ${_common}
+      --out ${_out}/statistics${_hw} ${_pkg})
+    # BVHV_OVERRIDE_GPU_MAPPER=1: ParaView's own "Volume" renders with our mapper
+    # (vtkBVHVolumeObjectFactory), image data and partitioned datasets.
+    bvhv_pv_test(bvhv_pv_override${_hw} 300
+      ${BVHV_PVBATCH} ${_py}/TestOverride.py --plugin ${_plugin} ${_common}
+      --out ${_out}/override${_hw} ${_pkg})
+    set_property(TEST bvhv_pv_override${_hw} APPEND PROPERTY ENVIRONMENT
+      "BVHV_OVERRIDE_GPU_MAPPER=1")
+    # "BVH Volume" on a vtkPartitionedDataSet of images = "Volume", each partition skipped.
+    bvhv_pv_test(bvhv_pv_partitioned${_hw} 300
+      ${BVHV_PVBATCH} ${_py}/TestPartitioned.py --plugin ${_plugin} ${_common}
+      --out ${_out}/partitioned${_hw} ${_pkg})
+    list(APPEND _tests bvhv_pv_statistics${_hw} bvhv_pv_override${_hw} bvhv_pv_partitioned${_hw})
+  endif()
+  if(_hw)
+    set_property(TEST ${_tests} APPEND PROPERTY ENVIRONMENT "BVHV_GL_CLASS=hardware")
+  endif()
+endforeach()
 
 # Distributed: mpirun -np 1|2 pvbatch (IceT), a 2-rank pvserver + pvpython;
 # --strict: 2-rank = 1-rank within 2/255 with FXAA off (see README).

@@ -106,17 +106,19 @@ c.check(sT["NumberOfRegions"] < s6["NumberOfRegions"] and sT["NumberOfClusters"]
         % (s6["NumberOfRegions"], sT["NumberOfRegions"], sT["NumberOfClusters"]))
 c.image_equal("TightBoxes off vs Volume", imgT, ref4)
 display.TightBoxes = 1
-c.check(display.RegionSizeByCost == 0, "RegionSizeByCost is off by default (%s)" % display.RegionSizeByCost)
+c.check(display.RegionSizeByCost == "Automatic" and display.CostModelNodeWeight == -1.0,
+        "RegionSizeByCost is Automatic (on for hardware GL) and the node weight per GL by default"
+        " (%s, %s)" % (display.RegionSizeByCost, display.CostModelNodeWeight))
 display.RegionSize = 0
-display.RegionSizeByCost = 1
+display.RegionSizeByCost = "On"
 display.CostModelNodeWeight = 1000.0  # node visits dominate: the largest candidate
 imgC, sC = render()
 print("RegionSizeByCost, node weight 1000:", T.format_stats(sC))
 c.check(list(sC["EffectiveRegionSize"]) == [32, 32, 32],
         "RegionSizeByCost with node weight 1000 picks 32^3 (%s)" % (sC["EffectiveRegionSize"],))
 c.image_equal("RegionSizeByCost vs Volume", imgC, ref4)
-display.RegionSizeByCost = 0
-display.CostModelNodeWeight = 1.24
+display.RegionSizeByCost = "Automatic"
+display.CostModelNodeWeight = -1.0
 display.RegionSize = 16
 display.IntervalsPerQuery = 4
 img8, _ = render()
