@@ -55,13 +55,13 @@ int queryEnd()
   const char* v = std::getenv("BVHV_QUERY_END");
   return v && std::atoi(v) == 0 ? 0 : 1;
 }
-// Benchmark probe BVHV_WALK_LEAN=1 (issue 7): one-texel nodes walked by
-// rays without a zero direction component skip the flat-axis terms of the
-// slab test and keep the K-th entry in a register (vtkBVHVolumeQueryFS).
+// Benchmark probe BVHV_WALK_LEAN=0 (issue 7): the one-texel walk of
+// before 2026-12-22, with the flat-axis terms of the slab test for every
+// ray and the K-th entry read from the list (vtkBVHVolumeQueryFS).
 int walkLean()
 {
   const char* v = std::getenv("BVHV_WALK_LEAN");
-  return v && std::atoi(v) == 1 ? 1 : 0;
+  return v && std::atoi(v) == 0 ? 0 : 1;
 }
 // Benchmark probe BVHV_RECT_CHECK=1 (issue 7, vtkRectilinearGrid input):
 // each sample also runs VTK's own coordinate walk, and the image shows the

@@ -251,16 +251,18 @@ float bvhKthEnter()
   return g_bvhLeafCount == BVH_K ? g_bvhLeaves[BVH_K - 1].x : 3.0e38;
 }
 
+// BVH_WALK_LEAN 1 (default; the probe BVHV_WALK_LEAN=0 turns it off): the
+// walk below for a ray with no zero direction component (almost every ray)
+// over one-texel nodes, without the flat-axis terms of the slab test (they
+// select the plain slab there: mix(x, y, false) is x, so the floats are the
+// same) and with the K-th entry kept in a register (bvhKthEnter reads the
+// list, which lives in memory because it is indexed at run time). The same
+// leaves, the same intervals, bit for bit; on an NVIDIA H200 7% faster
+// frames over four sparse volumes (gpu-opt-notes-2026-12-21.md).
 #ifndef BVH_WALK_LEAN
-#define BVH_WALK_LEAN 0
+#define BVH_WALK_LEAN 1
 #endif
 #if BVH_WALK_LEAN && BVH_NODE_LAYOUT == 1
-// The walk below for a ray with no zero direction component (almost every
-// ray), one-texel nodes: the slab test without the flat-axis terms (they
-// select the plain slab there: mix(x, y, false) is x, so the floats are the
-// same) and the K-th entry kept in a register (bvhKthEnter reads the list,
-// which lives in memory where it is indexed at run time). The same leaves,
-// the same intervals, bit for bit.
 void bvhFirstLeavesLean(vec3 o, vec3 invD, float t, float tmax, uint end)
 {
   float kth = 3.0e38;

@@ -13,8 +13,9 @@
 // (BVHV_NODE_LAYOUT=N: 1 = one-texel nodes, 2 = one-texel nodes and the
 // successor prefetch, see vtkBVHVolumeQueryFS.glsl), vo (BVHV_VIEW_ORDER=1:
 // the node array re-laid near child first for each view), lean
-// (BVHV_WALK_LEAN=1: the one-texel walk without the flat-axis terms, the
-// K-th entry in a register; see vtkBVHVolumeQueryFS.glsl), cm
+// (BVHV_WALK_LEAN=1: the default since 2026-12-22, the one-texel walk
+// without the flat-axis terms, the K-th entry in a register; see
+// vtkBVHVolumeQueryFS.glsl), nolean (BVHV_WALK_LEAN=0: the walk before), cm
 // (RegionSizeByCost 1: the cost model picks the region size per TF; the
 // default on hardware GL since 2026-12-22), nocm (RegionSizeByCost 0: the
 // automatic size), wN (RegionSizeByCost 1, CostModelNodeWeight N/100), qN (BVHV_QUERY_END=N: 0 = BVH queries run to
@@ -60,7 +61,8 @@ bool parseVariant(const std::string& text, VariantSpec& v)
     else if (t == "noreq") { v.requery = 0; }
     else if (t == "req") { v.requery = 1; }
     else if (t == "vo") { v.viewOrder = true; }
-    else if (t == "lean") { v.lean = true; }
+    else if (t == "lean") { v.lean = 1; }
+    else if (t == "nolean") { v.lean = 0; }
     else if (t == "walk") { v.walk = true; }
     else if (t == "empty") { v.empty = true; }
     else if (t == "cm") { v.costModel = 1; }
@@ -135,7 +137,7 @@ void configure(vtkBVHVolumeMapper* m, const VariantSpec& v)
 {
   setProbe("BVHV_JUMP_MODE", v.jump);
   setProbe("BVHV_VIEW_ORDER", v.viewOrder ? 1 : -1);
-  setProbe("BVHV_WALK_LEAN", v.lean ? 1 : -1);
+  setProbe("BVHV_WALK_LEAN", v.lean);
   setProbe("BVHV_NODE_LAYOUT", v.layout);
   setProbe("BVHV_QUERY_END", v.queryEnd);
   m->SetEmptySpaceSkipping(v.ess);
