@@ -253,7 +253,7 @@ float bvhKthEnter()
 
 // BVH_WALK_LEAN 1 (default; the probe BVHV_WALK_LEAN=0 turns it off): the
 // walk below for a ray with no zero direction component (almost every ray)
-// over one-texel nodes, without the flat-axis terms of the slab test (they
+// over one-texel nodes (layouts 1 and 2), without the flat-axis terms of the slab test (they
 // select the plain slab there: mix(x, y, false) is x, so the floats are the
 // same) and with the K-th entry kept in a register (bvhKthEnter reads the
 // list, which lives in memory because it is indexed at run time). The same
@@ -262,11 +262,14 @@ float bvhKthEnter()
 #ifndef BVH_WALK_LEAN
 #define BVH_WALK_LEAN 1
 #endif
-#if BVH_WALK_LEAN && BVH_NODE_LAYOUT == 1
+#if BVH_WALK_LEAN && BVH_NODE_LAYOUT != 0
 void bvhFirstLeavesLean(vec3 o, vec3 invD, float t, float tmax, uint end)
 {
   float kth = 3.0e38;
   uint i = 0u;
+#if BVH_NODE_LAYOUT == 2
+  uvec4 cur = bvhTexel(0);
+#endif
   while (i != end)
   {
     ++g_bvhNodesVisited;
@@ -274,7 +277,14 @@ void bvhFirstLeavesLean(vec3 o, vec3 invD, float t, float tmax, uint end)
     vec3 hi;
     bool leaf;
     uint skip;
+#if BVH_NODE_LAYOUT == 2
+    // Both successors, fetched before the test (as in the walk below).
+    bvhDecodeCompact(cur, lo, hi, leaf, skip);
+    uvec4 down = bvhTexel(int(min(i + 1u, end - 1u)));
+    uvec4 over = bvhTexel(int(min(skip, end - 1u)));
+#else
     bvhDecodeCompact(bvhTexel(int(i)), lo, hi, leaf, skip);
+#endif
     vec3 t0 = (lo - o) * invD;
     vec3 t1 = (hi - o) * invD;
     vec3 tn = min(t0, t1);
@@ -287,7 +297,11 @@ void bvhFirstLeavesLean(vec3 o, vec3 invD, float t, float tmax, uint end)
       bvhInsertLeaf(vec2(enter, exit));
       kth = bvhKthEnter();
     }
-    i = (entered && !leaf) ? i + 1u : skip;
+    bool descend = entered && !leaf;
+    i = descend ? i + 1u : skip;
+#if BVH_NODE_LAYOUT == 2
+    cur = descend ? down : over;
+#endif
   }
 }
 #endif
@@ -305,7 +319,7 @@ void bvhFirstLeaves(vec3 o, vec3 d, float t, float tmax)
   // or jump over it (its skip index).
   uint end = bvhNodeCount();
   uint i = 0u;
-#if BVH_WALK_LEAN && BVH_NODE_LAYOUT == 1
+#if BVH_WALK_LEAN && BVH_NODE_LAYOUT != 0
   if (!any(flatAxis))
   {
     bvhFirstLeavesLean(o, invD, t, tmax, end);
