@@ -73,8 +73,11 @@ simple.Render(view)
 s16 = T.stats(display)
 print("Region Size 16:", T.format_stats(s16))
 c.check(list(s16["EffectiveRegionSize"]) == [16, 16, 16], "region size %s" % s16["EffectiveRegionSize"])
-c.check(s16["NumberOfRegions"] < s["NumberOfRegions"], "fewer regions at 16 (%s < %s)"
-        % (s16["NumberOfRegions"], s["NumberOfRegions"]))
+# The default size: 8 here, or the cost model's choice (hardware GL).
+before = s["EffectiveRegionSize"][0]
+c.check(before == 16 or (s16["NumberOfRegions"] < s["NumberOfRegions"]) == (before < 16),
+        "regions at 16 against %d^3: %s against %s" % (before, s16["NumberOfRegions"],
+                                                       s["NumberOfRegions"]))
 display.RegionSize = 0
 
 # An opacity edit: the partitions' passes rerun; still the stock image.

@@ -41,9 +41,13 @@ print("TF2 (bone, 35%..45%):", T.format_stats(s2))
 mx, mean, frac = T.diff(img1, img2)
 c.check(mx > 50 and frac > 0.05, "opacity edit changes the image (max |diff| %d, %.1f%% of pixels)"
         % (mx, 100 * frac))
-c.check(s2["NumberOfActiveRegions"] < s1["NumberOfActiveRegions"],
-        "opacity edit changes the statistics: active regions %d -> %d"
-        % (s1["NumberOfActiveRegions"], s2["NumberOfActiveRegions"]))
+# As a fraction: with the cost model (hardware GL's default) the region
+# size may change with the edit (a grid of another size).
+c.check(s2["NumberOfActiveRegions"] / s2["NumberOfRegions"]
+        < s1["NumberOfActiveRegions"] / s1["NumberOfRegions"],
+        "opacity edit changes the statistics: active regions %d of %d -> %d of %d"
+        % (s1["NumberOfActiveRegions"], s1["NumberOfRegions"],
+           s2["NumberOfActiveRegions"], s2["NumberOfRegions"]))
 c.check(s2["NumberOfClusters"] != s1["NumberOfClusters"],
         "clusters %d -> %d" % (s1["NumberOfClusters"], s2["NumberOfClusters"]))
 c.check(s2["ActivityPasses"] > s1["ActivityPasses"] and s2["ClusteringPasses"] > s1["ClusteringPasses"],
