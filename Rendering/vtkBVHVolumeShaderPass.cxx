@@ -57,11 +57,14 @@ int queryEnd()
 }
 // Benchmark probe BVHV_WALK_LEAN=0 (issue 7): the one-texel walk of
 // before 2026-12-22, with the flat-axis terms of the slab test for every
-// ray and the K-th entry read from the list (vtkBVHVolumeQueryFS).
+// ray and the K-th entry read from the list (vtkBVHVolumeQueryFS); 2: the
+// lean walk but with the K-th entry read from the list at every node (which
+// of the two changes the time came from).
 int walkLean()
 {
   const char* v = std::getenv("BVHV_WALK_LEAN");
-  return v && std::atoi(v) == 0 ? 0 : 1;
+  const int mode = v ? std::atoi(v) : 1;
+  return mode == 0 || mode == 2 ? mode : 1;
 }
 // Benchmark probe BVHV_RECT_CHECK=1 (issue 7, vtkRectilinearGrid input):
 // each sample also runs VTK's own coordinate walk, and the image shows the

@@ -291,6 +291,9 @@ void bvhFirstLeavesLean(vec3 o, vec3 invD, float t, float tmax, uint end)
     vec3 tf = max(t0, t1);
     float enter = max(t, max(tn.x, max(tn.y, tn.z)));
     float exit = min(tmax, min(tf.x, min(tf.y, tf.z)));
+#if BVH_WALK_LEAN == 2
+    kth = bvhKthEnter(); // probe BVHV_WALK_LEAN=2: the list's K-th entry, read per node
+#endif
     bool entered = enter < exit && !any(greaterThan(lo, hi)) && enter < kth;
     if (entered && leaf)
     {

@@ -15,7 +15,8 @@
 // the node array re-laid near child first for each view), lean
 // (BVHV_WALK_LEAN=1: the default since 2026-12-22, the one-texel walk
 // without the flat-axis terms, the K-th entry in a register; see
-// vtkBVHVolumeQueryFS.glsl), nolean (BVHV_WALK_LEAN=0: the walk before), cm
+// vtkBVHVolumeQueryFS.glsl), nolean (BVHV_WALK_LEAN=0: the walk before),
+// lean2 (BVHV_WALK_LEAN=2: lean, but the K-th entry read per node), cm
 // (RegionSizeByCost 1: the cost model picks the region size per TF; the
 // default on hardware GL since 2026-12-22), nocm (RegionSizeByCost 0: the
 // automatic size), wN (RegionSizeByCost 1, CostModelNodeWeight N/100), qN (BVHV_QUERY_END=N: 0 = BVH queries run to
@@ -63,6 +64,7 @@ bool parseVariant(const std::string& text, VariantSpec& v)
     else if (t == "vo") { v.viewOrder = true; }
     else if (t == "lean") { v.lean = 1; }
     else if (t == "nolean") { v.lean = 0; }
+    else if (t == "lean2") { v.lean = 2; }
     else if (t == "walk") { v.walk = true; }
     else if (t == "empty") { v.empty = true; }
     else if (t == "cm") { v.costModel = 1; }
