@@ -35,8 +35,9 @@ namespace rendering
 {
 
 /// CostModelNodeWeight's per-renderer defaults (samples per BVH node visit):
-/// fitted on an NVIDIA H100 at 1024^2 (gpu-opt-notes-2026-12-21.md) and on
-/// llvmpipe at 384^2 (gpu-opt-notes-2026-12-18.md), five real volumes each.
+/// fitted on an NVIDIA H100 at 1024^2 (gpu-opt-notes-2026-12-21.md; the
+/// lean walk's refit, 1.43, picks sizes of equal time) and on llvmpipe at
+/// 384^2 (gpu-opt-notes-2026-12-18.md), five real volumes each.
 constexpr double kNodeWeightHardwareGL = 3.48;
 constexpr double kNodeWeightSoftwareGL = 1.24;
 

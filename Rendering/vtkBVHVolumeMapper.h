@@ -120,8 +120,11 @@ public:
   void RegionSizeByCostOn() { this->SetRegionSizeByCost(1); }
   void RegionSizeByCostOff() { this->SetRegionSizeByCost(0); }
   /// Cost of one BVH node visit in samples, 0..1000, or -1 (default): 3.48
-  /// on hardware GL (fitted on an NVIDIA H100, 2026-12-21) and 1.24 on
-  /// software GL (fitted on llvmpipe, five real volumes, issue 7's notes).
+  /// on hardware GL (fitted on an NVIDIA H100, 2026-12-21, with the walk of
+  /// then; a refit on an H200 with the lean walk of 2026-12-22 gave 1.43,
+  /// which picks 4^3 on two more volumes for equal time over 1024^2 and
+  /// 2048^2 windows, so 3.48 stayed) and 1.24 on software GL (fitted on
+  /// llvmpipe, five real volumes, issue 7's notes).
   vtkSetClampMacro(CostModelNodeWeight, double, -1.0, 1000.0);
   vtkGetMacro(CostModelNodeWeight, double);
   /// Milliseconds of the last choice (all candidates' passes and counts).
