@@ -253,12 +253,14 @@ float bvhKthEnter()
 
 // BVH_WALK_LEAN 1 (default; the probe BVHV_WALK_LEAN=0 turns it off): the
 // walk below for a ray with no zero direction component (almost every ray)
-// over one-texel nodes (layouts 1 and 2), without the flat-axis terms of the slab test (they
-// select the plain slab there: mix(x, y, false) is x, so the floats are the
-// same) and with the K-th entry kept in a register (bvhKthEnter reads the
-// list, which lives in memory because it is indexed at run time). The same
-// leaves, the same intervals, bit for bit; on an NVIDIA H200 7% faster
-// frames over four sparse volumes (gpu-opt-notes-2026-12-21.md).
+// over one-texel nodes (layouts 1 and 2), without the flat-axis terms of
+// the slab test (they select the plain slab there: mix(x, y, false) is x,
+// so the floats are the same) and with the K-th entry kept in a register
+// (bvhKthEnter reads the list, which lives in memory because it is indexed
+// at run time). The same leaves, the same intervals, bit for bit; on an
+// NVIDIA H200 7% faster frames over four sparse volumes
+// (gpu-opt-notes-2026-12-21.md). BVH_WALK_LEAN 2 (probe): the K-th entry
+// read from the list at every node.
 #ifndef BVH_WALK_LEAN
 #define BVH_WALK_LEAN 1
 #endif
