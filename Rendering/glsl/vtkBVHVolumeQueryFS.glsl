@@ -259,8 +259,8 @@ float bvhKthEnter()
 // (bvhKthEnter reads the list, which lives in memory because it is indexed
 // at run time). The same leaves, the same intervals, bit for bit; on an
 // NVIDIA H200 7% faster frames over four sparse volumes
-// (gpu-opt-notes-2026-12-21.md). BVH_WALK_LEAN 2 (probe): the K-th entry
-// read from the list at every node.
+// (gpu-opt-notes-2026-12-21.md), all of it from the slab test: BVH_WALK_LEAN
+// 2 (probe: the K-th entry read from the list at every node) is as fast.
 #ifndef BVH_WALK_LEAN
 #define BVH_WALK_LEAN 1
 #endif
