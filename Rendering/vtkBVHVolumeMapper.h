@@ -119,7 +119,8 @@ public:
   vtkGetMacro(RegionSizeByCost, int);
   void RegionSizeByCostOn() { this->SetRegionSizeByCost(1); }
   void RegionSizeByCostOff() { this->SetRegionSizeByCost(0); }
-  /// Cost of one BVH node visit in samples, 0..1000, or -1 (default): 3.48
+  /// Cost of one BVH node visit in samples, 0..1000, or negative (default
+  /// -1) for the weight fitted for the renderer's class of GL: 3.48
   /// on hardware GL (fitted on an NVIDIA H100, 2026-12-21, with the walk of
   /// then; a refit on an H200 with the lean walk of 2026-12-22 gave 1.43,
   /// which picks 4^3 on two more volumes for equal time over 1024^2 and
