@@ -19,8 +19,9 @@
 // lean2 (BVHV_WALK_LEAN=2: lean, but the K-th entry read per node), cm
 // (RegionSizeByCost 1: the cost model picks the region size per TF; the
 // default on hardware GL since 2026-12-22), nocm (RegionSizeByCost 0: the
-// automatic size), wN (RegionSizeByCost 1, CostModelNodeWeight N/100), qN (BVHV_QUERY_END=N: 0 = BVH queries run to
-// g_terminatePointMax, the rule before 2026-12-19; 1 = to the ray's exit),
+// automatic size), wN (RegionSizeByCost 1, CostModelNodeWeight N/100), qN
+// (BVHV_QUERY_END=N: 0 = BVH queries run to g_terminatePointMax, the rule
+// before 2026-12-19; 1 = to the ray's exit),
 // smp (Threading THREADING_VTK_SMP: the CPU passes on vtkSMPTools whatever
 // its backend; against base, what the own threads buy where it is Sequential).
 // With counts, the stock row carries the stock loop's samples and the
