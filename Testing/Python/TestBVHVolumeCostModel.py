@@ -1,0 +1,110 @@
+# SPDX-License-Identifier: BSD-3-Clause
+"""Python tests of vtkBVHVolumeMapper's region-size cost model
+(RegionSizeByCost, CostModelNodeWeight): its per-renderer defaults, that
+the image is the stock one for any size it picks, that its CPU counts match
+the shader's, and when it chooses again. Split from TestBVHVolumeAPI.py,
+whose helpers it uses.
+
+Run with the VTK the module was built against, e.g.
+  PYTHONPATH=build/vtk92/python xvfb-run -a /usr/bin/python3 Testing/Python/TestBVHVolumeCostModel.py
+BVHV_GL_CLASS=hardware checks the defaults a GPU gets (CTest's
+Python.CostModel.HardwareDefaults).
+"""
+import os
+import sys
+import unittest
+
+from vtkmodules.vtkRenderingVolumeOpenGL2 import vtkOpenGLGPUVolumeRayCastMapper
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from TestBVHVolumeAPI import (Scene, StentCase, bvhvolume, make_property,  # noqa: E402
+                              max_diff, pixel_counts, render)
+
+
+class CostModel(StentCase):
+    def test_region_size_by_cost(self):
+        # The cost model (RegionSizeByCost): the image is the stock one for
+        # whatever size it picks; its CPU counts match the shader's exact
+        # diagnostic counts for that size; the node weight moves the choice
+        # the way it must (0: fewest samples, the smallest candidate on this
+        # sparse volume; 1000: fewest nodes, the largest); it re-chooses on a
+        # TF edit, not on a re-render or a camera move; RegionSize > 0 wins.
+        prop = make_property(self.lo, self.hi)
+        ref = render(vtkOpenGLGPUVolumeRayCastMapper(), self.image, prop)
+        m = bvhvolume.vtkBVHVolumeMapper()
+        # The defaults: -1, per renderer: on with node weight 3.48 on
+        # hardware GL (BVHV_GL_CLASS=hardware here), off on llvmpipe.
+        self.assertEqual(m.GetRegionSizeByCost(), -1)
+        self.assertEqual(m.GetCostModelNodeWeight(), -1.0)
+        hardware = os.environ.get("BVHV_GL_CLASS") == "hardware"
+        scene = Scene(m, self.image, prop)
+        self.assertEqual(max_diff(scene.render(), ref), 0)
+        self.assertTrue(m.GetSkippingActive(), m.GetSkippingStatus())
+        self.assertEqual(m.GetLastRegionChoiceTime() > 0.0, hardware)
+        default_size = m.GetEffectiveRegionSize()[0]
+        if not hardware:
+            self.assertEqual(default_size, 8)  # the automatic size on this volume
+        # Automatic weight = the class's fitted weight: the same choice and estimates.
+        w = bvhvolume.vtkBVHVolumeMapper()
+        w.RegionSizeByCostOn()
+        w.SetCostModelNodeWeight(3.48 if hardware else 1.24)
+        Scene(w, self.image, prop).render()
+        m.RegionSizeByCostOn()  # on llvmpipe: the first choice, with weight -1
+        Scene(m, self.image, prop).render()  # w's view (a Scene turns its camera once)
+        self.assertEqual(m.GetEffectiveRegionSize()[0], w.GetEffectiveRegionSize()[0])
+        self.assertEqual(m.GetEstimatedSamples(), w.GetEstimatedSamples())
+        self.assertEqual(m.GetEstimatedNodeVisits(), w.GetEstimatedNodeVisits())
+        chosen = {}
+        for weight in (0.0, 1.24, 3.48, 1000.0):
+            m = bvhvolume.vtkBVHVolumeMapper()
+            m.RegionSizeByCostOn()
+            m.SetCostModelNodeWeight(weight)
+            scene = Scene(m, self.image, prop)
+            im = scene.render()
+            self.assertTrue(m.GetSkippingActive(), m.GetSkippingStatus())
+            self.assertEqual(max_diff(im, ref), 0, "node weight %g" % weight)
+            size = m.GetEffectiveRegionSize()[0]
+            self.assertIn(size, (4, 8, 16, 32))
+            self.assertGreater(m.GetLastRegionChoiceTime(), 0.0)
+            # The chosen size's grid is the cost model's, not built again.
+            self.assertEqual(m.GetRegionGridBuilds(), 0)
+            samples = sum(pixel_counts(m, self.image, prop, m.DIAGNOSTIC_SAMPLES))
+            nodes = sum(pixel_counts(m, self.image, prop, m.DIAGNOSTIC_BVH_NODES))
+            est_s, est_n = m.GetEstimatedSamples(), m.GetEstimatedNodeVisits()
+            print("node weight %g: %d^3 in %.1f ms; samples %.0f estimated, %d exact; nodes %.0f "
+                  "estimated, %d exact" % (weight, size, m.GetLastRegionChoiceTime(), est_s,
+                                           samples, est_n, nodes))
+            self.assertLess(abs(est_s - samples), 0.05 * samples)
+            # Within 5% (measured 0.3-0.7%): before the shader's queries
+            # stopped at the volume's exit they walked on to the far plane
+            # through the widened boundary boxes, 6-10% more nodes here.
+            self.assertLess(abs(est_n - nodes), 0.05 * nodes)
+            chosen[weight] = size
+        self.assertEqual(chosen[0.0], 4)
+        self.assertEqual(chosen[1000.0], 32)
+        # No new choice on a re-render, a camera move or a colour edit; one on an opacity edit.
+        t = m.GetLastRegionChoiceTime()
+        grids = m.GetRegionGridBuilds()
+        scene.camera.Azimuth(40)
+        scene.render()
+        prop.GetRGBTransferFunction().AddRGBPoint(0.5 * (self.lo + self.hi), 1.0, 0.0, 0.0)
+        scene.render()
+        self.assertEqual(m.GetLastRegionChoiceTime(), t)
+        self.assertEqual(m.GetRegionGridBuilds(), grids)
+        prop.GetScalarOpacity().AddPoint(self.lo + 0.2 * (self.hi - self.lo), 0.0)
+        m.SetCostModelNodeWeight(0.0)
+        scene.render()
+        self.assertNotEqual(m.GetLastRegionChoiceTime(), t)
+        self.assertEqual(m.GetEffectiveRegionSize()[0], 4)
+        self.assertEqual(m.GetRegionGridBuilds(), 0)  # 32^3 -> 4^3: the chooser's grid
+        self.assertEqual(max_diff(render(m, self.image, prop),
+                                  render(vtkOpenGLGPUVolumeRayCastMapper(), self.image, prop)), 0)
+        # A fixed RegionSize is kept, and the candidates' grids are released.
+        host = m.GetHostMemoryBytes()
+        m.SetRegionSize(16)
+        scene.render()
+        self.assertEqual(m.GetEffectiveRegionSize()[0], 16)
+        self.assertLess(m.GetHostMemoryBytes(), host / 2)
+
+if __name__ == "__main__":
+    unittest.main(verbosity=2)
