@@ -321,9 +321,11 @@ bool vtkBVHVolumeMapper::UploadNodes(vtkRenderer* ren, vtkVolume* vol, vtkImageD
   {
     eye = bvhv::rendering::eyeInVoxels(ren, vol, input);
   }
+  const glm::vec3 gridMax(static_cast<float>(in.GridDims[0] - 1),
+    static_cast<float>(in.GridDims[1] - 1), static_cast<float>(in.GridDims[2] - 1));
   const bvhv::rendering::NodeTextures::Result nodes = in.Textures.update(context, vol,
     in.Skipper.bvh(), in.Skipper.build(), bvhv::rendering::nodeLayoutProbe(),
-    viewOrder ? &eye : nullptr, in.Rectilinear ? &in.Axes : nullptr);
+    viewOrder ? &eye : nullptr, in.Rectilinear ? &in.Axes : nullptr, gridMax);
   in.NodeTexture = nodes.texture;
   if (!nodes.texture)
   {

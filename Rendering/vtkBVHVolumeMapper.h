@@ -306,8 +306,9 @@ public:
   /// The node texture's layout the last render used: 1 (default) = one
   /// RGBA32UI texel per node (16-bit bounds); 0 = two texels per node, used
   /// when a bound is past 65535; 2 = one texel, and the walk also fetches a
-  /// node's successors before testing it. The benchmark probe
-  /// BVHV_NODE_LAYOUT (0-2) overrides the default. Same samples, same image.
+  /// node's successors before testing it; 3 = two texels of float bounds
+  /// widened on the CPU. The benchmark probe BVHV_NODE_LAYOUT (0-3)
+  /// overrides the default. Same samples, same image.
   vtkGetMacro(NodeLayoutActive, int);
   /// How the last render's exact jumps were coded: 3 (default on software GL
   /// with GL_ARB_shader_bit_encoding) = jumps of 32+ steps in whole-binade

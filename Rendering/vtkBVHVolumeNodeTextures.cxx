@@ -13,6 +13,7 @@
 
 #include <algorithm>
 #include <cstdlib>
+#include <cstring>
 #include <vector>
 
 namespace bvhv
@@ -29,7 +30,34 @@ constexpr int kNodeTextureWidth = 1 << kNodeTextureWidthLog2; // texels per row
 int nodeLayoutProbe()
 {
   const char* v = std::getenv("BVHV_NODE_LAYOUT");
-  return v ? std::max(0, std::min(2, std::atoi(v))) : 1;
+  return v ? std::max(0, std::min(3, std::atoi(v))) : 1;
+}
+
+namespace
+{
+std::uint32_t floatBits(float f)
+{
+  std::uint32_t u;
+  std::memcpy(&u, &f, sizeof u);
+  return u;
+}
+} // namespace
+
+void widenNodeBounds(const glm::vec3& gridMax, float margin, std::vector<GpuBvhNode>& nodes)
+{
+  for (GpuBvhNode& n : nodes)
+  {
+    for (int a = 0; a < 3; ++a)
+    {
+      // bvhWiden: vec3(ilo) - margin, -BVH_OUTSIDE where ilo == 0 (the
+      // renderer's grid is always there); vec3(ihi) + margin, +BVH_OUTSIDE
+      // where vec3(ihi) >= gridMax. One rounding each, as on the GPU.
+      const float lo = static_cast<float>(n.lo[a]);
+      const float hi = static_cast<float>(n.hi[a]);
+      n.lo[a] = floatBits(n.lo[a] == 0u ? -kNodeOutside : lo - margin);
+      n.hi[a] = floatBits(hi >= gridMax[a] ? kNodeOutside : hi + margin);
+    }
+  }
 }
 
 bool viewOrderProbe()
@@ -64,7 +92,7 @@ glm::vec3 eyeInVoxels(vtkRenderer* ren, vtkVolume* vol, vtkImageData* input)
 
 NodeTextures::Result NodeTextures::update(vtkOpenGLRenderWindow* context, const void* owner,
   const LinearBvh& built, unsigned long long build, int layoutWanted, const glm::vec3* eye,
-  const AxisCoordinates* axes)
+  const AxisCoordinates* axes, glm::vec3 gridMax)
 {
   const std::pair<vtkWindow*, const void*> key(context, owner);
   Slot& slot = this->Slots[key];
@@ -83,10 +111,15 @@ NodeTextures::Result NodeTextures::update(vtkOpenGLRenderWindow* context, const 
   }
   const auto& nodes = tree->nodes;
   Result r;
-  r.layout = !axes && layoutWanted != 0 && compactRepresentable(nodes) ? layoutWanted : 0;
+  const bool wide = !axes && layoutWanted == 3; // widened float bounds
+  r.layout = wide || (!axes && layoutWanted != 0 && layoutWanted != 3 &&
+                       compactRepresentable(nodes))
+    ? layoutWanted
+    : 0;
   r.texture = slot.Texture;
   if (slot.Texture && slot.Build == build && slot.Layout == r.layout && slot.OrderKey == orderKey &&
-    slot.Mapped == (axes != nullptr) && (!axes || slot.Axes == *axes))
+    slot.Mapped == (axes != nullptr) && (!axes || slot.Axes == *axes) &&
+    (!wide || slot.GridMax == gridMax))
   {
     return r;
   }
@@ -95,31 +128,37 @@ NodeTextures::Result NodeTextures::update(vtkOpenGLRenderWindow* context, const 
   {
     mapNodeBounds(*axes, upload);
   }
+  if (wide)
+  {
+    widenNodeBounds(gridMax, kNodeMargin, upload);
+  }
   if (upload.empty())
   {
     // Nothing active: one leaf no ray can enter (lo > hi on every axis;
-    // mapped bounds are floats: 1 > -1).
+    // mapped bounds are floats: 1 > -1; layout 3, whose walk has no lo > hi
+    // check: a point box far outside, entered by no ray, enter < exit never
+    // holding on it).
     GpuBvhNode none{};
-    const std::uint32_t above = axes ? 0x3F800000u : 0x7FFFFFFFu;
-    const std::uint32_t below = axes ? 0xBF800000u : 0u;
+    const std::uint32_t above = wide ? floatBits(-1.0e30f) : axes ? 0x3F800000u : 0x7FFFFFFFu;
+    const std::uint32_t below = wide ? floatBits(-1.0e30f) : axes ? 0xBF800000u : 0u;
     none.lo[0] = none.lo[1] = none.lo[2] = above;
     none.hi[0] = none.hi[1] = none.hi[2] = below;
     none.link = kLeafLink;
     none.payload = 1; // skip index = node count
     upload.push_back(none);
   }
-  const int perNode = r.layout == 0 ? 2 : 1; // texels
+  const int perNode = r.layout == 0 || r.layout == 3 ? 2 : 1; // texels
   const int texels = static_cast<int>(upload.size()) * perNode;
   const int width = kNodeTextureWidth; // fixed: the shader indexes with shifts
   const int height = (texels + width - 1) / width;
   upload.resize(static_cast<std::size_t>(width) * height / perNode); // whole rows
   std::vector<CompactBvhNode> compact;
-  if (r.layout != 0)
+  if (perNode == 1)
   {
     compact = packCompactNodes(upload); // the placeholder saturates, still empty
   }
-  void* texelData = r.layout == 0 ? static_cast<void*>(upload.data())
-                                  : static_cast<void*>(compact.data());
+  void* texelData = perNode == 2 ? static_cast<void*>(upload.data())
+                                 : static_cast<void*>(compact.data());
   if (!slot.Texture)
   {
     slot.Texture = vtkSmartPointer<vtkTextureObject>::New();
@@ -147,6 +186,7 @@ NodeTextures::Result NodeTextures::update(vtkOpenGLRenderWindow* context, const 
   slot.OrderKey = orderKey;
   slot.Mapped = axes != nullptr;
   slot.Axes = axes ? *axes : AxisCoordinates();
+  slot.GridMax = gridMax;
   r.texture = t;
   r.uploaded = true;
   return r;

@@ -13,8 +13,9 @@
  * - BVHV_NODE_LAYOUT (0, 1 default, 2): the shader's BVH_NODE_LAYOUT. 0 = two
  *   texels per node (bvhv::GpuBvhNode); 1 = one texel (bvhv::packCompactNodes,
  *   16-bit bounds); 2 = one texel, and the walk fetches both successors of a
- *   node before testing it. 1 and 2 fall back to 0 when a bound does not fit
- *   16 bits.
+ *   node before testing it; 3 = two texels holding the widened float bounds
+ *   (widenNodeBounds), nothing to decode in the shader. 1 and 2 fall back to
+ *   0 when a bound does not fit 16 bits; a rectilinear grid's tree is 0.
  * - BVHV_VIEW_ORDER=1: the array re-laid near child first for the camera's
  *   eye (bvhv::orderForEye), re-uploaded when the order changes.
  * Every layout and order walks to the same leaves and samples.
@@ -34,6 +35,7 @@
 #include <map>
 #include <string>
 #include <utility>
+#include <vector>
 
 class vtkImageData;
 class vtkOpenGLRenderWindow;
@@ -47,8 +49,18 @@ namespace bvhv
 namespace rendering
 {
 
-/// BVHV_NODE_LAYOUT (0..2; 1, the default, when unset).
+/// BVHV_NODE_LAYOUT (0..3; 1, the default, when unset).
 int nodeLayoutProbe();
+
+/// The widening every node gets (vtkBVHVolumeQueryFS.glsl bvhWiden): faces
+/// at 0 and at or beyond gridMax (the last voxel index per axis) move out to
+/// +-kNodeOutside, every other face out by margin.
+constexpr float kNodeMargin = 1.0f / 64.0f; // the shader's in_bvhMargin
+constexpr float kNodeOutside = 1.0e6f;     // its BVH_OUTSIDE
+/// `nodes` (voxel-index bounds) with each bound replaced by the float bits of
+/// bvhWiden's result, computed with the same float operations (so the shader
+/// of layout 3 sees the same floats bit for bit).
+void widenNodeBounds(const glm::vec3& gridMax, float margin, std::vector<GpuBvhNode>& nodes);
 /// BVHV_VIEW_ORDER > 0.
 bool viewOrderProbe();
 /// The camera's eye in the input's voxel index space; for a parallel
@@ -71,9 +83,10 @@ public:
   /// (falls back to 0 when the bounds do not fit), near child first for
   /// `eye` when it is given. With `axes` (a vtkRectilinearGrid's), the
   /// bounds are mapped to its coordinates (mapNodeBounds, layout 0).
+  /// Layout 3 widens for `gridMax` (the input's last voxel index per axis).
   Result update(vtkOpenGLRenderWindow* context, const void* owner, const LinearBvh& tree,
     unsigned long long build, int layout, const glm::vec3* eye,
-    const AxisCoordinates* axes = nullptr);
+    const AxisCoordinates* axes = nullptr, glm::vec3 gridMax = glm::vec3(0.0f));
 
   /// Releases `window`'s textures (VTK calls ReleaseGraphicsResources per
   /// window); true when `current` was one of them, so the caller can drop
@@ -95,6 +108,7 @@ private:
     std::uint64_t OrderKey = 0; // which child order it holds (0: the built one)
     bool Mapped = false;        // bounds mapped to Axes (a rectilinear grid's)
     AxisCoordinates Axes;
+    glm::vec3 GridMax{ 0.0f };  // what layout 3's bounds were widened for
   };
   std::map<std::pair<vtkWindow*, const void*>, Slot> Slots;
 };

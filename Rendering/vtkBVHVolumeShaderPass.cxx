@@ -66,6 +66,14 @@ int walkLean()
   const int mode = v ? std::atoi(v) : 1;
   return mode == 0 || mode == 2 ? mode : 1;
 }
+// Benchmark probe BVHV_SLAB_FMA=1 (issue 7): the lean walk's slab planes as
+// lo * invD - o * invD, fused multiply-adds (vtkBVHVolumeQueryFS); not bit
+// for bit the CPU reference's planes.
+bool slabFma()
+{
+  const char* v = std::getenv("BVHV_SLAB_FMA");
+  return v && std::atoi(v) == 1;
+}
 // Benchmark probe BVHV_RECT_CHECK=1 (issue 7, vtkRectilinearGrid input):
 // each sample also runs VTK's own coordinate walk, and the image shows the
 // first sample per ray where the two lookups disagree (an encoding, not a
@@ -284,6 +292,7 @@ bool vtkBVHVolumeShaderPass::PreReplaceShaderValues(std::string&, std::string&,
       "\n#define BVH_RECTILINEAR " + (this->Rectilinear ? "1" : "0") +
       "\n#define BVH_QUERY_END " + std::to_string(queryEnd()) +
       "\n#define BVH_WALK_LEAN " + std::to_string(walkLean()) +
+      "\n#define BVH_SLAB_FMA " + (slabFma() ? "1" : "0") +
       "\n#define BVH_RECT_CHECK " + (this->Rectilinear && rectilinearCheck() ? "1" : "0") + "\n" +
       vtkBVHVolumeQueryFS + "\n" + vtkBVHVolumeDecFS +
       (this->Rectilinear ? std::string("\n") + vtkBVHVolumeRectilinearFS : std::string());
@@ -333,13 +342,13 @@ bool vtkBVHVolumeShaderPass::PostReplaceShaderValues(std::string&, std::string&,
   // version block VTK puts in place of this tag (preprocessor lines only).
   // VTK's shaders are #version 150, where the float/uint bit casts need
   // GL_ARB_shader_bit_encoding: the binade-run jumps use them, and so does
-  // the rectilinear node read (bounds stored as float bits), whatever the
-  // jump coding. (Until 2026-12-21 the directive came only with the jumps;
+  // the rectilinear and layout-3 node reads (bounds stored as float bits),
+  // whatever the jump coding. (Until 2026-12-21 the directive came only with the jumps;
   // with additions, the hardware-GL default since then, the rectilinear
   // shader failed to compile on an H100.)
   const bool exactJumps = (this->JumpMode == 2 || this->JumpMode == 3) && this->ExactPositions;
   std::string extensions;
-  if (exactJumps || this->Rectilinear)
+  if (exactJumps || this->Rectilinear || this->NodeLayout == 3)
   {
     extensions += "#extension GL_ARB_shader_bit_encoding : enable\n";
   }

@@ -15,8 +15,12 @@
 //              skip | leaf << 31);
 // the right child is the left child's skip index. Layout 2 also fetches both
 // possible successors of a node (i + 1 and its skip) before testing it, so
-// their latency overlaps the test. All three walk the same nodes in the same
-// order and return the same leaves.
+// their latency overlaps the test.
+// BVH_NODE_LAYOUT 3: layout 0's texels with the float bits of the bounds
+// bvhWiden computes, widened on the CPU (vtkBVHVolumeNodeTextures.h
+// widenNodeBounds: the same float operations); the shader decodes nothing.
+// Its empty placeholder is a point box far outside, which no ray enters.
+// All four walk the same nodes in the same order and return the same leaves.
 //
 // Rays live in voxel index space (voxel i's centre at i). The slab test has
 // Module/RayTraversal.cxx's rule for zero direction components: the ray is
@@ -71,6 +75,16 @@ uvec4 bvhTexel(int t)
 #if BVH_RECTILINEAR && BVH_NODE_LAYOUT != 0
 #error "BVH_RECTILINEAR needs BVH_NODE_LAYOUT 0"
 #endif
+// Two texels per node (layouts 0 and 3); bounds stored as widened floats
+// (rectilinear layout 0, layout 3).
+#define BVH_TWO_TEXELS (BVH_NODE_LAYOUT == 0 || BVH_NODE_LAYOUT == 3)
+#define BVH_FLOAT_BOUNDS (BVH_RECTILINEAR || BVH_NODE_LAYOUT == 3)
+// BVH_SLAB_FMA 1 (probe BVHV_SLAB_FMA=1, lean walk only): the slab planes as
+// lo * invD - o * invD, o * invD once per ray (fused multiply-adds; not bit
+// for bit the reference's (lo - o) * invD, the margin covers the ulps).
+#ifndef BVH_SLAB_FMA
+#define BVH_SLAB_FMA 0
+#endif
 #define BVH_COMPACT_LEAF 0x80000000u
 
 // Widens a node's closed voxel bounds (see the top of the file).
@@ -98,13 +112,13 @@ void bvhDecodeCompact(uvec4 c, out vec3 lo, out vec3 hi, out bool leaf, out uint
 
 void bvhNodeSkip(uint index, out vec3 lo, out vec3 hi, out uint link, out uint skip)
 {
-#if BVH_NODE_LAYOUT == 0
+#if BVH_TWO_TEXELS
   int t = int(index) * 2;
   uvec4 a = bvhTexel(t);
   uvec4 b = bvhTexel(t + 1);
   link = a.w;
   skip = b.w;
-#if BVH_RECTILINEAR
+#if BVH_FLOAT_BOUNDS
   lo = uintBitsToFloat(a.xyz);
   hi = uintBitsToFloat(b.xyz);
 #else
@@ -121,7 +135,7 @@ void bvhNodeSkip(uint index, out vec3 lo, out vec3 hi, out uint link, out uint s
 // The node count: the root's skip index.
 uint bvhNodeCount()
 {
-#if BVH_NODE_LAYOUT == 0
+#if BVH_TWO_TEXELS
   return bvhTexel(1).w;
 #else
   return bvhTexel(0).w & ~BVH_COMPACT_LEAF;
@@ -253,7 +267,7 @@ float bvhKthEnter()
 
 // BVH_WALK_LEAN 1 (default; the probe BVHV_WALK_LEAN=0 turns it off): the
 // walk below for a ray with no zero direction component (almost every ray)
-// over one-texel nodes (layouts 1 and 2), without the flat-axis terms of
+// over one-texel nodes (layouts 1 and 2) and layout 3, without the flat-axis terms of
 // the slab test (they select the plain slab there: mix(x, y, false) is x,
 // so the floats are the same) and with the K-th entry kept in a register
 // (bvhKthEnter reads the list, which lives in memory because it is indexed
@@ -269,6 +283,9 @@ void bvhFirstLeavesLean(vec3 o, vec3 invD, float t, float tmax, uint end)
 {
   float kth = 3.0e38;
   uint i = 0u;
+#if BVH_SLAB_FMA
+  vec3 oInvD = o * invD;
+#endif
 #if BVH_NODE_LAYOUT == 2
   uvec4 cur = bvhTexel(0);
 #endif
@@ -284,11 +301,23 @@ void bvhFirstLeavesLean(vec3 o, vec3 invD, float t, float tmax, uint end)
     bvhDecodeCompact(cur, lo, hi, leaf, skip);
     uvec4 down = bvhTexel(int(min(i + 1u, end - 1u)));
     uvec4 over = bvhTexel(int(min(skip, end - 1u)));
+#elif BVH_NODE_LAYOUT == 3
+    uvec4 a = bvhTexel(int(i) * 2);
+    uvec4 b = bvhTexel(int(i) * 2 + 1);
+    lo = uintBitsToFloat(a.xyz);
+    hi = uintBitsToFloat(b.xyz);
+    leaf = a.w == BVH_LEAF;
+    skip = b.w;
 #else
     bvhDecodeCompact(bvhTexel(int(i)), lo, hi, leaf, skip);
 #endif
+#if BVH_SLAB_FMA
+    vec3 t0 = lo * invD - oInvD;
+    vec3 t1 = hi * invD - oInvD;
+#else
     vec3 t0 = (lo - o) * invD;
     vec3 t1 = (hi - o) * invD;
+#endif
     vec3 tn = min(t0, t1);
     vec3 tf = max(t0, t1);
     float enter = max(t, max(tn.x, max(tn.y, tn.z)));
@@ -296,7 +325,11 @@ void bvhFirstLeavesLean(vec3 o, vec3 invD, float t, float tmax, uint end)
 #if BVH_WALK_LEAN == 2
     kth = bvhKthEnter(); // probe BVHV_WALK_LEAN=2: the list's K-th entry, read per node
 #endif
+#if BVH_NODE_LAYOUT == 3
+    bool entered = enter < exit && enter < kth; // the placeholder: a point box
+#else
     bool entered = enter < exit && !any(greaterThan(lo, hi)) && enter < kth;
+#endif
     if (entered && leaf)
     {
       bvhInsertLeaf(vec2(enter, exit));
@@ -359,7 +392,7 @@ void bvhFirstLeaves(vec3 o, vec3 d, float t, float tmax)
     ++g_bvhNodesVisited;
     uint skip;
     bool leaf;
-#if BVH_NODE_LAYOUT == 0
+#if BVH_TWO_TEXELS
     bvhNodeSkip(i, lo, hi, link, skip);
     leaf = link == BVH_LEAF;
 #else

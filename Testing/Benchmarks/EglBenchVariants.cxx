@@ -11,12 +11,14 @@
 // mapper on the same TF: the fixed cost of a frame), jN (BVHV_JUMP_MODE=N:
 // how exact jumps are coded, see vtkBVHVolumeShaderPass.cxx), nN
 // (BVHV_NODE_LAYOUT=N: 1 = one-texel nodes, 2 = one-texel nodes and the
-// successor prefetch, see vtkBVHVolumeQueryFS.glsl), vo (BVHV_VIEW_ORDER=1:
+// successor prefetch, 3 = two texels of bounds widened on the CPU, see
+// vtkBVHVolumeQueryFS.glsl), vo (BVHV_VIEW_ORDER=1:
 // the node array re-laid near child first for each view), lean
 // (BVHV_WALK_LEAN=1: the default since 2026-12-22, the one-texel walk
 // without the flat-axis terms, the K-th entry in a register; see
 // vtkBVHVolumeQueryFS.glsl), nolean (BVHV_WALK_LEAN=0: the walk before),
-// lean2 (BVHV_WALK_LEAN=2: lean, but the K-th entry read per node), cm
+// lean2 (BVHV_WALK_LEAN=2: lean, but the K-th entry read per node), fma
+// (BVHV_SLAB_FMA=1: the lean walk's slab planes as fused multiply-adds), cm
 // (RegionSizeByCost 1: the cost model picks the region size per TF; the
 // default on hardware GL since 2026-12-22), nocm (RegionSizeByCost 0: the
 // automatic size), wN (RegionSizeByCost 1, CostModelNodeWeight N/100), qN
@@ -66,6 +68,7 @@ bool parseVariant(const std::string& text, VariantSpec& v)
     else if (t == "lean") { v.lean = 1; }
     else if (t == "nolean") { v.lean = 0; }
     else if (t == "lean2") { v.lean = 2; }
+    else if (t == "fma") { v.fma = 1; }
     else if (t == "walk") { v.walk = true; }
     else if (t == "empty") { v.empty = true; }
     else if (t == "cm") { v.costModel = 1; }
@@ -142,6 +145,7 @@ void configure(vtkBVHVolumeMapper* m, const VariantSpec& v)
   setProbe("BVHV_VIEW_ORDER", v.viewOrder ? 1 : -1);
   setProbe("BVHV_WALK_LEAN", v.lean);
   setProbe("BVHV_NODE_LAYOUT", v.layout);
+  setProbe("BVHV_SLAB_FMA", v.fma);
   setProbe("BVHV_QUERY_END", v.queryEnd);
   m->SetEmptySpaceSkipping(v.ess);
   m->SetRegionSize(v.region);
@@ -255,7 +259,8 @@ void variantSweep(Bench& bench, const std::vector<Loaded>& volumes,
       printNotes(m, v);
       std::fflush(stdout);
       m->ReleaseGraphicsResources(bench.window);
-      for (const char* probe : { "BVHV_JUMP_MODE", "BVHV_VIEW_ORDER", "BVHV_NODE_LAYOUT", "BVHV_QUERY_END" })
+      for (const char* probe : { "BVHV_JUMP_MODE", "BVHV_VIEW_ORDER", "BVHV_NODE_LAYOUT", "BVHV_QUERY_END",
+             "BVHV_WALK_LEAN", "BVHV_SLAB_FMA" })
       {
         unsetenv(probe);
       }
