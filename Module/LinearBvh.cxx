@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "LinearBvh.h"
 
+#include <cstring>
+
 namespace bvhv
 {
 
@@ -129,6 +131,31 @@ std::vector<CompactBvhNode> packCompactNodes(const std::vector<GpuBvhNode>& node
     o.v[1] = c(n.lo[2]) | (c(n.hi[0]) << 16);
     o.v[2] = c(n.hi[1]) | (c(n.hi[2]) << 16);
     o.v[3] = (n.payload & ~kCompactLeafBit) | (n.link == kLeafLink ? kCompactLeafBit : 0u);
+  }
+  return out;
+}
+
+std::vector<GpuBvhNode> widenedFloatNodes(
+  const std::vector<GpuBvhNode>& nodes, glm::vec3 gridMax, float margin)
+{
+  auto bits = [](float f) {
+    std::uint32_t u;
+    std::memcpy(&u, &f, sizeof u);
+    return u;
+  };
+  std::vector<GpuBvhNode> out(nodes);
+  for (GpuBvhNode& n : out)
+  {
+    const bool empty = n.lo[0] > n.hi[0] || n.lo[1] > n.hi[1] || n.lo[2] > n.hi[2];
+    for (int a = 0; a < 3; ++a)
+    {
+      const float lo = static_cast<float>(n.lo[a]);
+      const float hi = static_cast<float>(n.hi[a]);
+      const float wideLo = n.lo[a] == 0u && gridMax[a] < 1.0e30f ? -kNodeOutside : lo - margin;
+      const float wideHi = hi >= gridMax[a] ? kNodeOutside : hi + margin;
+      n.lo[a] = bits(empty ? -1.0e30f : wideLo);
+      n.hi[a] = bits(empty ? -1.0e30f : wideHi);
+    }
   }
   return out;
 }

@@ -86,6 +86,22 @@ bool compactRepresentable(const std::vector<GpuBvhNode>& nodes);
 /// compactRepresentable first for a real tree.
 std::vector<CompactBvhNode> packCompactNodes(const std::vector<GpuBvhNode>& nodes);
 
+/// The widening every node gets on the GPU (vtkBVHVolumeQueryFS.glsl
+/// bvhWiden): a face at 0 moves out to -kNodeOutside (on an axis with a grid:
+/// gridMax < 1e30), a face at or beyond gridMax (the last voxel index) to
+/// +kNodeOutside, every other face out by the margin (the renderer's is
+/// kNodeMargin).
+constexpr float kNodeMargin = 1.0f / 64.0f;
+constexpr float kNodeOutside = 1.0e6f;
+/// The node texels of BVH_NODE_LAYOUT 3: `nodes` with each bound replaced by
+/// the float bits of bvhWiden's result, computed with the same float
+/// operations (one rounding each), so the shader sees the same floats bit for
+/// bit. A node with lo > hi on some axis (the renderer's empty placeholder)
+/// becomes a point box at -1e30 on every axis, which no ray enters (the
+/// layout-3 walk has no lo > hi check).
+std::vector<GpuBvhNode> widenedFloatNodes(
+  const std::vector<GpuBvhNode>& nodes, glm::vec3 gridMax, float margin);
+
 /// Checks what the shader's stackless walk relies on, on the array itself;
 /// empty string when it holds, else what is wrong: the root's skip index is
 /// the node count; an interior node's right child lies inside its subtree,

@@ -48,7 +48,7 @@ void vtkBVHVolumeMapper::SetShaderParameters(vtkShaderProgram* program)
   program->SetUniformi("in_bvhNodes", in.NodeTexture->GetTextureUnit());
   program->SetUniformi("in_bvhTexWidth", static_cast<int>(in.NodeTexture->GetWidth()));
   program->SetUniform3f("in_bvhGridMax", in.GridMax);
-  program->SetUniformf("in_bvhMargin", bvhv::rendering::kNodeMargin);
+  program->SetUniformf("in_bvhMargin", bvhv::kNodeMargin);
   program->SetUniform3f("in_bvhTexToVoxel", in.TexToVoxel);
   program->SetUniformf("in_bvhPadSteps", in.PadSteps);
   program->SetUniformf("in_bvhNever", -3.4e38f);

@@ -13,7 +13,6 @@
 
 #include <algorithm>
 #include <cstdlib>
-#include <cstring>
 #include <vector>
 
 namespace bvhv
@@ -31,33 +30,6 @@ int nodeLayoutProbe()
 {
   const char* v = std::getenv("BVHV_NODE_LAYOUT");
   return v ? std::max(0, std::min(3, std::atoi(v))) : 1;
-}
-
-namespace
-{
-std::uint32_t floatBits(float f)
-{
-  std::uint32_t u;
-  std::memcpy(&u, &f, sizeof u);
-  return u;
-}
-} // namespace
-
-void widenNodeBounds(const glm::vec3& gridMax, float margin, std::vector<GpuBvhNode>& nodes)
-{
-  for (GpuBvhNode& n : nodes)
-  {
-    for (int a = 0; a < 3; ++a)
-    {
-      // bvhWiden: vec3(ilo) - margin, -BVH_OUTSIDE where ilo == 0 (the
-      // renderer's grid is always there); vec3(ihi) + margin, +BVH_OUTSIDE
-      // where vec3(ihi) >= gridMax. One rounding each, as on the GPU.
-      const float lo = static_cast<float>(n.lo[a]);
-      const float hi = static_cast<float>(n.hi[a]);
-      n.lo[a] = floatBits(n.lo[a] == 0u ? -kNodeOutside : lo - margin);
-      n.hi[a] = floatBits(hi >= gridMax[a] ? kNodeOutside : hi + margin);
-    }
-  }
 }
 
 bool viewOrderProbe()
@@ -112,10 +84,9 @@ NodeTextures::Result NodeTextures::update(vtkOpenGLRenderWindow* context, const 
   const auto& nodes = tree->nodes;
   Result r;
   const bool wide = !axes && layoutWanted == 3; // widened float bounds
-  r.layout = wide || (!axes && layoutWanted != 0 && layoutWanted != 3 &&
-                       compactRepresentable(nodes))
-    ? layoutWanted
-    : 0;
+  const bool compact = !axes && (layoutWanted == 1 || layoutWanted == 2) &&
+    compactRepresentable(nodes);
+  r.layout = wide || compact ? layoutWanted : 0;
   r.texture = slot.Texture;
   if (slot.Texture && slot.Build == build && slot.Layout == r.layout && slot.OrderKey == orderKey &&
     slot.Mapped == (axes != nullptr) && (!axes || slot.Axes == *axes) &&
@@ -128,37 +99,36 @@ NodeTextures::Result NodeTextures::update(vtkOpenGLRenderWindow* context, const 
   {
     mapNodeBounds(*axes, upload);
   }
-  if (wide)
-  {
-    widenNodeBounds(gridMax, kNodeMargin, upload);
-  }
   if (upload.empty())
   {
     // Nothing active: one leaf no ray can enter (lo > hi on every axis;
-    // mapped bounds are floats: 1 > -1; layout 3, whose walk has no lo > hi
-    // check: a point box far outside, entered by no ray, enter < exit never
-    // holding on it).
+    // mapped bounds are floats: 1 > -1; layout 3 makes it a point box far
+    // outside, widenedFloatNodes).
     GpuBvhNode none{};
-    const std::uint32_t above = wide ? floatBits(-1.0e30f) : axes ? 0x3F800000u : 0x7FFFFFFFu;
-    const std::uint32_t below = wide ? floatBits(-1.0e30f) : axes ? 0xBF800000u : 0u;
+    const std::uint32_t above = axes ? 0x3F800000u : 0x7FFFFFFFu;
+    const std::uint32_t below = axes ? 0xBF800000u : 0u;
     none.lo[0] = none.lo[1] = none.lo[2] = above;
     none.hi[0] = none.hi[1] = none.hi[2] = below;
     none.link = kLeafLink;
     none.payload = 1; // skip index = node count
     upload.push_back(none);
   }
+  if (wide)
+  {
+    upload = widenedFloatNodes(upload, gridMax, kNodeMargin);
+  }
   const int perNode = r.layout == 0 || r.layout == 3 ? 2 : 1; // texels
   const int texels = static_cast<int>(upload.size()) * perNode;
   const int width = kNodeTextureWidth; // fixed: the shader indexes with shifts
   const int height = (texels + width - 1) / width;
   upload.resize(static_cast<std::size_t>(width) * height / perNode); // whole rows
-  std::vector<CompactBvhNode> compact;
+  std::vector<CompactBvhNode> packed;
   if (perNode == 1)
   {
-    compact = packCompactNodes(upload); // the placeholder saturates, still empty
+    packed = packCompactNodes(upload); // the placeholder saturates, still empty
   }
   void* texelData = perNode == 2 ? static_cast<void*>(upload.data())
-                                 : static_cast<void*>(compact.data());
+                                 : static_cast<void*>(packed.data());
   if (!slot.Texture)
   {
     slot.Texture = vtkSmartPointer<vtkTextureObject>::New();

@@ -14,7 +14,7 @@
  *   texels per node (bvhv::GpuBvhNode); 1 = one texel (bvhv::packCompactNodes,
  *   16-bit bounds); 2 = one texel, and the walk fetches both successors of a
  *   node before testing it; 3 = two texels holding the widened float bounds
- *   (widenNodeBounds), nothing to decode in the shader. 1 and 2 fall back to
+ *   (bvhv::widenedFloatNodes), nothing to decode in the shader. 1 and 2 fall back to
  *   0 when a bound does not fit 16 bits; a rectilinear grid's tree is 0.
  * - BVHV_VIEW_ORDER=1: the array re-laid near child first for the camera's
  *   eye (bvhv::orderForEye), re-uploaded when the order changes.
@@ -35,7 +35,6 @@
 #include <map>
 #include <string>
 #include <utility>
-#include <vector>
 
 class vtkImageData;
 class vtkOpenGLRenderWindow;
@@ -52,15 +51,6 @@ namespace rendering
 /// BVHV_NODE_LAYOUT (0..3; 1, the default, when unset).
 int nodeLayoutProbe();
 
-/// The widening every node gets (vtkBVHVolumeQueryFS.glsl bvhWiden): faces
-/// at 0 and at or beyond gridMax (the last voxel index per axis) move out to
-/// +-kNodeOutside, every other face out by margin.
-constexpr float kNodeMargin = 1.0f / 64.0f; // the shader's in_bvhMargin
-constexpr float kNodeOutside = 1.0e6f;     // its BVH_OUTSIDE
-/// `nodes` (voxel-index bounds) with each bound replaced by the float bits of
-/// bvhWiden's result, computed with the same float operations (so the shader
-/// of layout 3 sees the same floats bit for bit).
-void widenNodeBounds(const glm::vec3& gridMax, float margin, std::vector<GpuBvhNode>& nodes);
 /// BVHV_VIEW_ORDER > 0.
 bool viewOrderProbe();
 /// The camera's eye in the input's voxel index space; for a parallel

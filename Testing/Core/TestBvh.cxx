@@ -11,6 +11,7 @@
 
 #include <glm/glm.hpp>
 
+#include <cstring>
 #include <random>
 
 using namespace bvhv;
@@ -157,6 +158,44 @@ TEST(Bvh, CompactNodesHoldTheSameTree)
   EXPECT_EQ(p.v[1], 0x0000FFFFu);
   EXPECT_EQ(p.v[2], 0u);
   EXPECT_EQ(p.v[3], 1u | kCompactLeafBit);
+}
+
+TEST(Bvh, WidenedFloatNodesAreTheShadersWidening)
+{
+  // Layout 3's texels: bvhWiden's floats (faces at 0 and at or past gridMax
+  // out to +-kNodeOutside, others out by the margin), links kept; the empty
+  // placeholder a point box at -1e30.
+  auto f = [](std::uint32_t u) {
+    float x;
+    std::memcpy(&x, &u, sizeof x);
+    return x;
+  };
+  GpuBvhNode n{ { 0u, 5u, 1000u }, 7u, { 3u, 9u, 2047u }, 11u };
+  GpuBvhNode none{};
+  none.lo[0] = none.lo[1] = none.lo[2] = 0x7FFFFFFFu;
+  none.link = kLeafLink;
+  none.payload = 1;
+  const float m = kNodeMargin;
+  const auto w = widenedFloatNodes({ n, none }, glm::vec3(3.0f, 100.0f, 2046.0f), m);
+  ASSERT_EQ(w.size(), 2u);
+  EXPECT_EQ(f(w[0].lo[0]), -kNodeOutside);
+  EXPECT_EQ(f(w[0].lo[1]), 5.0f - m);
+  EXPECT_EQ(f(w[0].lo[2]), 1000.0f - m);
+  EXPECT_EQ(f(w[0].hi[0]), kNodeOutside); // at gridMax
+  EXPECT_EQ(f(w[0].hi[1]), 9.0f + m);
+  EXPECT_EQ(f(w[0].hi[2]), kNodeOutside); // beyond it
+  EXPECT_EQ(w[0].link, 7u);
+  EXPECT_EQ(w[0].payload, 11u);
+  for (int a = 0; a < 3; ++a)
+  {
+    EXPECT_EQ(f(w[1].lo[a]), -1.0e30f);
+    EXPECT_EQ(f(w[1].hi[a]), -1.0e30f);
+  }
+  EXPECT_EQ(w[1].link, kLeafLink);
+  // No grid on an axis (gridMax 1e30, the reference's): a face at 0 stays.
+  const auto r = widenedFloatNodes({ n }, glm::vec3(1.0e30f), 0.0f);
+  EXPECT_EQ(f(r[0].lo[0]), 0.0f);
+  EXPECT_EQ(f(r[0].hi[2]), 2047.0f);
 }
 
 TEST(Bvh, OrderForEyeKeepsTheTreeAndPutsTheNearChildFirst)

@@ -289,12 +289,15 @@ GlslRunner::GlslRunner()
   // renderer includes it (BVH_K = 16 by default); program 2: the same
   // with "#define BVH_K 4" before it. Programs 3-6: the same with the
   // one-texel node layouts (BVH_NODE_LAYOUT 1, 2), which read Tex[4].
+  // Program 7: the jumps. Programs 8 (leaves) and 9 (modes 0 and 1): layout
+  // 3, which reads Tex[5].
   const char* prefixes[kPrograms] = { "", "", "#define BVH_K 4\n",
     "#define BVH_NODE_LAYOUT 1\n", "#define BVH_NODE_LAYOUT 1\n", "#define BVH_NODE_LAYOUT 2\n",
     "#define BVH_K 4\n#define BVH_NODE_LAYOUT 2\n",
-    "#define BVH_JUMP_MODE 3\n#define BVH_EXACT_POSITIONS 1\n" };
+    "#define BVH_JUMP_MODE 3\n#define BVH_EXACT_POSITIONS 1\n", "#define BVH_NODE_LAYOUT 3\n",
+    "#define BVH_NODE_LAYOUT 3\n" };
   const char* mains[kPrograms] = { kFragmentMain, kLeavesMain, kLeavesMain, kFragmentMain,
-    kLeavesMain, kLeavesMain, kLeavesMain, kJumpMain };
+    kLeavesMain, kLeavesMain, kLeavesMain, kJumpMain, kLeavesMain, kFragmentMain };
   for (int k = 0; k < kPrograms; ++k)
   {
     std::string log;
@@ -331,7 +334,7 @@ GlslRunner::GlslRunner()
     }
   }
   gl.GenVertexArrays(1, &this->Vao);
-  gl.GenTextures(5, this->Tex);
+  gl.GenTextures(6, this->Tex);
   gl.GenFramebuffers(1, &this->Fbo);
   gl.Disable(GL_DEPTH_TEST);
   gl.Disable(GL_BLEND);
@@ -347,7 +350,7 @@ GlslRunner::~GlslRunner()
   if (this->Ctx && this->Vao) // set up completely
   {
     gl.DeleteFramebuffers(1, &this->Fbo);
-    gl.DeleteTextures(5, this->Tex);
+    gl.DeleteTextures(6, this->Tex);
     gl.DeleteVertexArrays(1, &this->Vao);
     for (GLuint program : this->Programs)
       gl.DeleteProgram(program);
@@ -385,15 +388,16 @@ void GlslRunner::setBvh(const LinearBvh& bvh, int width)
     GL_UNSIGNED_INT, cdata.data());
   nearest();
   this->TexWidth = width;
+  this->Nodes = bvh.nodes;
 }
 
 std::vector<GlslRunner::Answer> GlslRunner::run(
   const std::vector<Query>& queries, int mode, glm::vec3 gridMax, float margin, int layout)
 {
-  if (layout != 0 && layout != 1)
-    throw std::runtime_error("run: layout must be 0 or 1");
-  const std::vector<glm::vec4> px =
-    this->draw(queries, layout == 0 ? 0 : 3, 1, mode, gridMax, margin, 0.0f);
+  if (layout != 0 && layout != 1 && layout != 3)
+    throw std::runtime_error("run: layout must be 0, 1 or 3");
+  const std::vector<glm::vec4> px = this->draw(
+    queries, layout == 0 ? 0 : (layout == 1 ? 3 : kWideProgram + 1), 1, mode, gridMax, margin, 0.0f);
   std::vector<Answer> out(queries.size());
   for (std::size_t i = 0; i < queries.size(); ++i)
     out[i] = { px[i].x, px[i].y, px[i].z, px[i].w };
@@ -406,9 +410,11 @@ std::vector<GlslRunner::LeavesAnswer> GlslRunner::runLeaves(
 {
   if (k != 16 && k != 4)
     throw std::runtime_error("runLeaves: k must be 16 or 4");
-  if (layout < 0 || layout > 2 || (layout == 1 && k != 16))
-    throw std::runtime_error("runLeaves: layouts 0, 1 (K 16) and 2");
-  const int program = layout == 0 ? (k == 16 ? 1 : 2) : (layout == 1 ? 4 : (k == 16 ? 5 : 6));
+  if (layout < 0 || layout > 3 || ((layout == 1 || layout == 3) && k != 16))
+    throw std::runtime_error("runLeaves: layouts 0, 1 (K 16), 2 and 3 (K 16)");
+  const int program = layout == 3
+    ? kWideProgram
+    : (layout == 0 ? (k == 16 ? 1 : 2) : (layout == 1 ? 4 : (k == 16 ? 5 : 6)));
   const int slots = k + 1;
   const std::vector<glm::vec4> px = this->draw(queries, program, slots, 2, gridMax, margin, gap);
   std::vector<LeavesAnswer> out(queries.size());
@@ -478,13 +484,18 @@ std::vector<glm::vec4> GlslRunner::draw(const std::vector<Query>& queries, int p
     }
     gl.Viewport(0, 0, w, outH);
     gl.UseProgram(prog);
-    bindSampler(prog, "in_bvhNodes", 0, this->Tex[program >= 3 ? 4 : 0]);
+    const bool wide = program == kWideProgram || program == kWideProgram + 1;
+    if (wide)
+    {
+      this->uploadWide(gridMax, margin);
+    }
+    bindSampler(prog, "in_bvhNodes", 0, this->Tex[wide ? 5 : (program >= 3 ? 4 : 0)]);
     bindSampler(prog, "in_rayOriginT", 1, this->Tex[1]);
     bindSampler(prog, "in_rayDirTmax", 2, this->Tex[2]);
     gl.Uniform1i(gl.GetUniformLocation(prog, "in_bvhTexWidth"), this->TexWidth);
     gl.Uniform3f(gl.GetUniformLocation(prog, "in_bvhGridMax"), gridMax.x, gridMax.y, gridMax.z);
     gl.Uniform1f(gl.GetUniformLocation(prog, "in_bvhMargin"), margin);
-    if (program == 0 || program == 3)
+    if (program == 0 || program == 3 || program == kWideProgram + 1)
       gl.Uniform1i(gl.GetUniformLocation(prog, "in_mode"), mode);
     else
       gl.Uniform1f(gl.GetUniformLocation(prog, "in_mergeGap"), gap);
@@ -509,6 +520,21 @@ std::vector<glm::vec4> GlslRunner::draw(const std::vector<Query>& queries, int p
     }
   }
   return out;
+}
+
+void GlslRunner::uploadWide(glm::vec3 gridMax, float margin)
+{
+  // Layout 3: the bounds widened on the host for this draw's uniforms, as
+  // the renderer's upload does (widenedFloatNodes).
+  const std::vector<GpuBvhNode> wide = widenedFloatNodes(this->Nodes, gridMax, margin);
+  const int texels = static_cast<int>(wide.size()) * 2;
+  const int rows = std::max(1, (texels + this->TexWidth - 1) / this->TexWidth);
+  std::vector<std::uint32_t> data(static_cast<std::size_t>(this->TexWidth) * rows * 4, 0u);
+  std::copy_n(reinterpret_cast<const std::uint32_t*>(wide.data()), wide.size() * 8, data.data());
+  gl.BindTexture(GL_TEXTURE_2D, this->Tex[5]);
+  gl.TexImage2D(GL_TEXTURE_2D, 0, GL_RGBA32UI, this->TexWidth, rows, 0, GL_RGBA_INTEGER,
+    GL_UNSIGNED_INT, data.data());
+  nearest();
 }
 
 void GlslRunner::nearest()

@@ -42,7 +42,8 @@ public:
   ~GlslRunner();
 
   /// Uploads the node array, `width` texels per row: two texels per node,
-  /// and the one-texel layout (packCompactNodes) for layouts 1 and 2.
+  /// and the one-texel layout (packCompactNodes) for layouts 1 and 2; layout
+  /// 3's texels (widenedFloatNodes) are uploaded per draw, for its widening.
   void setBvh(const LinearBvh& bvh, int width);
 
   struct Query
@@ -61,7 +62,7 @@ public:
   };
 
   /// Runs every query; `gridMax`, `margin` are the widening uniforms;
-  /// `layout` is BVH_NODE_LAYOUT (0 or 1; the stack walk has no layout 2).
+  /// `layout` is BVH_NODE_LAYOUT (0, 1 or 3; the stack walk has no layout 2).
   std::vector<Answer> run(const std::vector<Query>& queries, int mode, glm::vec3 gridMax,
     float margin, int layout = 0);
 
@@ -76,7 +77,7 @@ public:
 
   /// bvhFirstLeaves + bvhMergeLeaves(gap) per query, with BVH_K = `k`
   /// (16: the file's default, or 4) and BVH_NODE_LAYOUT = `layout` (0; 1
-  /// with K 16; 2).
+  /// and 3 with K 16; 2).
   std::vector<LeavesAnswer> runLeaves(const std::vector<Query>& queries, int k,
     glm::vec3 gridMax, float margin, float gap, int layout = 0);
 
@@ -105,16 +106,21 @@ private:
   std::vector<glm::vec4> draw(const std::vector<Query>& queries, int program, int slots,
     int mode, glm::vec3 gridMax, float margin, float gap);
 
-  static constexpr int kPrograms = 8;
+  static constexpr int kPrograms = 10;
   static constexpr int kJumpProgram = 7;
+  static constexpr int kWideProgram = 8; // layout 3, the leaves; 9: the stack walk
   OSMesaContext Ctx = nullptr;
   std::vector<unsigned char> Buffer;
   GLuint Programs[kPrograms] = {};
   GLuint Vao = 0;
-  GLuint Tex[5] = { 0, 0, 0, 0, 0 }; // nodes, ray a, ray b, result, one-texel nodes
+  // nodes, ray a, ray b, result, one-texel nodes, layout 3's nodes
+  GLuint Tex[6] = { 0, 0, 0, 0, 0, 0 };
+  std::vector<GpuBvhNode> Nodes; // setBvh's, for layout 3's per-draw widening
   GLuint Fbo = 0;
   int TexWidth = 1;
 
+  /// Layout 3's texels (Tex[5]) for this draw's widening.
+  void uploadWide(glm::vec3 gridMax, float margin);
   static void nearest();
   static void upload(GLuint tex, int w, int h, const void* data, GLenum fmt);
   static void bindSampler(GLuint prog, const char* name, int unit, GLuint tex);

@@ -4,7 +4,8 @@
 // - EmptyDummyBvhHasNoLeaves: the renderer's one-node array for "nothing
 //   active" (lo = 0x7FFFFFFF > hi = 0 on every axis, skip 1) yields no leaf
 //   and no interval for any ray, with and without widening, even where
-//   dims = 1 puts the hi face on the grid's boundary.
+//   dims = 1 puts the hi face on the grid's boundary; also as layout 3
+//   makes it (widenedFloatNodes: a point box at -1e30).
 #include "GlslBvhQueryFixture.h"
 
 #include "RayTraversal.h"
@@ -60,14 +61,16 @@ TEST_F(GlslBvhQuery, EmptyDummyBvhHasNoLeaves)
     for (const Widening w : { Widening{ kNoGridMax, 0.0f }, Widening{ glm::vec3(dims - 1), 0.0f },
            Widening{ glm::vec3(dims - 1), 1.0f / 64.0f }, Widening{ glm::vec3(dims - 1), 0.01f } })
     {
-      for (const int k : { 16, 4, -16, -4 }) // negative: BVH_NODE_LAYOUT 2 (one texel, saturated)
+      // (K, BVH_NODE_LAYOUT): 2 is one texel (saturated), 3 the host's point box
+      for (const glm::ivec2 kl : { glm::ivec2(16, 0), glm::ivec2(4, 0), glm::ivec2(16, 2),
+             glm::ivec2(4, 2), glm::ivec2(16, 3) })
       {
-        const int layout = k < 0 ? 2 : 0;
-        const auto gpu = Runner->runLeaves(queries, std::abs(k), w.gridMax, w.margin, 0.0f, layout);
+        const int k = kl.x, layout = kl.y;
+        const auto gpu = Runner->runLeaves(queries, k, w.gridMax, w.margin, 0.0f, layout);
         for (std::size_t q = 0; q < queries.size(); ++q)
         {
           ++rays;
-          if (gpu[q].found != 0 || gpu[q].merged != 0 || gpu[q].nodes != 1.0f || gpu[q].k != std::abs(k))
+          if (gpu[q].found != 0 || gpu[q].merged != 0 || gpu[q].nodes != 1.0f || gpu[q].k != k)
           {
             if (++bad <= 10)
             {
@@ -75,7 +78,7 @@ TEST_F(GlslBvhQuery, EmptyDummyBvhHasNoLeaves)
                 queries[q].tmax };
               ADD_FAILURE() << "dummy BVH, dims " << dims.x << "x" << dims.y << "x" << dims.z
                             << ", gridMax " << w.gridMax.x << ", margin " << w.margin
-                            << ", K=" << std::abs(k) << " layout " << layout << ": "
+                            << ", K=" << k << " layout " << layout << ": "
                             << describe(rc, rc.tmin) << "\n  GLSL "
                             << gpu[q].found << " leaves:" << show(gpu[q].leaves)
                             << ", nodes " << gpu[q].nodes;
@@ -83,14 +86,17 @@ TEST_F(GlslBvhQuery, EmptyDummyBvhHasNoLeaves)
           }
         }
       }
-      // and the single-interval query on the same array
-      const auto next = Runner->run(queries, 0, w.gridMax, w.margin);
-      for (std::size_t q = 0; q < queries.size(); ++q)
+      // and the single-interval query on the same array (layouts 0 and 3)
+      for (const int layout : { 0, 3 })
       {
-        ++rays;
-        if (next[q].found != 0.0f && ++bad <= 10)
-          ADD_FAILURE() << "dummy BVH, bvhNextInterval found [" << next[q].enter << ", "
-                        << next[q].exit << "]";
+        const auto next = Runner->run(queries, 0, w.gridMax, w.margin, layout);
+        for (std::size_t q = 0; q < queries.size(); ++q)
+        {
+          ++rays;
+          if (next[q].found != 0.0f && ++bad <= 10)
+            ADD_FAILURE() << "dummy BVH, layout " << layout << ", bvhNextInterval found ["
+                          << next[q].enter << ", " << next[q].exit << "]";
+        }
       }
     }
   }

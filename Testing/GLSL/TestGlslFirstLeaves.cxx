@@ -8,10 +8,12 @@
 //   flag, leaves in the same order (ties in array order), merged intervals,
 //   node count. A separate program writes BVH_K + 1 texels per ray. Also
 //   with the one-texel node layouts (BVH_NODE_LAYOUT 1, and 2 with its
-//   successor prefetch): the same leaves and node counts.
+//   successor prefetch) and layout 3 (bounds as floats widened on the
+//   host): the same leaves and node counts.
 // - FirstLeavesWidenedEqualBruteForce: the same with the renderer's
 //   widening (margins 0.01 and 1/64), against the first K widened leaves of
-//   a brute-force loop stable-sorted by enter; layouts 0 and 2.
+//   a brute-force loop stable-sorted by enter; layouts 0, 2 and 3 (layout 3's
+//   widening is the host's, widenedFloatNodes).
 #include "GlslBvhQueryFixture.h"
 
 #include "RayTraversal.h"
@@ -139,7 +141,7 @@ TEST_F(GlslBvhQuery, FirstLeavesEqualsCpu)
   long multiCollect = 0;
   for (const Variant v : { Variant{ 16, 0.0f, 0 }, Variant{ 16, 1.5f, 0 }, Variant{ 4, 0.0f, 0 },
          Variant{ 4, 0.75f, 0 }, Variant{ 16, 0.0f, 1 }, Variant{ 16, 1.5f, 2 },
-         Variant{ 4, 0.75f, 2 } })
+         Variant{ 4, 0.75f, 2 }, Variant{ 16, 0.0f, 3 }, Variant{ 16, 1.5f, 3 } })
   {
     LeafStats all;
     for (const BvhCase& c : Cases)
@@ -241,7 +243,7 @@ TEST_F(GlslBvhQuery, FirstLeavesWidenedEqualBruteForce)
     int k;
     int layout; // BVH_NODE_LAYOUT
   };
-  for (const Variant v : { Variant{ 16, 0 }, Variant{ 4, 0 }, Variant{ 16, 2 } })
+  for (const Variant v : { Variant{ 16, 0 }, Variant{ 4, 0 }, Variant{ 16, 2 }, Variant{ 16, 3 } })
   {
     const int k = v.k;
     for (const float margin : { 0.01f, 1.0f / 64.0f })

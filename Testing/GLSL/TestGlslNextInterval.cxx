@@ -96,23 +96,27 @@ TEST_F(GlslBvhQuery, NextIntervalEqualsCpu)
     const auto gpu = Runner->run(queries, 0, kNoGridMax, 0.0f);
     all.gpuSeconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     // The one-texel node layout (its right child read from the left child's
-    // skip index) answers every query exactly as the two-texel one.
-    const auto gpu1 = Runner->run(queries, 0, kNoGridMax, 0.0f, 1);
-    long layoutDiffs = 0;
-    for (std::size_t q = 0; q < queries.size(); ++q)
+    // skip index) and layout 3 (float bounds from the host) answer every
+    // query exactly as the two-texel one.
+    for (const int layout : { 1, 3 })
     {
-      const GlslRunner::Answer& a = gpu[q];
-      const GlslRunner::Answer& b = gpu1[q];
-      if (a.found != b.found || a.enter != b.enter || a.exit != b.exit || a.nodes != b.nodes)
+      const auto gpu1 = Runner->run(queries, 0, kNoGridMax, 0.0f, layout);
+      long layoutDiffs = 0;
+      for (std::size_t q = 0; q < queries.size(); ++q)
       {
-        if (++layoutDiffs <= 5)
-          ADD_FAILURE() << c.name << " layout 1 differs at query " << q << ": found " << b.found
-                        << " [" << b.enter << ", " << b.exit << "] nodes " << b.nodes
-                        << " vs " << a.found << " [" << a.enter << ", " << a.exit << "] nodes "
-                        << a.nodes;
+        const GlslRunner::Answer& a = gpu[q];
+        const GlslRunner::Answer& b = gpu1[q];
+        if (a.found != b.found || a.enter != b.enter || a.exit != b.exit || a.nodes != b.nodes)
+        {
+          if (++layoutDiffs <= 5)
+            ADD_FAILURE() << c.name << " layout " << layout << " differs at query " << q
+                          << ": found " << b.found << " [" << b.enter << ", " << b.exit
+                          << "] nodes " << b.nodes << " vs " << a.found << " [" << a.enter
+                          << ", " << a.exit << "] nodes " << a.nodes;
+        }
       }
+      EXPECT_EQ(layoutDiffs, 0) << c.name << " layout " << layout;
     }
-    EXPECT_EQ(layoutDiffs, 0) << c.name;
     Stats s;
     for (std::size_t q = 0; q < queries.size(); ++q)
     {
