@@ -164,6 +164,7 @@ struct VariantSpec
   int requery = -1;
   bool walk = false;
   bool empty = false;
+  bool edit = false; // one TF edit after the orbit, its rebuild printed
   int jump = -1; // BVHV_JUMP_MODE for this variant (-1: unset)
   int layout = -1; // BVHV_NODE_LAYOUT for this variant (-1: unset)
   int queryEnd = -1; // BVHV_QUERY_END for this variant (-1: unset)

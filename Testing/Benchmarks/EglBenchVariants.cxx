@@ -24,7 +24,9 @@
 // automatic size), wN (RegionSizeByCost 1, CostModelNodeWeight N/100), qN
 // (BVHV_QUERY_END=N: 0 = BVH queries run to g_terminatePointMax, the rule
 // before 2026-12-19; 1 = to the ray's exit),
-// smp (Threading THREADING_VTK_SMP: the CPU passes on vtkSMPTools whatever
+// edit (after the orbit, one TF edit: every opacity point moved up by 3% of
+// the scalar range, one frame, its rebuild's parts printed; the cost
+// model's choice among them), smp (Threading THREADING_VTK_SMP: the CPU passes on vtkSMPTools whatever
 // its backend; against base, what the own threads buy where it is Sequential).
 // With counts, the stock row carries the stock loop's samples and the
 // useful ones (positive opacity) of the first view: Testing/Benchmarks/floor.py
@@ -37,8 +39,10 @@
 #include <vtkImageData.h>
 #include <vtkNew.h>
 #include <vtkOpenGLGPUVolumeRayCastMapper.h>
+#include <vtkPiecewiseFunction.h>
 #include <vtkVolumeProperty.h>
 
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -69,6 +73,7 @@ bool parseVariant(const std::string& text, VariantSpec& v)
     else if (t == "nolean") { v.lean = 0; }
     else if (t == "lean2") { v.lean = 2; }
     else if (t == "fma") { v.fma = 1; }
+    else if (t == "edit") { v.edit = true; }
     else if (t == "walk") { v.walk = true; }
     else if (t == "empty") { v.empty = true; }
     else if (t == "cm") { v.costModel = 1; }
@@ -199,6 +204,46 @@ void printNotes(vtkBVHVolumeMapper* m, const VariantSpec& v)
   }
 }
 
+/// One TF edit on `m` after its orbit (the variant `edit`): every opacity
+/// point of `prop` up by 3% of the scalar range, one frame, the rebuild's
+/// parts; the points are put back afterwards.
+void printEdit(Bench& bench, vtkBVHVolumeMapper* m, const Loaded& l, vtkVolumeProperty* prop,
+  const VariantSpec& v)
+{
+  vtkPiecewiseFunction* o = prop->GetScalarOpacity();
+  std::vector<std::array<double, 4>> points(static_cast<std::size_t>(o->GetSize()));
+  for (int i = 0; i < o->GetSize(); ++i)
+  {
+    o->GetNodeValue(i, points[static_cast<std::size_t>(i)].data());
+  }
+  double range[2];
+  l.image->GetScalarRange(range);
+  auto place = [&](double shift) {
+    o->RemoveAllPoints();
+    for (const auto& p : points)
+    {
+      o->AddPoint(p[0] + shift, p[1], p[2], p[3]);
+    }
+  };
+  const long long passes = m->GetClusteringPasses();
+  const long long builds = m->GetBVHBuilds();
+  const long long uploads = m->GetBVHUploads();
+  const double choice = m->GetLastRegionChoiceTime();
+  place(0.03 * (range[1] - range[0]));
+  const Run e = bench.run(m, l.image, prop, 0, false);
+  const bool chose = m->GetLastRegionChoiceTime() != choice;
+  std::printf("(%s: TF edit (opacity +3%% of the range): frame %.1f ms; region size %d%s%.1f ms; "
+              "activity %.1f ms, clustering %.1f ms (%lld passes), BVH %.1f ms, upload %.1f ms; "
+              "%.1f%% active)\n",
+    v.name.c_str(), e.first, m->GetEffectiveRegionSize()[0],
+    chose ? ", the cost model's choice " : ", no new choice ", chose ? m->GetLastRegionChoiceTime() : 0.0,
+    m->GetLastActivityTime(), m->GetClusteringPasses() > passes ? m->GetLastClusteringTime() : 0.0,
+    static_cast<long long>(m->GetClusteringPasses() - passes), m->GetBVHBuilds() > builds ? m->GetLastBVHBuildTime() : 0.0,
+    m->GetBVHUploads() > uploads ? m->GetLastUploadTime() : 0.0,
+    m->GetNumberOfRegions() ? 100.0 * m->GetNumberOfActiveRegions() / m->GetNumberOfRegions() : 0.0);
+  place(0.0);
+}
+
 void variantSweep(Bench& bench, const std::vector<Loaded>& volumes,
   const std::vector<VariantSpec>& variants, int views, bool counts,
   std::map<std::string, std::vector<double>>& sparseSpeed,
@@ -257,6 +302,10 @@ void variantSweep(Bench& bench, const std::vector<Loaded>& volumes,
         m->GetLastActivityTime() + m->GetLastClusteringTime() + m->GetLastBVHBuildTime() +
           m->GetLastUploadTime());
       printNotes(m, v);
+      if (v.edit && m->GetSkippingActive())
+      {
+        printEdit(bench, m, l, prop, v);
+      }
       std::fflush(stdout);
       m->ReleaseGraphicsResources(bench.window);
       for (const char* probe : { "BVHV_JUMP_MODE", "BVHV_VIEW_ORDER", "BVHV_NODE_LAYOUT", "BVHV_QUERY_END",
