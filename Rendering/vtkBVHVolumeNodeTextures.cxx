@@ -110,7 +110,9 @@ NodeTextures::Result NodeTextures::update(vtkOpenGLRenderWindow* context, const 
     none.lo[0] = none.lo[1] = none.lo[2] = above;
     none.hi[0] = none.hi[1] = none.hi[2] = below;
     none.link = kLeafLink;
-    none.payload = 1; // skip index = node count
+    // Root skip index = node count 0: the array-order walks never read it;
+    // the stack walk tests it (lo > hi) and stops.
+    none.payload = 0;
     upload.push_back(none);
   }
   if (wide)

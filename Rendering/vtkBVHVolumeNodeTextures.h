@@ -7,7 +7,8 @@
  *
  * The texture is 4096 texels wide (the shader indexes with shifts,
  * BVH_TEX_WIDTH_LOG2 12) and whole rows high. An empty tree uploads one leaf
- * no ray can enter (lo > hi), so the shader never reads an empty texture.
+ * no ray can enter (lo > hi) with node count 0 (the array-order walks read
+ * no node), so the shader never reads an empty texture.
  *
  * Two benchmark probes (issue 7) are read here, per render:
  * - BVHV_NODE_LAYOUT (0, 1 default, 2): the shader's BVH_NODE_LAYOUT. 0 = two

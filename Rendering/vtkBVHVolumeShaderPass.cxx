@@ -59,12 +59,13 @@ int queryEnd()
 // before 2026-12-22, with the flat-axis terms of the slab test for every
 // ray and the K-th entry read from the list (vtkBVHVolumeQueryFS); 2: the
 // lean walk but with the K-th entry read from the list at every node (which
-// of the two changes the time came from).
+// of the two changes the time came from); 3: the lean walk without the
+// per-node lo > hi check (the empty placeholder has node count 0).
 int walkLean()
 {
   const char* v = std::getenv("BVHV_WALK_LEAN");
   const int mode = v ? std::atoi(v) : 1;
-  return mode == 0 || mode == 2 ? mode : 1;
+  return mode == 0 || mode == 2 || mode == 3 ? mode : 1;
 }
 // Benchmark probe BVHV_SLAB_FMA=1 (issue 7): the lean walk's slab planes as
 // lo * invD - o * invD, fused multiply-adds (vtkBVHVolumeQueryFS); not bit

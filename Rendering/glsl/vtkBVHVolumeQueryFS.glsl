@@ -275,6 +275,7 @@ float bvhKthEnter()
 // NVIDIA H200 7% faster frames over four sparse volumes
 // (gpu-opt-notes-2026-12-21.md), all of it from the slab test: BVH_WALK_LEAN
 // 2 (probe: the K-th entry read from the list at every node) is as fast.
+// BVH_WALK_LEAN 3 (probe): without the per-node lo > hi check (see below).
 #ifndef BVH_WALK_LEAN
 #define BVH_WALK_LEAN 1
 #endif
@@ -325,8 +326,11 @@ void bvhFirstLeavesLean(vec3 o, vec3 invD, float t, float tmax, uint end)
 #if BVH_WALK_LEAN == 2
     kth = bvhKthEnter(); // probe BVHV_WALK_LEAN=2: the list's K-th entry, read per node
 #endif
-#if BVH_NODE_LAYOUT == 3
-    bool entered = enter < exit && enter < kth; // the placeholder: a point box
+#if BVH_NODE_LAYOUT == 3 || BVH_WALK_LEAN == 3
+    // No lo > hi check: layout 3's placeholder is a point box, and the
+    // renderer's placeholder has node count 0, so this loop never meets it
+    // (probe BVHV_WALK_LEAN=3 for layouts 1 and 2).
+    bool entered = enter < exit && enter < kth;
 #else
     bool entered = enter < exit && !any(greaterThan(lo, hi)) && enter < kth;
 #endif

@@ -17,7 +17,8 @@
 // (BVHV_WALK_LEAN=1: the default since 2026-12-22, the one-texel walk
 // without the flat-axis terms, the K-th entry in a register; see
 // vtkBVHVolumeQueryFS.glsl), nolean (BVHV_WALK_LEAN=0: the walk before),
-// lean2 (BVHV_WALK_LEAN=2: lean, but the K-th entry read per node), fma
+// lean2 (BVHV_WALK_LEAN=2: lean, but the K-th entry read per node), lean3
+// (BVHV_WALK_LEAN=3: lean without the per-node lo > hi check), fma
 // (BVHV_SLAB_FMA=1: the lean walk's slab planes as fused multiply-adds), cm
 // (RegionSizeByCost 1: the cost model picks the region size per TF; the
 // default on hardware GL since 2026-12-22), nocm (RegionSizeByCost 0: the
@@ -72,6 +73,7 @@ bool parseVariant(const std::string& text, VariantSpec& v)
     else if (t == "lean") { v.lean = 1; }
     else if (t == "nolean") { v.lean = 0; }
     else if (t == "lean2") { v.lean = 2; }
+    else if (t == "lean3") { v.lean = 3; }
     else if (t == "fma") { v.fma = 1; }
     else if (t == "edit") { v.edit = true; }
     else if (t == "walk") { v.walk = true; }

@@ -2,7 +2,7 @@
 // The renderer's BVH for "nothing active" (GlslBvhQueryFixture.h says what
 // the tests share):
 // - EmptyDummyBvhHasNoLeaves: the renderer's one-node array for "nothing
-//   active" (lo = 0x7FFFFFFF > hi = 0 on every axis, skip 1) yields no leaf
+//   active" (lo = 0x7FFFFFFF > hi = 0 on every axis, skip 0) yields no leaf
 //   and no interval for any ray, with and without widening, even where
 //   dims = 1 puts the hi face on the grid's boundary; also as layout 3
 //   makes it (widenedFloatNodes: a point box at -1e30).
@@ -25,13 +25,13 @@ using namespace bvhv::glsl;
 TEST_F(GlslBvhQuery, EmptyDummyBvhHasNoLeaves)
 {
   // What the renderer uploads when nothing is active: one leaf with lo > hi
-  // on every axis, skip = node count = 1, in a texture of whole rows.
+  // on every axis, skip = node count = 0, in a texture of whole rows.
   LinearBvh dummy;
   GpuBvhNode none{};
   none.lo[0] = none.lo[1] = none.lo[2] = 0x7FFFFFFFu;
   none.link = kLeafLink;
   none.hi[0] = none.hi[1] = none.hi[2] = 0u;
-  none.payload = 1u;
+  none.payload = 0u; // node count 0: the array-order walks read no node
   dummy.nodes.push_back(none);
   dummy.leafBox.push_back(-1);
   long rays = 0, bad = 0;
@@ -70,7 +70,7 @@ TEST_F(GlslBvhQuery, EmptyDummyBvhHasNoLeaves)
         for (std::size_t q = 0; q < queries.size(); ++q)
         {
           ++rays;
-          if (gpu[q].found != 0 || gpu[q].merged != 0 || gpu[q].nodes != 1.0f || gpu[q].k != k)
+          if (gpu[q].found != 0 || gpu[q].merged != 0 || gpu[q].nodes != 0.0f || gpu[q].k != k)
           {
             if (++bad <= 10)
             {
