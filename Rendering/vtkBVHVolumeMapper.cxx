@@ -262,6 +262,11 @@ bool vtkBVHVolumeMapper::UpdateRegionGrid(
   in.GridDims[0] = view.dims.x;
   in.GridDims[1] = view.dims.y;
   in.GridDims[2] = view.dims.z;
+  for (int a = 0; a < 3; ++a)
+  {
+    in.TexToVoxel[a] = static_cast<float>(in.GridDims[a]);
+    in.GridMax[a] = static_cast<float>(in.GridDims[a] - 1); // last voxel index
+  }
   in.GridRegionSize[0] = in.GridRegionSize[1] = in.GridRegionSize[2] = gridSize;
   in.GridApron = apron;
   return tight;
@@ -321,11 +326,10 @@ bool vtkBVHVolumeMapper::UploadNodes(vtkRenderer* ren, vtkVolume* vol, vtkImageD
   {
     eye = bvhv::rendering::eyeInVoxels(ren, vol, input);
   }
-  const glm::vec3 gridMax(static_cast<float>(in.GridDims[0] - 1),
-    static_cast<float>(in.GridDims[1] - 1), static_cast<float>(in.GridDims[2] - 1));
   const bvhv::rendering::NodeTextures::Result nodes = in.Textures.update(context, vol,
     in.Skipper.bvh(), in.Skipper.build(), bvhv::rendering::nodeLayoutProbe(),
-    viewOrder ? &eye : nullptr, in.Rectilinear ? &in.Axes : nullptr, gridMax);
+    viewOrder ? &eye : nullptr, in.Rectilinear ? &in.Axes : nullptr,
+    glm::vec3(in.GridMax[0], in.GridMax[1], in.GridMax[2]));
   in.NodeTexture = nodes.texture;
   if (!nodes.texture)
   {
@@ -348,12 +352,6 @@ bool vtkBVHVolumeMapper::UploadNodes(vtkRenderer* ren, vtkVolume* vol, vtkImageD
 void vtkBVHVolumeMapper::ConfigurePass(const bvhv::ActivityParams& params)
 {
   vtkInternals& in = *this->Internals;
-  for (int a = 0; a < 3; ++a)
-  {
-    const int d = in.GridDims[a];
-    in.TexToVoxel[a] = static_cast<float>(d);
-    in.GridMax[a] = static_cast<float>(d - 1);
-  }
   const bvhv::SkipLoopConfig loop = bvhv::rendering::skipLoopConfig(this, params, in.Software());
   in.PadSteps = loop.padSteps;
   in.MergeGap = loop.mergeGap;

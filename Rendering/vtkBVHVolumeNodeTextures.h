@@ -14,9 +14,10 @@
  * - BVHV_NODE_LAYOUT (0, 1 default, 2): the shader's BVH_NODE_LAYOUT. 0 = two
  *   texels per node (bvhv::GpuBvhNode); 1 = one texel (bvhv::packCompactNodes,
  *   16-bit bounds); 2 = one texel, and the walk fetches both successors of a
- *   node before testing it; 3 = two texels holding the widened float bounds
- *   (bvhv::widenedFloatNodes), nothing to decode in the shader. 1 and 2 fall back to
- *   0 when a bound does not fit 16 bits; a rectilinear grid's tree is 0.
+ *   node before testing it; 3 = two texels holding the widened float
+ *   bounds (bvhv::widenedFloatNodes), nothing to decode in the shader. 1 and
+ *   2 fall back to 0 when a bound does not fit 16 bits; a rectilinear grid's
+ *   tree is 0.
  * - BVHV_VIEW_ORDER=1: the array re-laid near child first for the camera's
  *   eye (bvhv::orderForEye), re-uploaded when the order changes.
  * Every layout and order walks to the same leaves and samples.
@@ -51,7 +52,6 @@ namespace rendering
 
 /// BVHV_NODE_LAYOUT (0..3; 1, the default, when unset).
 int nodeLayoutProbe();
-
 /// BVHV_VIEW_ORDER > 0.
 bool viewOrderProbe();
 /// The camera's eye in the input's voxel index space; for a parallel

@@ -344,9 +344,9 @@ bool vtkBVHVolumeShaderPass::PostReplaceShaderValues(std::string&, std::string&,
   // VTK's shaders are #version 150, where the float/uint bit casts need
   // GL_ARB_shader_bit_encoding: the binade-run jumps use them, and so does
   // the rectilinear and layout-3 node reads (bounds stored as float bits),
-  // whatever the jump coding. (Until 2026-12-21 the directive came only with the jumps;
-  // with additions, the hardware-GL default since then, the rectilinear
-  // shader failed to compile on an H100.)
+  // whatever the jump coding. (Until 2026-12-21 the directive came only with
+  // the jumps; with additions, the hardware-GL default since then, the
+  // rectilinear shader failed to compile on an H100.)
   const bool exactJumps = (this->JumpMode == 2 || this->JumpMode == 3) && this->ExactPositions;
   std::string extensions;
   if (exactJumps || this->Rectilinear || this->NodeLayout == 3)

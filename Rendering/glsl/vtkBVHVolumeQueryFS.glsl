@@ -17,8 +17,8 @@
 // possible successors of a node (i + 1 and its skip) before testing it, so
 // their latency overlaps the test.
 // BVH_NODE_LAYOUT 3: layout 0's texels with the float bits of the bounds
-// bvhWiden computes, widened on the CPU (vtkBVHVolumeNodeTextures.h
-// widenNodeBounds: the same float operations); the shader decodes nothing.
+// bvhWiden computes, widened on the CPU (Module/LinearBvh.h
+// widenedFloatNodes: the same float operations); the shader decodes nothing.
 // Its empty placeholder is a point box far outside, which no ray enters.
 // All four walk the same nodes in the same order and return the same leaves.
 //
@@ -267,8 +267,8 @@ float bvhKthEnter()
 
 // BVH_WALK_LEAN 1 (default; the probe BVHV_WALK_LEAN=0 turns it off): the
 // walk below for a ray with no zero direction component (almost every ray)
-// over one-texel nodes (layouts 1 and 2) and layout 3, without the flat-axis terms of
-// the slab test (they select the plain slab there: mix(x, y, false) is x,
+// over one-texel nodes (layouts 1 and 2) and layout 3, without the
+// flat-axis terms of the slab test (they select the plain slab there: mix(x, y, false) is x,
 // so the floats are the same) and with the K-th entry kept in a register
 // (bvhKthEnter reads the list, which lives in memory because it is indexed
 // at run time). The same leaves, the same intervals, bit for bit; on an

@@ -27,8 +27,9 @@
 // before 2026-12-19; 1 = to the ray's exit),
 // edit (after the orbit, one TF edit: every opacity point moved up by 3% of
 // the scalar range, one frame, its rebuild's parts printed; the cost
-// model's choice among them), smp (Threading THREADING_VTK_SMP: the CPU passes on vtkSMPTools whatever
-// its backend; against base, what the own threads buy where it is Sequential).
+// model's choice among them), smp (Threading THREADING_VTK_SMP: the CPU
+// passes on vtkSMPTools whatever its backend; against base, what the own
+// threads buy where it is Sequential).
 // With counts, the stock row carries the stock loop's samples and the
 // useful ones (positive opacity) of the first view: Testing/Benchmarks/floor.py
 // turns a table into each variant's distance from its sample floor.
@@ -234,15 +235,21 @@ void printEdit(Bench& bench, vtkBVHVolumeMapper* m, const Loaded& l, vtkVolumePr
   place(0.03 * (range[1] - range[0]));
   const Run e = bench.run(m, l.image, prop, 0, false);
   const bool chose = m->GetLastRegionChoiceTime() != choice;
+  // A pass that did not run keeps its last time: 0 then.
+  const long long edited = m->GetClusteringPasses() - passes;
+  const double clustering = edited > 0 ? m->GetLastClusteringTime() : 0.0;
+  const double bvh = m->GetBVHBuilds() > builds ? m->GetLastBVHBuildTime() : 0.0;
+  const double upload = m->GetBVHUploads() > uploads ? m->GetLastUploadTime() : 0.0;
+  const double active = m->GetNumberOfRegions()
+    ? 100.0 * m->GetNumberOfActiveRegions() / m->GetNumberOfRegions()
+    : 0.0;
   std::printf("(%s: TF edit (opacity +3%% of the range): frame %.1f ms; region size %d%s%.1f ms; "
               "activity %.1f ms, clustering %.1f ms (%lld passes), BVH %.1f ms, upload %.1f ms; "
               "%.1f%% active)\n",
     v.name.c_str(), e.first, m->GetEffectiveRegionSize()[0],
-    chose ? ", the cost model's choice " : ", no new choice ", chose ? m->GetLastRegionChoiceTime() : 0.0,
-    m->GetLastActivityTime(), m->GetClusteringPasses() > passes ? m->GetLastClusteringTime() : 0.0,
-    static_cast<long long>(m->GetClusteringPasses() - passes), m->GetBVHBuilds() > builds ? m->GetLastBVHBuildTime() : 0.0,
-    m->GetBVHUploads() > uploads ? m->GetLastUploadTime() : 0.0,
-    m->GetNumberOfRegions() ? 100.0 * m->GetNumberOfActiveRegions() / m->GetNumberOfRegions() : 0.0);
+    chose ? ", the cost model's choice " : ", no new choice ",
+    chose ? m->GetLastRegionChoiceTime() : 0.0, m->GetLastActivityTime(), clustering, edited, bvh,
+    upload, active);
   place(0.0);
 }
 

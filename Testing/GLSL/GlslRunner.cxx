@@ -457,6 +457,11 @@ std::vector<glm::vec4> GlslRunner::draw(const std::vector<Query>& queries, int p
   const int w = 512;
   const int maxRows = std::max(1, std::min(256, this->maxTexture / slots));
   const GLuint prog = this->Programs[program];
+  const bool wide = program == kWideProgram || program == kWideProgram + 1;
+  if (wide)
+  {
+    this->uploadWide(gridMax, margin); // once: every batch reads the same nodes
+  }
   for (std::size_t begin = 0; begin < queries.size(); begin += std::size_t(w) * maxRows)
   {
     const std::size_t n = std::min(queries.size() - begin, std::size_t(w) * maxRows);
@@ -484,11 +489,6 @@ std::vector<glm::vec4> GlslRunner::draw(const std::vector<Query>& queries, int p
     }
     gl.Viewport(0, 0, w, outH);
     gl.UseProgram(prog);
-    const bool wide = program == kWideProgram || program == kWideProgram + 1;
-    if (wide)
-    {
-      this->uploadWide(gridMax, margin);
-    }
     bindSampler(prog, "in_bvhNodes", 0, this->Tex[wide ? 5 : (program >= 3 ? 4 : 0)]);
     bindSampler(prog, "in_rayOriginT", 1, this->Tex[1]);
     bindSampler(prog, "in_rayDirTmax", 2, this->Tex[2]);
