@@ -59,8 +59,9 @@ int queryEnd()
 // before 2026-12-22, with the flat-axis terms of the slab test for every
 // ray and the K-th entry read from the list (vtkBVHVolumeQueryFS); 2: the
 // lean walk but with the K-th entry read from the list at every node (which
-// of the two changes the time came from); 3: the lean walk without the
-// per-node lo > hi check (the empty placeholder has node count 0).
+// of the two changes the time came from); 3: the lean walk with the
+// per-node lo > hi check, as it was until 2026-12-22 (the empty placeholder
+// has node count 0 since then, so the default has no check).
 int walkLean()
 {
   const char* v = std::getenv("BVHV_WALK_LEAN");
@@ -74,6 +75,17 @@ bool slabFma()
 {
   const char* v = std::getenv("BVHV_SLAB_FMA");
   return v && std::atoi(v) == 1;
+}
+// Benchmark probe BVHV_FS_EXIT (issue 7, with an all-transparent TF): 1
+// ends every fragment at the start of VTK's initializeRayCast, 2 right
+// after the skipping shader's first BVH query (before the sample loop); 0
+// (unset) neither. What a frame costs without the ray-cast shader's work,
+// and without its sample loop. The image is the background only.
+int fsExit()
+{
+  const char* v = std::getenv("BVHV_FS_EXIT");
+  const int mode = v ? std::atoi(v) : 0;
+  return mode == 1 || mode == 2 ? mode : 0;
 }
 // Benchmark probe BVHV_RECT_CHECK=1 (issue 7, vtkRectilinearGrid input):
 // each sample also runs VTK's own coordinate walk, and the image shows the
@@ -305,6 +317,16 @@ bool vtkBVHVolumeShaderPass::PreReplaceShaderValues(std::string&, std::string&,
       breakShader && std::string(breakShader) == "1"
         ? dec + "\n#error BVHV_TEST_BREAK_SHADER=1 (test probe)\n"
         : dec);
+    // A uniform test the compiler cannot fold (in_bvhActive is 0 or 1).
+    const std::string exitProbe = "  if (in_bvhActive != 12345) { discard; } // probe BVHV_FS_EXIT";
+    if (fsExit() == 1)
+    {
+      vtkShaderProgram::Substitute(fs, "//VTK::Base::Init", exitProbe + "\n  //VTK::Base::Init", false);
+    }
+    else if (fsExit() == 2)
+    {
+      insertAfter(fs, "//VTK::Shading::Init", exitProbe); // lands after the init below
+    }
     insertAfter(fs, "//VTK::Shading::Init", vtkBVHVolumeInitFS);
     insertAfter(fs, "//VTK::Base::Impl", vtkBVHVolumeStepFS);
     insertAfter(fs, "//VTK::Picking::Exit", vtkBVHVolumeExitFS);

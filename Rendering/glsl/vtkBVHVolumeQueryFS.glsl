@@ -275,7 +275,8 @@ float bvhKthEnter()
 // NVIDIA H200 7% faster frames over four sparse volumes
 // (gpu-opt-notes-2026-12-21.md), all of it from the slab test: BVH_WALK_LEAN
 // 2 (probe: the K-th entry read from the list at every node) is as fast.
-// BVH_WALK_LEAN 3 (probe): without the per-node lo > hi check (see below).
+// No per-node lo > hi check since 2026-12-22; BVH_WALK_LEAN 3 (probe)
+// puts it back (see below).
 #ifndef BVH_WALK_LEAN
 #define BVH_WALK_LEAN 1
 #endif
@@ -326,13 +327,15 @@ void bvhFirstLeavesLean(vec3 o, vec3 invD, float t, float tmax, uint end)
 #if BVH_WALK_LEAN == 2
     kth = bvhKthEnter(); // probe BVHV_WALK_LEAN=2: the list's K-th entry, read per node
 #endif
-#if BVH_NODE_LAYOUT == 3 || BVH_WALK_LEAN == 3
-    // No lo > hi check: layout 3's placeholder is a point box, and the
-    // renderer's placeholder has node count 0, so this loop never meets it
-    // (probe BVHV_WALK_LEAN=3 for layouts 1 and 2).
-    bool entered = enter < exit && enter < kth;
-#else
+#if BVH_WALK_LEAN == 3 && BVH_NODE_LAYOUT != 3
+    // Probe BVHV_WALK_LEAN=3: the per-node lo > hi check of the lean walk
+    // until 2026-12-22 (2-4% slower on an H100, gpu-opt-notes-2026-12-22.md).
     bool entered = enter < exit && !any(greaterThan(lo, hi)) && enter < kth;
+#else
+    // No lo > hi check: the renderer's empty placeholder (the only node
+    // with lo > hi) has node count 0, so this loop never meets it, and
+    // layout 3's placeholder is a point box no ray enters.
+    bool entered = enter < exit && enter < kth;
 #endif
     if (entered && leaf)
     {

@@ -145,6 +145,36 @@ struct CsvCase
   double lo, hi, start, full, alpha;
 };
 
+/// The TF edit of an ESS row, at the end of its orbit in the same pipeline
+/// (the same vtkVolume, camera and window; until 2026-12-22 it was a fresh
+/// volume's first frame): the opacity points move up by 3% of the range
+/// (bvhv_bench_lib/common.py's EDIT_SHIFT), one frame, the mapper's pass
+/// times; the points are put back.
+void editFrame(Bench& bench, vtkBVHVolumeMapper* m, const CsvCase& c, CsvRow& row)
+{
+  vtkPiecewiseFunction* o = c.prop->GetScalarOpacity();
+  const double span = c.hi - c.lo;
+  const long long passes = m->GetClusteringPasses();
+  const long long builds = m->GetBVHBuilds(), uploads = m->GetBVHUploads();
+  auto setPoints = [&](double shift) {
+    o->RemoveAllPoints();
+    o->AddPoint(c.lo, 0.0);
+    o->AddPoint(c.lo + (c.start + shift) * span, 0.0);
+    o->AddPoint(c.lo + (c.full + shift) * span, c.alpha);
+    o->AddPoint(c.hi, c.alpha);
+  };
+  setPoints(0.03);
+  row.set("edit_frame_ms", bench.renderTimed());
+  const bool reclustered = m->GetClusteringPasses() > passes;
+  row.set("edit_activity_ms", m->GetLastActivityTime());
+  row.set("edit_clustering_ms", reclustered ? m->GetLastClusteringTime() : 0.0);
+  // a pass that did not run keeps its last time: 0 then
+  row.set("edit_bvh_ms", m->GetBVHBuilds() > builds ? m->GetLastBVHBuildTime() : 0.0);
+  row.set("edit_upload_ms", m->GetBVHUploads() > uploads ? m->GetLastUploadTime() : 0.0);
+  row.seti("edit_reclustered", m->GetClusteringPasses() - passes);
+  setPoints(0.0);
+}
+
 void csvSweep(FILE* f, Bench& bench, const CsvCase& c, int views, const CsvSweep& sw, bool counts)
 {
   const int size = bench.size;
@@ -265,7 +295,14 @@ void csvSweep(FILE* f, Bench& bench, const CsvCase& c, int views, const CsvSweep
     m->SetRegionSize(cf.region);
     m->SetClusteringMethod(cf.clustering);
     long long gpuBytes = 0;
-    bench.beforeRemove = [&]() { gpuBytes = m->GetGPUMemoryBytes(); };
+    CsvRow edit;
+    bench.beforeRemove = [&]() {
+      gpuBytes = m->GetGPUMemoryBytes();
+      if (cf.ess && c.tf == "hide" && m->GetSkippingActive())
+      {
+        editFrame(bench, m, c, edit);
+      }
+    };
     const Run r = bench.run(m, c.image, c.prop, views, true);
     bench.beforeRemove = nullptr;
     const double build[5] = { m->GetLastRegionGridTime(), m->GetLastActivityTime(),
@@ -291,6 +328,10 @@ void csvSweep(FILE* f, Bench& bench, const CsvCase& c, int views, const CsvSweep
     }
     statsOf(row, m);
     row.seti("gpu_bytes", gpuBytes);
+    for (const auto& kv : edit.v)
+    {
+      row.v[kv.first] = kv.second;
+    }
     if (cf.ess && m->GetNumberOfRegions() > 0)
     {
       row.set("grid_ms", build[0]);
@@ -308,32 +349,6 @@ void csvSweep(FILE* f, Bench& bench, const CsvCase& c, int views, const CsvSweep
           bench.count(m, c.image, c.prop, vtkBVHVolumeMapper::DIAGNOSTIC_USEFUL_SAMPLES));
         row.seti("nodes_visited", bench.count(m, c.image, c.prop, vtkBVHVolumeMapper::DIAGNOSTIC_BVH_NODES));
       }
-    }
-    if (cf.ess && c.tf == "hide" && m->GetSkippingActive())
-    {
-      // TF edit: the opacity points move up by 3% of the range (bvhv_bench_lib/common.py's EDIT_SHIFT)
-      vtkPiecewiseFunction* o = c.prop->GetScalarOpacity();
-      const double span = c.hi - c.lo;
-      const long long passes = m->GetClusteringPasses();
-      const long long builds = m->GetBVHBuilds(), uploads = m->GetBVHUploads();
-      auto setPoints = [&](double shift) {
-        o->RemoveAllPoints();
-        o->AddPoint(c.lo, 0.0);
-        o->AddPoint(c.lo + (c.start + shift) * span, 0.0);
-        o->AddPoint(c.lo + (c.full + shift) * span, c.alpha);
-        o->AddPoint(c.hi, c.alpha);
-      };
-      setPoints(0.03);
-      const Run e = bench.run(m, c.image, c.prop, 0, false);
-      const bool reclustered = m->GetClusteringPasses() > passes;
-      row.set("edit_frame_ms", e.first);
-      row.set("edit_activity_ms", m->GetLastActivityTime());
-      row.set("edit_clustering_ms", reclustered ? m->GetLastClusteringTime() : 0.0);
-      // a pass that did not run keeps its last time: 0 then
-      row.set("edit_bvh_ms", m->GetBVHBuilds() > builds ? m->GetLastBVHBuildTime() : 0.0);
-      row.set("edit_upload_ms", m->GetBVHUploads() > uploads ? m->GetLastUploadTime() : 0.0);
-      row.seti("edit_reclustered", m->GetClusteringPasses() - passes);
-      setPoints(0.0);
     }
     m->ReleaseGraphicsResources(bench.window);
     writeCsvRow(f, row);

@@ -17,16 +17,20 @@
 // (BVHV_WALK_LEAN=1: the default since 2026-12-22, the one-texel walk
 // without the flat-axis terms, the K-th entry in a register; see
 // vtkBVHVolumeQueryFS.glsl), nolean (BVHV_WALK_LEAN=0: the walk before),
-// lean2 (BVHV_WALK_LEAN=2: lean, but the K-th entry read per node), lean3
-// (BVHV_WALK_LEAN=3: lean without the per-node lo > hi check), fma
-// (BVHV_SLAB_FMA=1: the lean walk's slab planes as fused multiply-adds), cm
+// lean2 (BVHV_WALK_LEAN=2: lean, but the K-th entry read per node), lohi
+// (BVHV_WALK_LEAN=3: lean with the per-node lo > hi check, the default
+// until 2026-12-22; the variant was lean3 then, the walk without it), fma
+// (BVHV_SLAB_FMA=1: the lean walk's slab planes as fused multiply-adds), x1
+// and x2 (BVHV_FS_EXIT=1 and 2, with empty: every fragment ends at the start
+// of VTK's ray setup, or after the first BVH query; where the fixed cost
+// of a frame goes), cm
 // (RegionSizeByCost 1: the cost model picks the region size per TF; the
 // default on hardware GL since 2026-12-22), nocm (RegionSizeByCost 0: the
 // automatic size), wN (RegionSizeByCost 1, CostModelNodeWeight N/100), qN
 // (BVHV_QUERY_END=N: 0 = BVH queries run to g_terminatePointMax, the rule
 // before 2026-12-19; 1 = to the ray's exit),
-// edit (after the orbit, one TF edit: every opacity point moved up by 3% of
-// the scalar range, one frame, its rebuild's parts printed; the cost
+// edit (after the orbit, one TF edit in the same pipeline: every opacity
+// point moved up by 3% of the scalar range, one frame, its rebuild's parts printed; the cost
 // model's choice among them), smp (Threading THREADING_VTK_SMP: the CPU
 // passes on vtkSMPTools whatever its backend; against base, what the own
 // threads buy where it is Sequential).
@@ -42,8 +46,10 @@
 #include <vtkNew.h>
 #include <vtkOpenGLGPUVolumeRayCastMapper.h>
 #include <vtkPiecewiseFunction.h>
+#include <vtkRenderer.h>
 #include <vtkVolumeProperty.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdio>
@@ -74,8 +80,10 @@ bool parseVariant(const std::string& text, VariantSpec& v)
     else if (t == "lean") { v.lean = 1; }
     else if (t == "nolean") { v.lean = 0; }
     else if (t == "lean2") { v.lean = 2; }
-    else if (t == "lean3") { v.lean = 3; }
+    else if (t == "lohi") { v.lean = 3; }
     else if (t == "fma") { v.fma = 1; }
+    else if (t == "x1") { v.fsExit = 1; }
+    else if (t == "x2") { v.fsExit = 2; }
     else if (t == "edit") { v.edit = true; }
     else if (t == "walk") { v.walk = true; }
     else if (t == "empty") { v.empty = true; }
@@ -146,6 +154,26 @@ Run stockRow(Bench& bench, const Loaded& l, int views, bool counts)
   return ref;
 }
 
+/// Frames of the window with nothing in the renderer (clear, VTK's
+/// framebuffer blits, glFinish): the part of an empty-TF frame that no
+/// volume mapper adds.
+Run windowAlone(Bench& bench, int views)
+{
+  bench.renderer->RemoveAllViewProps();
+  Run r;
+  r.first = bench.renderTimed();
+  std::vector<double> t;
+  for (int v = 0; v < std::max(views, 1); ++v)
+  {
+    t.push_back(bench.renderTimed());
+  }
+  std::sort(t.begin(), t.end());
+  const std::size_t n = t.size();
+  r.median = n % 2 ? t[n / 2] : 0.5 * (t[n / 2 - 1] + t[n / 2]);
+  r.min = t.front();
+  return r;
+}
+
 /// The variant's settings on a fresh mapper, and its probes' environment.
 void configure(vtkBVHVolumeMapper* m, const VariantSpec& v)
 {
@@ -154,6 +182,7 @@ void configure(vtkBVHVolumeMapper* m, const VariantSpec& v)
   setProbe("BVHV_WALK_LEAN", v.lean);
   setProbe("BVHV_NODE_LAYOUT", v.layout);
   setProbe("BVHV_SLAB_FMA", v.fma);
+  setProbe("BVHV_FS_EXIT", v.fsExit);
   setProbe("BVHV_QUERY_END", v.queryEnd);
   m->SetEmptySpaceSkipping(v.ess);
   m->SetRegionSize(v.region);
@@ -207,11 +236,25 @@ void printNotes(vtkBVHVolumeMapper* m, const VariantSpec& v)
   }
 }
 
-/// One TF edit on `m` after its orbit (the variant `edit`): every opacity
-/// point of `prop` up by 3% of the scalar range, one frame, the rebuild's
-/// parts; the points are put back afterwards.
-void printEdit(Bench& bench, vtkBVHVolumeMapper* m, const Loaded& l, vtkVolumeProperty* prop,
-  const VariantSpec& v)
+/// What the variant `edit` measured: one frame after a TF edit, and the
+/// rebuild's parts.
+struct EditFrame
+{
+  bool ran = false;
+  double frame = 0.0; // ms, up to glFinish
+  bool chose = false; // the cost model chose again
+  double choice = 0.0, activity = 0.0, clustering = 0.0, bvh = 0.0, upload = 0.0; // ms
+  long long passes = 0;
+  int region = 0;
+  double active = 0.0; // % of the regions
+};
+
+/// One TF edit on `m` at the end of its orbit, in the same pipeline (the
+/// same vtkVolume, camera and window: what a user's edit costs; until
+/// 2026-12-22 the frame was a fresh volume's first one, which re-uploads
+/// the volume): every opacity point of `prop` up by 3% of the scalar range,
+/// one frame timed, the rebuild's parts; the points are put back afterwards.
+EditFrame editFrame(Bench& bench, vtkBVHVolumeMapper* m, const Loaded& l, vtkVolumeProperty* prop)
 {
   vtkPiecewiseFunction* o = prop->GetScalarOpacity();
   std::vector<std::array<double, 4>> points(static_cast<std::size_t>(o->GetSize()));
@@ -233,24 +276,33 @@ void printEdit(Bench& bench, vtkBVHVolumeMapper* m, const Loaded& l, vtkVolumePr
   const long long uploads = m->GetBVHUploads();
   const double choice = m->GetLastRegionChoiceTime();
   place(0.03 * (range[1] - range[0]));
-  const Run e = bench.run(m, l.image, prop, 0, false);
-  const bool chose = m->GetLastRegionChoiceTime() != choice;
+  EditFrame e;
+  e.ran = true;
+  e.frame = bench.renderTimed();
+  e.chose = m->GetLastRegionChoiceTime() != choice;
+  e.choice = e.chose ? m->GetLastRegionChoiceTime() : 0.0;
   // A pass that did not run keeps its last time: 0 then.
-  const long long edited = m->GetClusteringPasses() - passes;
-  const double clustering = edited > 0 ? m->GetLastClusteringTime() : 0.0;
-  const double bvh = m->GetBVHBuilds() > builds ? m->GetLastBVHBuildTime() : 0.0;
-  const double upload = m->GetBVHUploads() > uploads ? m->GetLastUploadTime() : 0.0;
-  const double active = m->GetNumberOfRegions()
+  e.passes = m->GetClusteringPasses() - passes;
+  e.clustering = e.passes > 0 ? m->GetLastClusteringTime() : 0.0;
+  e.bvh = m->GetBVHBuilds() > builds ? m->GetLastBVHBuildTime() : 0.0;
+  e.upload = m->GetBVHUploads() > uploads ? m->GetLastUploadTime() : 0.0;
+  e.activity = m->GetLastActivityTime();
+  e.region = m->GetEffectiveRegionSize()[0];
+  e.active = m->GetNumberOfRegions()
     ? 100.0 * m->GetNumberOfActiveRegions() / m->GetNumberOfRegions()
     : 0.0;
-  std::printf("(%s: TF edit (opacity +3%% of the range): frame %.1f ms; region size %d%s%.1f ms; "
-              "activity %.1f ms, clustering %.1f ms (%lld passes), BVH %.1f ms, upload %.1f ms; "
-              "%.1f%% active)\n",
-    v.name.c_str(), e.first, m->GetEffectiveRegionSize()[0],
-    chose ? ", the cost model's choice " : ", no new choice ",
-    chose ? m->GetLastRegionChoiceTime() : 0.0, m->GetLastActivityTime(), clustering, edited, bvh,
-    upload, active);
   place(0.0);
+  return e;
+}
+
+void printEdit(const EditFrame& e, const VariantSpec& v, double median)
+{
+  const char* choiceText = e.chose ? ", the cost model's choice " : ", no new choice ";
+  std::printf("(%s: TF edit (opacity +3%% of the range), same pipeline: frame %.1f ms (orbit "
+              "median %.2f ms); region size %d%s%.1f ms; activity %.1f ms, clustering %.1f ms "
+              "(%lld passes), BVH %.1f ms, upload %.1f ms; %.1f%% active)\n",
+    v.name.c_str(), e.frame, median, e.region, choiceText, e.choice, e.activity, e.clustering,
+    e.passes, e.bvh, e.upload, e.active);
 }
 
 void variantSweep(Bench& bench, const std::vector<Loaded>& volumes,
@@ -284,13 +336,27 @@ void variantSweep(Bench& bench, const std::vector<Loaded>& volumes,
         s2->ReleaseGraphicsResources(bench.window);
         std::printf("| %s | %d | stock, empty TF | %.1f | %.2f | %.2f | 1.00 | 0 | | | | | | | | | | |\n",
           l.name.c_str(), bench.size, refEmpty.first, refEmpty.median, refEmpty.min);
+        const Run none = windowAlone(bench, views);
+        std::printf("| %s | %d | no volume (the window's own frame) | %.1f | %.2f | %.2f | | | | | | | | | | | | |\n",
+          l.name.c_str(), bench.size, none.first, none.median, none.min);
         haveEmpty = true;
       }
       vtkVolumeProperty* prop = v.empty ? emptyProp.Get() : l.prop.Get();
       const Run& base = v.empty ? refEmpty : ref;
       vtkNew<vtkBVHVolumeMapper> m;
       configure(m, v);
+      EditFrame edit;
+      if (v.edit)
+      {
+        bench.beforeRemove = [&]() {
+          if (m->GetSkippingActive())
+          {
+            edit = editFrame(bench, m, l, prop);
+          }
+        };
+      }
       Run r = bench.run(m, l.image, prop, views, true);
+      bench.beforeRemove = nullptr;
       const Diff diff = diffImages(r.frames, base.frames);
       const double speed = base.median / r.median;
       std::string samples, visited, needed, intervals;
@@ -311,14 +377,14 @@ void variantSweep(Bench& bench, const std::vector<Loaded>& volumes,
         m->GetLastActivityTime() + m->GetLastClusteringTime() + m->GetLastBVHBuildTime() +
           m->GetLastUploadTime());
       printNotes(m, v);
-      if (v.edit && m->GetSkippingActive())
+      if (edit.ran)
       {
-        printEdit(bench, m, l, prop, v);
+        printEdit(edit, v, r.median);
       }
       std::fflush(stdout);
       m->ReleaseGraphicsResources(bench.window);
       for (const char* probe : { "BVHV_JUMP_MODE", "BVHV_VIEW_ORDER", "BVHV_NODE_LAYOUT", "BVHV_QUERY_END",
-             "BVHV_WALK_LEAN", "BVHV_SLAB_FMA" })
+             "BVHV_WALK_LEAN", "BVHV_SLAB_FMA", "BVHV_FS_EXIT" })
       {
         unsetenv(probe);
       }

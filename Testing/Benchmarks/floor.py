@@ -73,7 +73,7 @@ def floors(groups, wanted=None):
         useful = number(stock, "useful")
         rate = stock_samples / stock_ms if stock_ms and stock_samples else None  # samples per ms
         for name, repeats in rows.items():
-            if name.startswith("stock") or (wanted and name not in wanted):
+            if name.startswith(("stock", "no volume")) or (wanted and name not in wanted):
                 continue
             ms = median_ms(repeats)
             samples = number(repeats[0], "samples")
