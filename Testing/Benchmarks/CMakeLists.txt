@@ -43,6 +43,16 @@ if(OpenGL_EGL_FOUND)
   target_link_libraries(bvhv_egl_bench PRIVATE ${CMAKE_DL_LIBS})
   vtk_module_autoinit(TARGETS bvhv_egl_bench MODULES
     VTK::RenderingOpenGL2 VTK::RenderingVolumeOpenGL2)
+  # Its variants and --csv on Mesa's surfaceless EGL (no display): images
+  # equal stock's, the TF-edit frame in the orbit's own pipeline, the row's
+  # statistics the orbit's TF's, the empty rows' window frame.
+  if(Python3_EXECUTABLE)
+    add_test(NAME Benchmarks.EglBench
+      COMMAND "${Python3_EXECUTABLE}" "${CMAKE_CURRENT_SOURCE_DIR}/test_egl_bench.py"
+        "$<TARGET_FILE:bvhv_egl_bench>" "${BVHV_DATA_DIR}")
+    set_tests_properties(Benchmarks.EglBench PROPERTIES LABELS "python;rendering;benchmark"
+      TIMEOUT 300 ENVIRONMENT "${BVHV_PYTHON_TEST_ENV}")
+  endif()
 else()
   message(STATUS "BVHVolume: EGL not found, bvhv_egl_bench not built")
 endif()

@@ -173,6 +173,7 @@ void editFrame(Bench& bench, vtkBVHVolumeMapper* m, const CsvCase& c, CsvRow& ro
   row.set("edit_upload_ms", m->GetBVHUploads() > uploads ? m->GetLastUploadTime() : 0.0);
   row.seti("edit_reclustered", m->GetClusteringPasses() - passes);
   setPoints(0.0);
+  bench.window->Render(); // back to the row's TF: its counts and statistics are its
 }
 
 void csvSweep(FILE* f, Bench& bench, const CsvCase& c, int views, const CsvSweep& sw, bool counts)

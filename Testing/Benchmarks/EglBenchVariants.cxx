@@ -292,16 +292,18 @@ EditFrame editFrame(Bench& bench, vtkBVHVolumeMapper* m, const Loaded& l, vtkVol
     ? 100.0 * m->GetNumberOfActiveRegions() / m->GetNumberOfRegions()
     : 0.0;
   place(0.0);
+  bench.window->Render(); // back to the orbit's TF: the row's counts and statistics are its
   return e;
 }
 
-void printEdit(const EditFrame& e, const VariantSpec& v, double median)
+/// `before`: the orbit's last frame, the same camera as the edit's.
+void printEdit(const EditFrame& e, const VariantSpec& v, double before)
 {
   const char* choiceText = e.chose ? ", the cost model's choice " : ", no new choice ";
-  std::printf("(%s: TF edit (opacity +3%% of the range), same pipeline: frame %.1f ms (orbit "
-              "median %.2f ms); region size %d%s%.1f ms; activity %.1f ms, clustering %.1f ms "
-              "(%lld passes), BVH %.1f ms, upload %.1f ms; %.1f%% active)\n",
-    v.name.c_str(), e.frame, median, e.region, choiceText, e.choice, e.activity, e.clustering,
+  std::printf("(%s: TF edit (opacity +3%% of the range), same pipeline: frame %.1f ms (the same "
+              "view before the edit %.2f ms); region size %d%s%.1f ms; activity %.1f ms, "
+              "clustering %.1f ms (%lld passes), BVH %.1f ms, upload %.1f ms; %.1f%% active)\n",
+    v.name.c_str(), e.frame, before, e.region, choiceText, e.choice, e.activity, e.clustering,
     e.passes, e.bvh, e.upload, e.active);
 }
 
@@ -379,7 +381,7 @@ void variantSweep(Bench& bench, const std::vector<Loaded>& volumes,
       printNotes(m, v);
       if (edit.ran)
       {
-        printEdit(edit, v, r.median);
+        printEdit(edit, v, r.times.back());
       }
       std::fflush(stdout);
       m->ReleaseGraphicsResources(bench.window);
