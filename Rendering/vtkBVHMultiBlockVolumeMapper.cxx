@@ -128,6 +128,7 @@ void vtkBVHMultiBlockVolumeMapper::CopySkippingSettings(
   to->SetRegionSize(from->GetRegionSize());
   to->SetRegionSizeByCost(from->GetRegionSizeByCost());
   to->SetCostModelNodeWeight(from->GetCostModelNodeWeight());
+  to->SetCostModelEditInterval(from->GetCostModelEditInterval());
   to->SetClusteringMethod(from->GetClusteringMethod());
   to->SetMaxEmptyFraction(from->GetMaxEmptyFraction());
   to->SetTightBoxes(from->GetTightBoxes());

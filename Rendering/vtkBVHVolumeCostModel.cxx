@@ -188,14 +188,49 @@ RegionChoiceConfig choiceConfig(vtkBVHVolumeMapper* m, vtkVolumeProperty* prop,
   config.loop = skipLoopConfig(m, params, softwareGL);
   return config;
 }
+/// The choice's inputs other than the opacity, as a key.
+std::string settingsKey(const VolumeView& view, const RegionChoiceConfig& config, double sampleDistance)
+{
+  std::ostringstream k;
+  k.precision(17);
+  k << "|d" << view.dims.x << "," << view.dims.y << "," << view.dims.z << "|a" << config.apron
+    << "|c" << int(config.clustering.method) << "|e" << config.clustering.maxEmptyFraction << "|t"
+    << config.tightBoxes << "|w" << config.nodeWeight << "|k" << config.loop.k << "|g"
+    << config.loop.mergeGap << "|r" << config.loop.inLoopRequery << "|s" << sampleDistance;
+  return k.str();
+}
+
 } // namespace
 
 void RegionSizeCost::clear()
 {
   this->Chooser.reset();
   this->Key.clear();
+  this->RestKey.clear();
+  this->PendingKey.clear();
   this->Data = nullptr;
   this->Chosen = 0;
+}
+
+bool RegionSizeCost::KeepDuringDrag(
+  const std::string& full, const std::string& rest, vtkDataArray* scalars, double editInterval)
+{
+  // Only the opacity changed since the last choice, and since the frame
+  // before (a TF being dragged), less than editInterval seconds after that
+  // choice: keep its size (the image is the same for any size); the first
+  // frame whose opacity is the frame before's chooses.
+  const bool sameData = this->Data == scalars && this->DataTime == scalars->GetMTime();
+  const double since =
+    std::chrono::duration<double>(std::chrono::steady_clock::now() - this->ChoiceClock).count();
+  if (this->Chosen > 0 && sameData && rest == this->RestKey && editInterval > 0.0 &&
+    full != this->PendingKey && since < editInterval)
+  {
+    this->PendingKey = full;
+    ++this->Deferred;
+    return true;
+  }
+  this->PendingKey.clear();
+  return false;
 }
 
 const RegionGrid* RegionSizeCost::grid(vtkDataArray* scalars, int gridSize, int apron) const
@@ -207,22 +242,24 @@ const RegionGrid* RegionSizeCost::grid(vtkDataArray* scalars, int gridSize, int 
 
 int RegionSizeCost::choose(vtkBVHVolumeMapper* mapper, vtkRenderer* ren, vtkVolume* vol,
   vtkImageData* input, const VolumeView& view, vtkDataArray* scalars, const ActivityParams& frame,
-  const std::string& key, double sampleDistance, bool softwareGL)
+  const std::string& key, double sampleDistance, bool softwareGL, double editInterval)
 {
   vtkVolumeProperty* prop = vol->GetProperty();
   const RegionChoiceConfig config = choiceConfig(mapper, prop, view, frame, softwareGL);
-  std::ostringstream k;
-  k.precision(17);
-  k << key << "|d" << view.dims.x << "," << view.dims.y << "," << view.dims.z << "|a"
-    << config.apron << "|c" << int(config.clustering.method) << "|e"
-    << config.clustering.maxEmptyFraction << "|t" << config.tightBoxes << "|w"
-    << config.nodeWeight << "|k" << config.loop.k << "|g" << config.loop.mergeGap << "|r"
-    << config.loop.inLoopRequery << "|s" << sampleDistance;
-  if (k.str() == this->Key)
+  // What the choice depends on besides the opacity (`key`): a change in it
+  // chooses at once, even during a drag.
+  const std::string rest = settingsKey(view, config, sampleDistance);
+  const std::string full = key + rest;
+  if (full == this->Key)
   {
+    this->PendingKey.clear();
     return this->Chosen;
   }
   const auto t0 = std::chrono::steady_clock::now();
+  if (this->KeepDuringDrag(full, rest, scalars, editInterval))
+  {
+    return this->Chosen;
+  }
   if (this->Data != scalars || this->DataTime != scalars->GetMTime())
   {
     this->Chooser.reset(); // per volume: the candidates' grids
@@ -245,7 +282,7 @@ int RegionSizeCost::choose(vtkBVHVolumeMapper* mapper, vtkRenderer* ren, vtkVolu
                                           << "small for the volume); the automatic region size is used.");
         this->WarnedLong = true;
       }
-      this->Key = k.str();
+      this->Key = full;
       this->Chosen = 0;
       return 0;
     }
@@ -266,7 +303,8 @@ int RegionSizeCost::choose(vtkBVHVolumeMapper* mapper, vtkRenderer* ren, vtkVolu
   const RegionChoice choice =
     this->Chooser.choose(view, params, rays, config, terminates ? &shown : nullptr);
   this->Chosen = choice.size;
-  this->Key = k.str();
+  this->Key = full;
+  this->RestKey = rest;
   const int* viewport = ren->GetSize();
   const double perRay = double(viewport[0]) * viewport[1] / (double(kRays) * kRays);
   this->Last = Stats();
@@ -278,8 +316,8 @@ int RegionSizeCost::choose(vtkBVHVolumeMapper* mapper, vtkRenderer* ren, vtkVolu
       this->Last.nodes = c.counts.nodes * perRay;
     }
   }
-  this->Last.ms =
-    std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  this->ChoiceClock = std::chrono::steady_clock::now();
+  this->Last.ms = std::chrono::duration<double, std::milli>(this->ChoiceClock - t0).count();
   return this->Chosen;
 }
 

@@ -19,6 +19,7 @@
 
 #include "vtkType.h" // vtkMTimeType
 
+#include <chrono>
 #include <string>
 #include <vector>
 
@@ -88,22 +89,35 @@ public:
   /// inputs changed; 0 when it cannot choose (the volume out of view, rays
   /// past kMaxCostSteps: warned once): the caller takes the automatic size.
   /// `params` and `key` are makeActivityParams' for this frame (tables not
-  /// filled).
+  /// filled). When only the opacity changed, and it changed since the frame
+  /// before as well, within `editInterval` seconds of the last choice, the
+  /// last choice is kept (deferred(): how often); the first frame whose
+  /// opacity is the frame before's chooses (CostModelEditInterval).
   int choose(vtkBVHVolumeMapper* mapper, vtkRenderer* ren, vtkVolume* vol, vtkImageData* input,
     const VolumeView& view, vtkDataArray* scalars, const ActivityParams& params,
-    const std::string& key, double sampleDistance, bool softwareGL);
+    const std::string& key, double sampleDistance, bool softwareGL, double editInterval);
   /// RegionSizeByCost off: drops the candidates and the last choice.
   void clear();
   const Stats& stats() const { return this->Last; }
+  /// Frames that kept the last choice although the opacity had changed.
+  long long deferred() const { return this->Deferred; }
   /// The candidates' grid of edge `gridSize` and `apron` when it was built
   /// from `scalars` as they are now, else null.
   const RegionGrid* grid(vtkDataArray* scalars, int gridSize, int apron) const;
   std::size_t memoryBytes() const { return this->Chooser.memoryBytes(); }
 
 private:
+  /// choose()'s rule for a TF drag: true to keep the last choice this frame.
+  bool KeepDuringDrag(
+    const std::string& full, const std::string& rest, vtkDataArray* scalars, double editInterval);
+
   RegionSizeChooser Chooser;
   ParallelFor Parallel;
   std::string Key;
+  std::string RestKey;    ///< Key without the opacity part
+  std::string PendingKey; ///< the last frame's key, when it kept the choice
+  std::chrono::steady_clock::time_point ChoiceClock;
+  long long Deferred = 0;
   vtkDataArray* Data = nullptr;
   vtkMTimeType DataTime = 0;
   int Chosen = 0;

@@ -185,6 +185,12 @@ void vtkBVHVolumeMapper::UpdateSkipping(vtkRenderer* ren, vtkVolume* vol)
 }
 
 //------------------------------------------------------------------------------
+vtkIdType vtkBVHVolumeMapper::GetRegionChoicesDeferred()
+{
+  return static_cast<vtkIdType>(this->Internals->Cost.deferred());
+}
+
+//------------------------------------------------------------------------------
 int vtkBVHVolumeMapper::ChooseRegionSize(vtkRenderer* ren, vtkVolume* vol, vtkImageData* input,
   const bvhv::VolumeView& view, vtkDataArray* scalars, const bvhv::ActivityParams* params,
   const std::string& key)
@@ -214,7 +220,8 @@ int vtkBVHVolumeMapper::ChooseRegionSize(vtkRenderer* ren, vtkVolume* vol, vtkIm
     ? this->SpacingAdjustedSampleDistance(spacing, input->GetExtent())
     : this->SampleDistance;
   const int size =
-    in.Cost.choose(this, ren, vol, input, view, scalars, *params, key, sampleDistance, in.Software());
+    in.Cost.choose(this, ren, vol, input, view, scalars, *params, key, sampleDistance, in.Software(),
+      this->CostModelEditInterval);
   const auto& stats = in.Cost.stats();
   this->LastRegionChoiceTime = stats.ms;
   this->EstimatedSamples = stats.samples;

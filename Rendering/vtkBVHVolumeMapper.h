@@ -128,6 +128,19 @@ public:
   /// llvmpipe, five real volumes, issue 7's notes).
   vtkSetClampMacro(CostModelNodeWeight, double, -1.0, 1000.0);
   vtkGetMacro(CostModelNodeWeight, double);
+  /// While the opacity changes from one frame to the next (a transfer
+  /// function being dragged), the cost model chooses again at most once per
+  /// this many seconds and keeps its last size in between; the first frame
+  /// whose opacity is the frame before's chooses at once. The image is the
+  /// same for any size; what it saves is the choice on most drag frames
+  /// (5-12 ms a frame on real volumes at 1024^2 on an NVIDIA H100, 27 ms at
+  /// 2048^3; gpu-opt-notes-2026-12-22.md). 0: choose on every edit (the
+  /// behaviour before 2026-12-22). Default 0.5; 0..3600.
+  vtkSetClampMacro(CostModelEditInterval, double, 0.0, 3600.0);
+  vtkGetMacro(CostModelEditInterval, double);
+  /// Frames that kept the cost model's last size although the opacity had
+  /// changed (CostModelEditInterval), since the mapper was made.
+  vtkIdType GetRegionChoicesDeferred();
   /// Milliseconds of the last choice (all candidates' passes and counts).
   vtkGetMacro(LastRegionChoiceTime, double);
   /// The cost model's counts for the size it chose, scaled from its rays to
@@ -338,6 +351,7 @@ protected:
   int RegionSize = 0;
   int RegionSizeByCost = -1;
   double CostModelNodeWeight = -1.0;
+  double CostModelEditInterval = 0.5;
   double LastRegionChoiceTime = 0.0;
   double EstimatedSamples = 0.0;
   double EstimatedNodeVisits = 0.0;

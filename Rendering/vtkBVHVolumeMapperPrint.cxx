@@ -21,6 +21,7 @@ void vtkBVHVolumeMapper::PrintSelf(ostream& os, vtkIndent indent)
      << "\n";
   os << indent << "RegionSizeByCost: " << this->RegionSizeByCost << "\n";
   os << indent << "CostModelNodeWeight: " << this->CostModelNodeWeight << "\n";
+  os << indent << "CostModelEditInterval: " << this->CostModelEditInterval << " s\n";
   os << indent << "LastRegionChoiceTime: " << this->LastRegionChoiceTime << " ms\n";
   os << indent << "EstimatedSamples: " << this->EstimatedSamples << "\n";
   os << indent << "EstimatedNodeVisits: " << this->EstimatedNodeVisits << "\n";

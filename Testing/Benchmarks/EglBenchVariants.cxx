@@ -29,7 +29,11 @@
 // automatic size), wN (RegionSizeByCost 1, CostModelNodeWeight N/100), qN
 // (BVHV_QUERY_END=N: 0 = BVH queries run to g_terminatePointMax, the rule
 // before 2026-12-19; 1 = to the ray's exit),
-// edit (after the orbit, one TF edit in the same pipeline: every opacity
+// drag (after the orbit, a TF drag in the same pipeline: 8 edits in a row,
+// the opacity points up by 3% and back, one frame each, then one frame
+// with no change; the frames' median, the cost model's choices and the
+// frames that kept its size), eiN (CostModelEditInterval N/10 s; ei0:
+// choose on every edit), edit (after the orbit, one TF edit in the same pipeline: every opacity
 // point moved up by 3% of the scalar range, one frame, its rebuild's parts printed; the cost
 // model's choice among them), smp (Threading THREADING_VTK_SMP: the CPU
 // passes on vtkSMPTools whatever its backend; against base, what the own
@@ -85,6 +89,8 @@ bool parseVariant(const std::string& text, VariantSpec& v)
     else if (t == "x1") { v.fsExit = 1; }
     else if (t == "x2") { v.fsExit = 2; }
     else if (t == "edit") { v.edit = true; }
+    else if (t == "drag") { v.drag = true; }
+    else if (t.size() > 2 && t.compare(0, 2, "ei") == 0) { v.editInterval = std::atof(t.c_str() + 2) / 10.0; }
     else if (t == "walk") { v.walk = true; }
     else if (t == "empty") { v.empty = true; }
     else if (t == "cm") { v.costModel = 1; }
@@ -192,6 +198,10 @@ void configure(vtkBVHVolumeMapper* m, const VariantSpec& v)
   m->SetClusteringMethod(v.sat ? vtkBVHVolumeMapper::SAT_CUBES : vtkBVHVolumeMapper::GREEDY_BOXES);
   m->SetTightBoxes(v.tight);
   m->SetRegionSizeByCost(v.costModel);
+  if (v.editInterval >= 0.0)
+  {
+    m->SetCostModelEditInterval(v.editInterval);
+  }
   if (v.nodeWeight >= 0.0)
   {
     m->SetCostModelNodeWeight(v.nodeWeight);
@@ -236,6 +246,87 @@ void printNotes(vtkBVHVolumeMapper* m, const VariantSpec& v)
   }
 }
 
+/// The scalar opacity points of `prop` as they were, placed again moved up
+/// by `fraction` of the volume's scalar range (place(0) puts them back).
+class OpacityShift
+{
+public:
+  OpacityShift(vtkVolumeProperty* prop, const Loaded& l)
+    : Opacity(prop->GetScalarOpacity())
+  {
+    this->Points.resize(static_cast<std::size_t>(this->Opacity->GetSize()));
+    for (int i = 0; i < this->Opacity->GetSize(); ++i)
+    {
+      this->Opacity->GetNodeValue(i, this->Points[static_cast<std::size_t>(i)].data());
+    }
+    double range[2];
+    l.image->GetScalarRange(range);
+    this->Span = range[1] - range[0];
+  }
+  void place(double fraction)
+  {
+    this->Opacity->RemoveAllPoints();
+    for (const auto& p : this->Points)
+    {
+      this->Opacity->AddPoint(p[0] + fraction * this->Span, p[1], p[2], p[3]);
+    }
+  }
+
+private:
+  vtkPiecewiseFunction* Opacity;
+  std::vector<std::array<double, 4>> Points;
+  double Span = 0.0;
+};
+
+/// What the variant `drag` measured: consecutive TF edits, one frame each.
+struct DragFrames
+{
+  bool ran = false;
+  std::vector<double> frames; // ms, one per edit
+  double settled = 0.0;       // ms, the frame after the drag (no change)
+  long long choices = 0;      // the cost model's choices during the drag
+  long long deferred = 0;     // frames that kept its size
+  bool settleChose = false;   // the frame after the drag chose
+};
+
+/// A TF drag at the end of the orbit, in its pipeline: 8 edits in a row
+/// (the opacity points up by 3% of the range and back, alternately: each
+/// frame's opacity differs from the frame before's), one frame each, then
+/// one frame with no change; the points are put back.
+DragFrames dragFrames(Bench& bench, vtkBVHVolumeMapper* m, const Loaded& l, vtkVolumeProperty* prop)
+{
+  OpacityShift shift(prop, l);
+  DragFrames d;
+  d.ran = true;
+  const long long deferred = m->GetRegionChoicesDeferred();
+  double choice = m->GetLastRegionChoiceTime();
+  for (int i = 0; i < 8; ++i)
+  {
+    shift.place(i % 2 == 0 ? 0.03 : 0.0);
+    d.frames.push_back(bench.renderTimed());
+    d.choices += m->GetLastRegionChoiceTime() != choice ? 1 : 0;
+    choice = m->GetLastRegionChoiceTime();
+  }
+  d.settled = bench.renderTimed();
+  d.settleChose = m->GetLastRegionChoiceTime() != choice;
+  d.deferred = m->GetRegionChoicesDeferred() - deferred;
+  shift.place(0.0);
+  bench.window->Render(); // back to the orbit's TF: the row's counts and statistics are its
+  return d;
+}
+
+void printDrag(const DragFrames& d, const VariantSpec& v, double before)
+{
+  std::vector<double> t = d.frames;
+  std::sort(t.begin(), t.end());
+  const double median = 0.5 * (t[t.size() / 2 - 1] + t[t.size() / 2]);
+  std::printf("(%s: TF drag, 8 edits in a row, same pipeline: frame median %.2f ms, max %.2f ms "
+              "(the same view before the drag %.2f ms); the cost model chose on %lld of them and "
+              "kept its size on %lld; the frame after the drag %.2f ms%s)\n",
+    v.name.c_str(), median, t.back(), before, d.choices, d.deferred, d.settled,
+    d.settleChose ? ", a choice" : "");
+}
+
 /// What the variant `edit` measured: one frame after a TF edit, and the
 /// rebuild's parts.
 struct EditFrame
@@ -256,26 +347,12 @@ struct EditFrame
 /// one frame timed, the rebuild's parts; the points are put back afterwards.
 EditFrame editFrame(Bench& bench, vtkBVHVolumeMapper* m, const Loaded& l, vtkVolumeProperty* prop)
 {
-  vtkPiecewiseFunction* o = prop->GetScalarOpacity();
-  std::vector<std::array<double, 4>> points(static_cast<std::size_t>(o->GetSize()));
-  for (int i = 0; i < o->GetSize(); ++i)
-  {
-    o->GetNodeValue(i, points[static_cast<std::size_t>(i)].data());
-  }
-  double range[2];
-  l.image->GetScalarRange(range);
-  auto place = [&](double shift) {
-    o->RemoveAllPoints();
-    for (const auto& p : points)
-    {
-      o->AddPoint(p[0] + shift, p[1], p[2], p[3]);
-    }
-  };
+  OpacityShift shift(prop, l);
   const long long passes = m->GetClusteringPasses();
   const long long builds = m->GetBVHBuilds();
   const long long uploads = m->GetBVHUploads();
   const double choice = m->GetLastRegionChoiceTime();
-  place(0.03 * (range[1] - range[0]));
+  shift.place(0.03);
   EditFrame e;
   e.ran = true;
   e.frame = bench.renderTimed();
@@ -291,7 +368,7 @@ EditFrame editFrame(Bench& bench, vtkBVHVolumeMapper* m, const Loaded& l, vtkVol
   e.active = m->GetNumberOfRegions()
     ? 100.0 * m->GetNumberOfActiveRegions() / m->GetNumberOfRegions()
     : 0.0;
-  place(0.0);
+  shift.place(0.0);
   bench.window->Render(); // back to the orbit's TF: the row's counts and statistics are its
   return e;
 }
@@ -305,6 +382,83 @@ void printEdit(const EditFrame& e, const VariantSpec& v, double before)
               "clustering %.1f ms (%lld passes), BVH %.1f ms, upload %.1f ms; %.1f%% active)\n",
     v.name.c_str(), e.frame, before, e.region, choiceText, e.choice, e.activity, e.clustering,
     e.passes, e.bvh, e.upload, e.active);
+}
+
+/// The stock mapper on the all-transparent TF, and the window with no
+/// volume (the reference rows of the `empty` variants).
+Run emptyRows(Bench& bench, const Loaded& l, vtkVolumeProperty* emptyProp, int views)
+{
+  vtkNew<vtkOpenGLGPUVolumeRayCastMapper> s2;
+  const Run refEmpty = bench.run(s2, l.image, emptyProp, views, true);
+  s2->ReleaseGraphicsResources(bench.window);
+  std::printf("| %s | %d | stock, empty TF | %.1f | %.2f | %.2f | 1.00 | 0 | | | | | | | | | | |\n",
+    l.name.c_str(), bench.size, refEmpty.first, refEmpty.median, refEmpty.min);
+  const Run none = windowAlone(bench, views);
+  std::printf("| %s | %d | no volume (the window's own frame) | %.1f | %.2f | %.2f | | | | | | | | | | | | |\n",
+    l.name.c_str(), bench.size, none.first, none.median, none.min);
+  return refEmpty;
+}
+
+/// One variant's orbit against `base` (the stock orbit on the same TF), its
+/// row and notes; the speedup.
+double variantRow(Bench& bench, const Loaded& l, const VariantSpec& v, vtkVolumeProperty* prop,
+  const Run& base, int views, bool counts)
+{
+  vtkNew<vtkBVHVolumeMapper> m;
+  configure(m, v);
+  EditFrame edit;
+  DragFrames drag;
+  if (v.edit || v.drag)
+  {
+    bench.beforeRemove = [&]() {
+      if (m->GetSkippingActive() && v.edit)
+      {
+        edit = editFrame(bench, m, l, prop);
+      }
+      if (m->GetSkippingActive() && v.drag)
+      {
+        drag = dragFrames(bench, m, l, prop);
+      }
+    };
+  }
+  Run r = bench.run(m, l.image, prop, views, true);
+  bench.beforeRemove = nullptr;
+  const Diff diff = diffImages(r.frames, base.frames);
+  const double speed = base.median / r.median;
+  std::string samples, visited, needed, intervals;
+  if (counts && v.ess && !v.walk && m->GetSkippingActive())
+  {
+    samples = std::to_string(bench.count(m, l.image, prop, vtkBVHVolumeMapper::DIAGNOSTIC_SAMPLES));
+    visited = std::to_string(bench.count(m, l.image, prop, vtkBVHVolumeMapper::DIAGNOSTIC_BVH_NODES));
+    needed = std::to_string(bench.count(m, l.image, prop, vtkBVHVolumeMapper::DIAGNOSTIC_NEEDED_NODES));
+    intervals = std::to_string(bench.count(m, l.image, prop, vtkBVHVolumeMapper::DIAGNOSTIC_INTERVALS));
+  }
+  std::printf("| %s | %d | %s | %.1f | %.2f | %.2f | %.2f | %d | %d | %.1f%% | %lld | %lld | %s | %s | "
+              "%s | %s | %.2f | |\n",
+    l.name.c_str(), bench.size, v.name.c_str(), r.first, r.median, r.min, speed, diff.max,
+    m->GetEffectiveRegionSize()[0],
+    m->GetNumberOfRegions() ? 100.0 * m->GetNumberOfActiveRegions() / m->GetNumberOfRegions() : 0.0,
+    (long long)m->GetNumberOfClusters(), (long long)m->GetNumberOfBVHNodes(), samples.c_str(),
+    visited.c_str(), needed.c_str(), intervals.c_str(),
+    m->GetLastActivityTime() + m->GetLastClusteringTime() + m->GetLastBVHBuildTime() +
+      m->GetLastUploadTime());
+  printNotes(m, v);
+  if (edit.ran)
+  {
+    printEdit(edit, v, r.times.back());
+  }
+  if (drag.ran)
+  {
+    printDrag(drag, v, r.times.back());
+  }
+  std::fflush(stdout);
+  m->ReleaseGraphicsResources(bench.window);
+  for (const char* probe : { "BVHV_JUMP_MODE", "BVHV_VIEW_ORDER", "BVHV_NODE_LAYOUT", "BVHV_QUERY_END",
+         "BVHV_WALK_LEAN", "BVHV_SLAB_FMA", "BVHV_FS_EXIT" })
+  {
+    unsetenv(probe);
+  }
+  return speed;
 }
 
 void variantSweep(Bench& bench, const std::vector<Loaded>& volumes,
@@ -333,66 +487,13 @@ void variantSweep(Bench& bench, const std::vector<Loaded>& volumes,
     {
       if (v.empty && !haveEmpty)
       {
-        vtkNew<vtkOpenGLGPUVolumeRayCastMapper> s2;
-        refEmpty = bench.run(s2, l.image, emptyProp, views, true);
-        s2->ReleaseGraphicsResources(bench.window);
-        std::printf("| %s | %d | stock, empty TF | %.1f | %.2f | %.2f | 1.00 | 0 | | | | | | | | | | |\n",
-          l.name.c_str(), bench.size, refEmpty.first, refEmpty.median, refEmpty.min);
-        const Run none = windowAlone(bench, views);
-        std::printf("| %s | %d | no volume (the window's own frame) | %.1f | %.2f | %.2f | | | | | | | | | | | | |\n",
-          l.name.c_str(), bench.size, none.first, none.median, none.min);
+        refEmpty = emptyRows(bench, l, emptyProp, views);
         haveEmpty = true;
       }
-      vtkVolumeProperty* prop = v.empty ? emptyProp.Get() : l.prop.Get();
-      const Run& base = v.empty ? refEmpty : ref;
-      vtkNew<vtkBVHVolumeMapper> m;
-      configure(m, v);
-      EditFrame edit;
-      if (v.edit)
-      {
-        bench.beforeRemove = [&]() {
-          if (m->GetSkippingActive())
-          {
-            edit = editFrame(bench, m, l, prop);
-          }
-        };
-      }
-      Run r = bench.run(m, l.image, prop, views, true);
-      bench.beforeRemove = nullptr;
-      const Diff diff = diffImages(r.frames, base.frames);
-      const double speed = base.median / r.median;
-      std::string samples, visited, needed, intervals;
-      if (counts && v.ess && !v.walk && m->GetSkippingActive())
-      {
-        samples = std::to_string(bench.count(m, l.image, prop, vtkBVHVolumeMapper::DIAGNOSTIC_SAMPLES));
-        visited = std::to_string(bench.count(m, l.image, prop, vtkBVHVolumeMapper::DIAGNOSTIC_BVH_NODES));
-        needed = std::to_string(bench.count(m, l.image, prop, vtkBVHVolumeMapper::DIAGNOSTIC_NEEDED_NODES));
-        intervals = std::to_string(bench.count(m, l.image, prop, vtkBVHVolumeMapper::DIAGNOSTIC_INTERVALS));
-      }
-      std::printf("| %s | %d | %s | %.1f | %.2f | %.2f | %.2f | %d | %d | %.1f%% | %lld | %lld | %s | %s | "
-                  "%s | %s | %.2f | |\n",
-        l.name.c_str(), bench.size, v.name.c_str(), r.first, r.median, r.min, speed, diff.max,
-        m->GetEffectiveRegionSize()[0],
-        m->GetNumberOfRegions() ? 100.0 * m->GetNumberOfActiveRegions() / m->GetNumberOfRegions() : 0.0,
-        (long long)m->GetNumberOfClusters(), (long long)m->GetNumberOfBVHNodes(), samples.c_str(),
-        visited.c_str(), needed.c_str(), intervals.c_str(),
-        m->GetLastActivityTime() + m->GetLastClusteringTime() + m->GetLastBVHBuildTime() +
-          m->GetLastUploadTime());
-      printNotes(m, v);
-      if (edit.ran)
-      {
-        printEdit(edit, v, r.times.back());
-      }
-      std::fflush(stdout);
-      m->ReleaseGraphicsResources(bench.window);
-      for (const char* probe : { "BVHV_JUMP_MODE", "BVHV_VIEW_ORDER", "BVHV_NODE_LAYOUT", "BVHV_QUERY_END",
-             "BVHV_WALK_LEAN", "BVHV_SLAB_FMA", "BVHV_FS_EXIT" })
-      {
-        unsetenv(probe);
-      }
-      const std::string base0 = l.name.substr(0, l.name.find('@'));
+      const double speed = variantRow(bench, l, v, v.empty ? emptyProp.Get() : l.prop.Get(),
+        v.empty ? refEmpty : ref, views, counts);
       allSpeed[v.name].push_back(speed);
-      if (base0 != "ch2better")
+      if (l.name.substr(0, l.name.find('@')) != "ch2better")
       {
         sparseSpeed[v.name].push_back(speed);
       }

@@ -2,7 +2,8 @@
 """Python tests of vtkBVHVolumeMapper's region-size cost model
 (RegionSizeByCost, CostModelNodeWeight): its per-renderer defaults, that
 the image is the stock one for any size it picks, that its CPU counts match
-the shader's, and when it chooses again. Split from TestBVHVolumeAPI.py,
+the shader's, and when it chooses again (CostModelEditInterval: not on
+every frame of a TF drag). Split from TestBVHVolumeAPI.py,
 whose helpers it uses.
 
 Run with the VTK the module was built against, e.g.
@@ -105,6 +106,63 @@ class CostModel(StentCase):
         scene.render()
         self.assertEqual(m.GetEffectiveRegionSize()[0], 16)
         self.assertLess(m.GetHostMemoryBytes(), host / 2)
+    def test_edit_interval(self):
+        # CostModelEditInterval: while the opacity changes from frame to
+        # frame, the last size is kept (the image is stock's all the same);
+        # the first frame whose opacity is the frame before's chooses; 0
+        # chooses on every edit; other settings choose at once.
+        prop = make_property(self.lo, self.hi)
+        m = bvhvolume.vtkBVHVolumeMapper()
+        self.assertEqual(m.GetCostModelEditInterval(), 0.5)
+        m.SetCostModelEditInterval(-1.0)  # clamped
+        self.assertEqual(m.GetCostModelEditInterval(), 0.0)
+        self.assertIn("CostModelEditInterval", str(m))
+        m.RegionSizeByCostOn()
+        m.SetCostModelEditInterval(3600.0)  # every edit below is "in a drag"
+        m.SetCostModelNodeWeight(1000.0)  # node visits dominate: 32^3 on this volume
+        scene = Scene(m, self.image, prop)
+        scene.render()
+        # The reference is a stock mapper edited in step: VTK 9.1's stock
+        # image after these in-place edits differs from a fresh stock
+        # mapper's on the same TF (max diff 254; ours equals the edited one).
+        stock = Scene(vtkOpenGLGPUVolumeRayCastMapper(), self.image, prop)
+        stock.render()
+        self.assertEqual(m.GetEffectiveRegionSize()[0], 32)
+        t = m.GetLastRegionChoiceTime()
+        self.assertGreater(t, 0.0)
+        self.assertEqual(m.GetRegionChoicesDeferred(), 0)
+        opacity = prop.GetScalarOpacity()
+        span = self.hi - self.lo
+        for i in range(3):  # a drag: each frame's opacity differs from the one before
+            opacity.AddPoint(self.lo + (0.31 + 0.02 * i) * span, 0.0)  # into the ramp
+            im = scene.render()
+            self.assertEqual(m.GetLastRegionChoiceTime(), t, "edit %d chose" % i)
+            self.assertEqual(m.GetRegionChoicesDeferred(), i + 1)
+            self.assertEqual(m.GetEffectiveRegionSize()[0], 32)
+            self.assertTrue(m.GetSkippingActive(), m.GetSkippingStatus())
+            self.assertEqual(max_diff(im, stock.render()), 0, "edit %d" % i)
+        scene.render()  # the drag ended: the same opacity as the frame before
+        self.assertNotEqual(m.GetLastRegionChoiceTime(), t)
+        self.assertEqual(m.GetRegionChoicesDeferred(), 3)
+        t = m.GetLastRegionChoiceTime()
+        scene.render()  # nothing changed: no choice
+        self.assertEqual(m.GetLastRegionChoiceTime(), t)
+        # Another setting with the edit: at once.
+        opacity.AddPoint(self.lo + 0.2 * span, 0.0)
+        m.SetCostModelNodeWeight(0.0)
+        scene.render()
+        self.assertNotEqual(m.GetLastRegionChoiceTime(), t)
+        self.assertEqual(m.GetEffectiveRegionSize()[0], 4)
+        self.assertEqual(m.GetRegionChoicesDeferred(), 3)
+        # 0: every edit chooses.
+        m.SetCostModelEditInterval(0.0)
+        for i in range(2):
+            t = m.GetLastRegionChoiceTime()
+            opacity.AddPoint(self.lo + (0.21 + 0.01 * i) * span, 0.0)
+            scene.render()
+            self.assertNotEqual(m.GetLastRegionChoiceTime(), t, "edit %d" % i)
+        self.assertEqual(m.GetRegionChoicesDeferred(), 3)
+
 
 if __name__ == "__main__":
     unittest.main(verbosity=2)

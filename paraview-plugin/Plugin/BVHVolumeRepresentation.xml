@@ -126,6 +126,21 @@
           1.24 on software OpenGL (fitted on llvmpipe).
         </Documentation>
       </DoubleVectorProperty>
+      <DoubleVectorProperty name="CostModelEditInterval"
+                            label="Cost Model Edit Interval"
+                            command="SetCostModelEditInterval"
+                            number_of_elements="1"
+                            default_values="0.5"
+                            panel_visibility="advanced">
+        <DoubleRangeDomain name="range" min="0" max="3600" />
+        <Documentation>
+          Seconds: while the opacity transfer function changes from one
+          render to the next (a point being dragged), Region Size By Cost
+          keeps its last size for up to this long after its last choice,
+          and the first render after the drag chooses again (the image is
+          the same for any size). 0: choose on every edit.
+        </Documentation>
+      </DoubleVectorProperty>
       <DoubleVectorProperty name="MaxActiveFraction"
                             label="Max Active Fraction"
                             command="SetMaxActiveFraction"
@@ -495,6 +510,7 @@
             <Property name="TightBoxes" />
             <Property name="RegionSizeByCost" />
             <Property name="CostModelNodeWeight" />
+            <Property name="CostModelEditInterval" />
             <Property name="MaxActiveFraction" />
             <Property name="DiagnosticMode" />
             <Property name="DiagnosticScale" />

@@ -63,6 +63,8 @@ public:
   int GetRegionSizeByCost();
   void SetCostModelNodeWeight(double value);
   double GetCostModelNodeWeight();
+  void SetCostModelEditInterval(double value);
+  double GetCostModelEditInterval();
   void SetMaxActiveFraction(double value);
   double GetMaxActiveFraction();
   void SetDiagnosticMode(int value);

@@ -113,6 +113,9 @@ display.TightBoxes = 1
 c.check(display.RegionSizeByCost == "Automatic" and display.CostModelNodeWeight == -1.0,
         "RegionSizeByCost is Automatic (on for hardware GL) and the node weight per GL by default"
         " (%s, %s)" % (display.RegionSizeByCost, display.CostModelNodeWeight))
+c.check(display.CostModelEditInterval == 0.5,
+        "CostModelEditInterval is 0.5 s by default (%s)" % display.CostModelEditInterval)
+display.CostModelEditInterval = 0.0  # a choice on every edit, as before 2026-12-22
 display.RegionSize = 0
 display.RegionSizeByCost = "On"
 display.CostModelNodeWeight = 1000.0  # node visits dominate: the largest candidate
@@ -123,6 +126,7 @@ c.check(list(sC["EffectiveRegionSize"]) == [32, 32, 32],
 c.image_equal("RegionSizeByCost vs Volume", imgC, ref4)
 display.RegionSizeByCost = "Automatic"
 display.CostModelNodeWeight = -1.0
+display.CostModelEditInterval = 0.5
 display.RegionSize = 16
 display.IntervalsPerQuery = 4
 img8, _ = render()
