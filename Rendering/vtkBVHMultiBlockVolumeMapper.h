@@ -16,10 +16,11 @@
  * The skipping settings of every block mapper are those of the Prototype, a
  * vtkBVHVolumeMapper that never renders (its own by default; SetPrototype()
  * shares another's): EmptySpaceSkipping, RegionSize, RegionSizeByCost,
- * CostModelNodeWeight, CostModelEditInterval, ClusteringMethod, MaxEmptyFraction, TightBoxes,
- * MaxActiveFraction, Threading, the diagnostic modes, InLoopRequery,
- * ExactSamplePositions, IntervalsPerQuery and IntervalMergeGap are copied
- * to each block mapper when it is made and before every render. All other
+ * CostModelNodeWeight, CostModelEditInterval, ClusteringMethod,
+ * MaxEmptyFraction, TightBoxes, MaxActiveFraction, Threading, the
+ * diagnostic modes, InLoopRequery, ExactSamplePositions, IntervalsPerQuery
+ * and IntervalMergeGap are copied to each block mapper when it is made and
+ * before every render. All other
  * mapper settings (sample distances, jittering, blending, cropping, vector
  * mode, render mode) are the superclass's and its smart mappers', as for
  * vtkMultiBlockVolumeMapper, so both render the same image.

@@ -188,6 +188,7 @@ RegionChoiceConfig choiceConfig(vtkBVHVolumeMapper* m, vtkVolumeProperty* prop,
   config.loop = skipLoopConfig(m, params, softwareGL);
   return config;
 }
+
 /// The choice's inputs other than the opacity, as a key.
 std::string settingsKey(const VolumeView& view, const RegionChoiceConfig& config, double sampleDistance)
 {

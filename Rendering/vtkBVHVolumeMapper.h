@@ -100,7 +100,8 @@ public:
 
   ///@{
   /// Cost model for the region size (applies when RegionSize is 0). On
-  /// every transfer-function or data change, each of the region edges 4, 8,
+  /// every transfer-function or data change (during a TF drag at most once
+  /// per CostModelEditInterval), each of the region edges 4, 8,
   /// 16, 32 (those whose grid stays within 2^21 regions) gets its own
   /// activity, clusters and BVH, and the samples and BVH node visits of the
   /// shader's skipping loop are counted on the CPU (Module/SkipCost.h) for

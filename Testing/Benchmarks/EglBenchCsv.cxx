@@ -24,6 +24,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <thread>
 #include <ctime>
 
 namespace bvhv::eglbench
@@ -163,6 +164,9 @@ void editFrame(Bench& bench, vtkBVHVolumeMapper* m, const CsvCase& c, CsvRow& ro
     o->AddPoint(c.lo + (c.full + shift) * span, c.alpha);
     o->AddPoint(c.hi, c.alpha);
   };
+  // An edit after a pause, as a user's first one (the cost model keeps its
+  // size for the frames of a drag, CostModelEditInterval).
+  std::this_thread::sleep_for(std::chrono::duration<double>(m->GetCostModelEditInterval()));
   setPoints(0.03);
   row.set("edit_frame_ms", bench.renderTimed());
   const bool reclustered = m->GetClusteringPasses() > passes;

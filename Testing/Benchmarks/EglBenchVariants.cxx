@@ -58,6 +58,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <thread>
 #include <sstream>
 
 namespace bvhv::eglbench
@@ -289,7 +290,8 @@ struct DragFrames
   bool settleChose = false;   // the frame after the drag chose
 };
 
-/// A TF drag at the end of the orbit, in its pipeline: 8 edits in a row
+/// A TF drag at the end of the orbit, in its pipeline, after a pause of
+/// CostModelEditInterval: 8 edits in a row
 /// (the opacity points up by 3% of the range and back, alternately: each
 /// frame's opacity differs from the frame before's), one frame each, then
 /// one frame with no change; the points are put back.
@@ -298,6 +300,8 @@ DragFrames dragFrames(Bench& bench, vtkBVHVolumeMapper* m, const Loaded& l, vtkV
   OpacityShift shift(prop, l);
   DragFrames d;
   d.ran = true;
+  // A drag after a pause, as a user's: its first frame may choose.
+  std::this_thread::sleep_for(std::chrono::duration<double>(m->GetCostModelEditInterval()));
   const long long deferred = m->GetRegionChoicesDeferred();
   double choice = m->GetLastRegionChoiceTime();
   for (int i = 0; i < 8; ++i)
@@ -352,6 +356,9 @@ EditFrame editFrame(Bench& bench, vtkBVHVolumeMapper* m, const Loaded& l, vtkVol
   const long long builds = m->GetBVHBuilds();
   const long long uploads = m->GetBVHUploads();
   const double choice = m->GetLastRegionChoiceTime();
+  // An edit after a pause, as a user's first one (the cost model keeps its
+  // size for the frames of a drag, CostModelEditInterval; variant drag).
+  std::this_thread::sleep_for(std::chrono::duration<double>(m->GetCostModelEditInterval()));
   shift.place(0.03);
   EditFrame e;
   e.ran = true;
