@@ -87,6 +87,16 @@ int fsExit()
   const int mode = v ? std::atoi(v) : 0;
   return mode == 1 || mode == 2 ? mode : 0;
 }
+// Benchmark probe BVHV_NEXT_IN_LOOP=1 (issue 7): the jump to the next
+// interval runs inside VTK's sample loop, at the top of the sample it lands
+// on, instead of in a loop around it that the sample loop is left for. The
+// same samples; in a SIMD group the lanes that change interval no longer wait
+// at the inner loop's exit for the lanes still inside their intervals.
+bool nextInLoop()
+{
+  const char* v = std::getenv("BVHV_NEXT_IN_LOOP");
+  return v && std::atoi(v) == 1;
+}
 // Benchmark probe BVHV_RECT_CHECK=1 (issue 7, vtkRectilinearGrid input):
 // each sample also runs VTK's own coordinate walk, and the image shows the
 // first sample per ray where the two lookups disagree (an encoding, not a
@@ -293,6 +303,7 @@ bool vtkBVHVolumeShaderPass::PreReplaceShaderValues(std::string&, std::string&,
   if (this->Skipping && tagsPresent)
   {
     this->JumpMode = jumpMode(this->SoftwareGL);
+    this->NextInLoop = nextInLoop();
     const std::string dec = "#define BVH_DIAGNOSTIC " + std::to_string(this->DiagnosticMode) +
       "\n#define BVH_DIAGNOSTIC_COUNT " + (this->DiagnosticCounts ? "1" : "0") +
       "\n#define BVH_INLOOP_REQUERY " + (this->InLoopRequery ? "1" : "0") +
@@ -306,6 +317,7 @@ bool vtkBVHVolumeShaderPass::PreReplaceShaderValues(std::string&, std::string&,
       "\n#define BVH_QUERY_END " + std::to_string(queryEnd()) +
       "\n#define BVH_WALK_LEAN " + std::to_string(walkLean()) +
       "\n#define BVH_SLAB_FMA " + (slabFma() ? "1" : "0") +
+      "\n#define BVH_NEXT_IN_LOOP " + (this->NextInLoop ? "1" : "0") +
       "\n#define BVH_RECT_CHECK " + (this->Rectilinear && rectilinearCheck() ? "1" : "0") + "\n" +
       vtkBVHVolumeQueryFS + "\n" + vtkBVHVolumeDecFS +
       (this->Rectilinear ? std::string("\n") + vtkBVHVolumeRectilinearFS : std::string());
@@ -328,7 +340,16 @@ bool vtkBVHVolumeShaderPass::PreReplaceShaderValues(std::string&, std::string&,
       insertAfter(fs, "//VTK::Shading::Init", exitProbe); // lands after the init below
     }
     insertAfter(fs, "//VTK::Shading::Init", vtkBVHVolumeInitFS);
-    insertAfter(fs, "//VTK::Base::Impl", vtkBVHVolumeStepFS);
+    insertAfter(fs, "//VTK::Base::Impl",
+      this->NextInLoop
+        // The probe: every next interval is taken here, as many as the ray
+        // needs before the sample it lands on (the loop below ends: each
+        // pass takes an interval or ends the skipping, as in the outer loop).
+        ? std::string("    if (g_currentT > g_bvhLastT)\n    {\n"
+                      "      while (g_currentT > g_bvhLastT && !g_bvhEnd)\n      {\n") +
+            vtkBVHVolumeNextFS + "\n      }\n      if (g_bvhEnd)\n      {\n        break;\n      }\n    }\n" +
+            vtkBVHVolumeStepFS
+        : std::string(vtkBVHVolumeStepFS));
     insertAfter(fs, "//VTK::Picking::Exit", vtkBVHVolumeExitFS);
     // Last statement of the sample loop: the first sample after a jump is done.
     insertAfter(fs, "//VTK::Terminate::Impl", "#if BVH_ISOSURFACE\n    g_bvhJumped = false;\n#endif");
@@ -356,7 +377,8 @@ bool vtkBVHVolumeShaderPass::PostReplaceShaderValues(std::string&, std::string&,
   // tests whether the ray is past its interval and leaves; the jump to the
   // next interval runs outside it (vtkBVHVolumeNextFS.glsl), so the code
   // that every sample pays is one comparison.
-  if (!wrapSampleLoop(fs) || (this->Rectilinear && !replaceRectilinearLookup(fs)))
+  if ((!this->NextInLoop && !wrapSampleLoop(fs)) ||
+    (this->Rectilinear && !replaceRectilinearLookup(fs)))
   {
     this->LastInjectionOk = false;
     return true;

@@ -159,6 +159,7 @@ private:
   bool LastLatticeOk = true;
   // The exact-jump coding of the shader being built (vtkBVHVolumeShaderPass.cxx jumpMode).
   int JumpMode = 0;
+  bool NextInLoop = false; // probe BVHV_NEXT_IN_LOOP (vtkBVHVolumeShaderPass.cxx)
   int NodeLayout = 0;
   bool Rectilinear = false;
   bool SoftwareGL = false;

@@ -43,6 +43,14 @@ bool g_bvhMore = false;
 bool g_bvhJumped = false;
 // Set when VTK's sample loop is left for the next interval.
 bool g_bvhNeedNext = false;
+// The probe BVH_NEXT_IN_LOOP: set where the skipping ends the ray, inside
+// the loop that takes the next intervals within VTK's sample loop.
+bool g_bvhEnd = false;
+#if BVH_NEXT_IN_LOOP
+#define BVH_END_RAY { g_bvhEnd = true; break; }
+#else
+#define BVH_END_RAY break
+#endif
 int g_bvhSamples = 0;
 int g_bvhUseful = 0;
 // Verification (BVH_DIAGNOSTIC 4): the step where skipping would resume, and

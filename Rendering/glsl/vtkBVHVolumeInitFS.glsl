@@ -5,6 +5,7 @@
   g_bvhIntervals = 0;
   g_bvhNext = 0;
   g_bvhMore = false;
+  g_bvhEnd = false;
 #if BVH_DIAGNOSTIC == 6
   g_bvhStartPos = g_dataPos;
   g_bvhStartT = g_currentT;

@@ -1,8 +1,9 @@
     // BVHVolume: the ray is past its current interval (or starts): take the
     // next one and jump a whole number of steps to it, so every sample taken
     // is one the stock ray caster takes; no interval left ends the ray
-    // ("break" leaves the loop around VTK's sample loop, see
-    // vtkBVHVolumeShaderPass.cxx). BVH_INLOOP_REQUERY 1 collects more
+    // (BVH_END_RAY leaves the loop around VTK's sample loop, see
+    // vtkBVHVolumeShaderPass.cxx, or with the probe BVH_NEXT_IN_LOOP the
+    // sample loop itself). BVH_INLOOP_REQUERY 1 collects more
     // intervals when the list runs out; 0 takes every remaining sample.
 #if BVH_DIAGNOSTIC == 5
     // Cost probe: the ray walked the BVH (vtkBVHVolumeInitFS); the result is
@@ -102,7 +103,7 @@
             any(greaterThan(max(g_dirStep, vec3(0.0)) * (g_dataPos - in_texMax[0]), vec3(0.0))) ||
             any(greaterThan(min(g_dirStep, vec3(0.0)) * (g_dataPos - in_texMin[0]), vec3(0.0))))
           {
-            break;
+            BVH_END_RAY;
           }
         }
         g_bvhLastT = floor(bvhIv.y) + in_bvhPadSteps;
@@ -117,7 +118,7 @@
         g_bvhResumeT = 3.0e38; // skipping would end the ray here
         g_bvhLastT = 3.0e38;
 #else
-        break;
+        BVH_END_RAY;
 #endif
       }
     }

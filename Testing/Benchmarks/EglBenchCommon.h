@@ -174,6 +174,7 @@ struct VariantSpec
   int lean = -1; // BVHV_WALK_LEAN (-1: unset, the lean walk)
   int fma = -1;  // BVHV_SLAB_FMA (-1: unset, the reference planes)
   int fsExit = -1; // BVHV_FS_EXIT (-1: unset, the whole shader)
+  int nextInLoop = -1; // BVHV_NEXT_IN_LOOP (-1: unset, the loop around VTK's)
   int costModel = -1; // RegionSizeByCost (-1: the default, on for hardware GL)
   double nodeWeight = -1.0; // CostModelNodeWeight (-1: the default, per GL)
   bool vtkSmp = false; // Threading THREADING_VTK_SMP (the default is AUTO)

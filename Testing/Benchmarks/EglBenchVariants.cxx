@@ -23,7 +23,8 @@
 // (BVHV_SLAB_FMA=1: the lean walk's slab planes as fused multiply-adds), x1
 // and x2 (BVHV_FS_EXIT=1 and 2, with empty: every fragment ends at the start
 // of VTK's ray setup, or after the first BVH query; where the fixed cost
-// of a frame goes), cm
+// of a frame goes), il (BVHV_NEXT_IN_LOOP=1: the jump to the next
+// interval inside VTK's sample loop, not in a loop around it), cm
 // (RegionSizeByCost 1: the cost model picks the region size per TF; the
 // default on hardware GL since 2026-12-22), nocm (RegionSizeByCost 0: the
 // automatic size), wN (RegionSizeByCost 1, CostModelNodeWeight N/100), qN
@@ -89,6 +90,7 @@ bool parseVariant(const std::string& text, VariantSpec& v)
     else if (t == "fma") { v.fma = 1; }
     else if (t == "x1") { v.fsExit = 1; }
     else if (t == "x2") { v.fsExit = 2; }
+    else if (t == "il") { v.nextInLoop = 1; }
     else if (t == "edit") { v.edit = true; }
     else if (t == "drag") { v.drag = true; }
     else if (t.size() > 2 && t.compare(0, 2, "ei") == 0) { v.editInterval = std::atof(t.c_str() + 2) / 10.0; }
@@ -190,6 +192,7 @@ void configure(vtkBVHVolumeMapper* m, const VariantSpec& v)
   setProbe("BVHV_NODE_LAYOUT", v.layout);
   setProbe("BVHV_SLAB_FMA", v.fma);
   setProbe("BVHV_FS_EXIT", v.fsExit);
+  setProbe("BVHV_NEXT_IN_LOOP", v.nextInLoop);
   setProbe("BVHV_QUERY_END", v.queryEnd);
   m->SetEmptySpaceSkipping(v.ess);
   m->SetRegionSize(v.region);
