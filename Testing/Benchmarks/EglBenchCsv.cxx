@@ -180,15 +180,21 @@ void editFrame(Bench& bench, vtkBVHVolumeMapper* m, const CsvCase& c, CsvRow& ro
   bench.window->Render(); // back to the row's TF: its counts and statistics are its
 }
 
-void csvSweep(FILE* f, Bench& bench, const CsvCase& c, int views, const CsvSweep& sw, bool counts)
+/// What every row of one volume and TF shares: the row's identity, the
+/// reference frames its error is against.
+struct CsvContext
 {
-  const int size = bench.size;
-  int d[3];
-  c.image->GetDimensions(d);
-  const std::string dims = std::to_string(d[0]) + "x" + std::to_string(d[1]) + "x" + std::to_string(d[2]);
-  const double finest = std::min(0.25, *std::min_element(sw.sds.begin(), sw.sds.end()));
-  const double refSd = finest / sw.refFactor;
-  auto base = [&](const std::string& group) {
+  Bench& bench;
+  const CsvCase& c;
+  const CsvSweep& sw;
+  int views;
+  bool counts;
+  std::string dims;
+  double refSd;
+  Run ref;
+
+  CsvRow base(const std::string& group) const
+  {
     CsvRow r;
     r.set("platform", sw.platform);
     r.set("device", sw.device);
@@ -196,26 +202,14 @@ void csvSweep(FILE* f, Bench& bench, const CsvCase& c, int views, const CsvSweep
     r.set("volume", c.name);
     r.set("dims", dims);
     r.set("tf", c.tf);
-    r.seti("window", size);
+    r.seti("window", bench.size);
     r.set("isd", "1.0");
     r.set("ref_sd", refSd, 5);
     return r;
-  };
-  auto sdName = [](double sd) {
-    char b[32];
-    std::snprintf(b, sizeof(b), "%g", sd);
-    return std::string(b);
-  };
-  // the reference
-  bench.sampleDistance = refSd;
-  vtkNew<vtkOpenGLGPUVolumeRayCastMapper> refMapper;
-  const Run ref = bench.run(refMapper, c.image, c.prop, views, true);
-  refMapper->ReleaseGraphicsResources(bench.window);
-  std::printf("csv: %s %s %d^2 reference sd %g: first %.1f ms, median %.2f ms\n", c.name.c_str(),
-    c.tf.c_str(), size, refSd, ref.first, ref.median);
-  std::fflush(stdout);
+  }
 
-  auto timing = [&](CsvRow& row, const Run& r) {
+  void timing(CsvRow& row, const Run& r) const
+  {
     row.seti("views", static_cast<long long>(r.times.size()));
     row.seti("error_views", static_cast<long long>(r.frames.size()));
     row.set("first_ms", r.first);
@@ -225,58 +219,77 @@ void csvSweep(FILE* f, Bench& bench, const CsvCase& c, int views, const CsvSweep
     row.set("min_ms", *std::min_element(r.times.begin(), r.times.end()));
     row.set("max_ms", *std::max_element(r.times.begin(), r.times.end()));
     imageError(r.frames, ref.frames, row);
-  };
-  auto statsOf = [&](CsvRow& row, vtkBVHVolumeMapper* m) {
-    row.seti("skipping", m->GetSkippingActive() ? 1 : 0);
-    row.set("status", m->GetSkippingStatus());
-    row.seti("host_bytes", m->GetHostMemoryBytes());
-    row.seti("gpu_bytes", m->GetGPUMemoryBytes());
-    if (m->GetEmptySpaceSkipping() && m->GetNumberOfRegions() > 0)
-    {
-      row.seti("region", m->GetEffectiveRegionSize()[0]);
-      row.seti("regions", m->GetNumberOfRegions());
-      row.seti("active", m->GetNumberOfActiveRegions());
-      row.seti("clusters", m->GetNumberOfClusters());
-      row.seti("bvh_nodes", m->GetNumberOfBVHNodes());
-    }
-  };
-  std::map<double, std::vector<Image>> stockFrames;
-  std::map<double, long long> stockSamples;
-  // the stock mapper at each sample distance
-  for (double sd : sw.sds)
+  }
+};
+
+std::string sdName(double sd)
+{
+  char b[32];
+  std::snprintf(b, sizeof(b), "%g", sd);
+  return std::string(b);
+}
+
+void mapperStats(CsvRow& row, vtkBVHVolumeMapper* m)
+{
+  row.seti("skipping", m->GetSkippingActive() ? 1 : 0);
+  row.set("status", m->GetSkippingStatus());
+  row.seti("host_bytes", m->GetHostMemoryBytes());
+  row.seti("gpu_bytes", m->GetGPUMemoryBytes());
+  if (m->GetEmptySpaceSkipping() && m->GetNumberOfRegions() > 0)
   {
-    bench.sampleDistance = sd;
+    row.seti("region", m->GetEffectiveRegionSize()[0]);
+    row.seti("regions", m->GetNumberOfRegions());
+    row.seti("active", m->GetNumberOfActiveRegions());
+    row.seti("clusters", m->GetNumberOfClusters());
+    row.seti("bvh_nodes", m->GetNumberOfBVHNodes());
+  }
+}
+
+/// The stock mapper's rows, one per sample distance; returns their frames.
+std::map<double, std::vector<Image>> stockRows(FILE* f, CsvContext& x)
+{
+  std::map<double, std::vector<Image>> frames;
+  for (double sd : x.sw.sds)
+  {
+    x.bench.sampleDistance = sd;
     vtkNew<vtkOpenGLGPUVolumeRayCastMapper> stock;
-    const Run r = bench.run(stock, c.image, c.prop, views, true);
-    stock->ReleaseGraphicsResources(bench.window);
-    stockFrames[sd] = r.frames;
-    CsvRow row = base("main");
+    const Run r = x.bench.run(stock, x.c.image, x.c.prop, x.views, true);
+    stock->ReleaseGraphicsResources(x.bench.window);
+    frames[sd] = r.frames;
+    CsvRow row = x.base("main");
     row.set("renderer", "stock");
     row.set("config", "stock sd" + sdName(sd));
     row.set("sd", sd, 4);
-    timing(row, r);
+    x.timing(row, r);
     row.seti("maxdiff_vs_stock", 0);
-    if (counts)
+    if (x.counts)
     {
       vtkNew<vtkBVHVolumeMapper> off; // skipping off: the stock shader, counted
       off->SetEmptySpaceSkipping(false);
-      stockSamples[sd] = bench.count(off, c.image, c.prop, vtkBVHVolumeMapper::DIAGNOSTIC_SAMPLES);
-      row.seti("samples_taken", stockSamples[sd]);
-      off->ReleaseGraphicsResources(bench.window);
+      row.seti("samples_taken",
+        x.bench.count(off, x.c.image, x.c.prop, vtkBVHVolumeMapper::DIAGNOSTIC_SAMPLES));
+      off->ReleaseGraphicsResources(x.bench.window);
     }
     writeCsvRow(f, row);
   }
-  // vtkBVHVolumeMapper: skipping off, on (auto region) per sample distance,
-  // and the region sizes x clusterings at 0.5 voxel
-  struct Cfg
-  {
-    std::string group;
-    bool ess;
-    int region;
-    int clustering;
-    double sd;
-  };
-  std::vector<Cfg> cfgs;
+  return frames;
+}
+
+/// One vtkBVHVolumeMapper configuration of the sweep.
+struct CsvConfig
+{
+  std::string group;
+  bool ess;
+  int region;
+  int clustering;
+  double sd;
+};
+
+/// Skipping off, on (auto region) per sample distance, and the region sizes
+/// x clusterings at 0.5 voxel (TF "hide" only).
+std::vector<CsvConfig> csvConfigs(const CsvCase& c, const CsvSweep& sw)
+{
+  std::vector<CsvConfig> cfgs;
   cfgs.push_back({ "main", false, 0, vtkBVHVolumeMapper::GREEDY_BOXES, 0.5 });
   for (double sd : sw.sds)
   {
@@ -292,75 +305,113 @@ void csvSweep(FILE* f, Bench& bench, const CsvCase& c, int views, const CsvSweep
       }
     }
   }
-  for (const Cfg& cf : cfgs)
+  return cfgs;
+}
+
+/// The exact counts of a row (first view): samples, and with skipping the
+/// useful samples and node visits.
+void rowCounts(CsvContext& x, const CsvConfig& cf, vtkBVHVolumeMapper* m, CsvRow& row)
+{
+  Bench& b = x.bench;
+  row.seti("samples_taken", b.count(m, x.c.image, x.c.prop, vtkBVHVolumeMapper::DIAGNOSTIC_SAMPLES));
+  if (cf.ess && m->GetSkippingActive())
   {
-    bench.sampleDistance = cf.sd;
-    vtkNew<vtkBVHVolumeMapper> m;
-    m->SetEmptySpaceSkipping(cf.ess);
-    m->SetRegionSize(cf.region);
-    m->SetClusteringMethod(cf.clustering);
-    long long gpuBytes = 0;
-    CsvRow edit;
-    bench.beforeRemove = [&]() {
-      gpuBytes = m->GetGPUMemoryBytes();
-      if (cf.ess && c.tf == "hide" && m->GetSkippingActive())
-      {
-        editFrame(bench, m, c, edit);
-      }
-    };
-    const Run r = bench.run(m, c.image, c.prop, views, true);
-    bench.beforeRemove = nullptr;
-    const double build[5] = { m->GetLastRegionGridTime(), m->GetLastActivityTime(),
-      m->GetLastClusteringTime(), m->GetLastBVHBuildTime(), m->GetLastUploadTime() };
-    CsvRow row = base(cf.group);
-    const std::string cl = cf.clustering == vtkBVHVolumeMapper::SAT_CUBES ? "sat" : "greedy";
-    row.set("renderer", "bvh");
-    row.set("config", cf.ess ? "bvh-on r" + (cf.region ? std::to_string(cf.region) : std::string("auto")) +
-          " " + cl + " sd" + sdName(cf.sd)
-                             : "bvh-off sd" + sdName(cf.sd));
-    row.seti("ess", cf.ess ? 1 : 0);
-    row.set("sd", cf.sd, 4);
-    if (cf.ess)
+    row.seti("samples_useful",
+      b.count(m, x.c.image, x.c.prop, vtkBVHVolumeMapper::DIAGNOSTIC_USEFUL_SAMPLES));
+    row.seti("nodes_visited", b.count(m, x.c.image, x.c.prop, vtkBVHVolumeMapper::DIAGNOSTIC_BVH_NODES));
+  }
+}
+
+/// One configuration's orbit, its TF edit (skipping rows of TF "hide") and
+/// its row.
+void bvhRow(FILE* f, CsvContext& x, const CsvConfig& cf,
+  const std::map<double, std::vector<Image>>& stockFrames)
+{
+  const CsvCase& c = x.c;
+  x.bench.sampleDistance = cf.sd;
+  vtkNew<vtkBVHVolumeMapper> m;
+  m->SetEmptySpaceSkipping(cf.ess);
+  m->SetRegionSize(cf.region);
+  m->SetClusteringMethod(cf.clustering);
+  long long gpuBytes = 0;
+  CsvRow edit;
+  x.bench.beforeRemove = [&]() {
+    gpuBytes = m->GetGPUMemoryBytes();
+    if (cf.ess && c.tf == "hide" && m->GetSkippingActive())
     {
-      row.seti("region_req", cf.region);
-      row.set("clustering", cl);
+      editFrame(x.bench, m, c, edit);
     }
-    timing(row, r);
-    auto sf = stockFrames.find(cf.sd);
-    if (sf != stockFrames.end())
-    {
-      row.seti("maxdiff_vs_stock", maxDiffRgb(r.frames, sf->second));
-    }
-    statsOf(row, m);
-    row.seti("gpu_bytes", gpuBytes);
-    for (const auto& kv : edit.v)
-    {
-      row.v[kv.first] = kv.second;
-    }
-    if (cf.ess && m->GetNumberOfRegions() > 0)
-    {
-      row.set("grid_ms", build[0]);
-      row.set("build_activity_ms", build[1]);
-      row.set("build_clustering_ms", build[2]);
-      row.set("build_bvh_ms", build[3]);
-      row.set("build_upload_ms", build[4]);
-    }
-    if (counts && (cf.group == "region-size" || cf.region == 0))
-    {
-      row.seti("samples_taken", bench.count(m, c.image, c.prop, vtkBVHVolumeMapper::DIAGNOSTIC_SAMPLES));
-      if (cf.ess && m->GetSkippingActive())
-      {
-        row.seti("samples_useful",
-          bench.count(m, c.image, c.prop, vtkBVHVolumeMapper::DIAGNOSTIC_USEFUL_SAMPLES));
-        row.seti("nodes_visited", bench.count(m, c.image, c.prop, vtkBVHVolumeMapper::DIAGNOSTIC_BVH_NODES));
-      }
-    }
-    m->ReleaseGraphicsResources(bench.window);
-    writeCsvRow(f, row);
-    std::printf("csv: %s %s %d^2 %s: median %s ms, RMSE %s, max diff vs stock %s\n", c.name.c_str(),
-      c.tf.c_str(), size, row.v["config"].c_str(), row.v["median_ms"].c_str(), row.v["rmse"].c_str(),
-      row.v["maxdiff_vs_stock"].c_str());
-    std::fflush(stdout);
+  };
+  const Run r = x.bench.run(m, c.image, c.prop, x.views, true);
+  x.bench.beforeRemove = nullptr;
+  const double build[5] = { m->GetLastRegionGridTime(), m->GetLastActivityTime(),
+    m->GetLastClusteringTime(), m->GetLastBVHBuildTime(), m->GetLastUploadTime() };
+  CsvRow row = x.base(cf.group);
+  const std::string cl = cf.clustering == vtkBVHVolumeMapper::SAT_CUBES ? "sat" : "greedy";
+  row.set("renderer", "bvh");
+  row.set("config", cf.ess ? "bvh-on r" + (cf.region ? std::to_string(cf.region) : std::string("auto")) +
+        " " + cl + " sd" + sdName(cf.sd)
+                           : "bvh-off sd" + sdName(cf.sd));
+  row.seti("ess", cf.ess ? 1 : 0);
+  row.set("sd", cf.sd, 4);
+  if (cf.ess)
+  {
+    row.seti("region_req", cf.region);
+    row.set("clustering", cl);
+  }
+  x.timing(row, r);
+  auto sf = stockFrames.find(cf.sd);
+  if (sf != stockFrames.end())
+  {
+    row.seti("maxdiff_vs_stock", maxDiffRgb(r.frames, sf->second));
+  }
+  mapperStats(row, m);
+  row.seti("gpu_bytes", gpuBytes);
+  for (const auto& kv : edit.v)
+  {
+    row.v[kv.first] = kv.second;
+  }
+  if (cf.ess && m->GetNumberOfRegions() > 0)
+  {
+    row.set("grid_ms", build[0]);
+    row.set("build_activity_ms", build[1]);
+    row.set("build_clustering_ms", build[2]);
+    row.set("build_bvh_ms", build[3]);
+    row.set("build_upload_ms", build[4]);
+  }
+  if (x.counts && (cf.group == "region-size" || cf.region == 0))
+  {
+    rowCounts(x, cf, m, row);
+  }
+  m->ReleaseGraphicsResources(x.bench.window);
+  writeCsvRow(f, row);
+  std::printf("csv: %s %s %d^2 %s: median %s ms, RMSE %s, max diff vs stock %s\n", c.name.c_str(),
+    c.tf.c_str(), x.bench.size, row.v["config"].c_str(), row.v["median_ms"].c_str(),
+    row.v["rmse"].c_str(), row.v["maxdiff_vs_stock"].c_str());
+  std::fflush(stdout);
+}
+
+/// One volume and TF: the reference (the stock mapper at 1/8
+/// of the finest sample distance), the stock rows, then every configuration.
+void csvSweep(FILE* f, Bench& bench, const CsvCase& c, int views, const CsvSweep& sw, bool counts)
+{
+  int d[3];
+  c.image->GetDimensions(d);
+  const double finest = std::min(0.25, *std::min_element(sw.sds.begin(), sw.sds.end()));
+  CsvContext x{ bench, c, sw, views, counts,
+    std::to_string(d[0]) + "x" + std::to_string(d[1]) + "x" + std::to_string(d[2]),
+    finest / sw.refFactor, Run() };
+  bench.sampleDistance = x.refSd;
+  vtkNew<vtkOpenGLGPUVolumeRayCastMapper> refMapper;
+  x.ref = bench.run(refMapper, c.image, c.prop, views, true);
+  refMapper->ReleaseGraphicsResources(bench.window);
+  std::printf("csv: %s %s %d^2 reference sd %g: first %.1f ms, median %.2f ms\n", c.name.c_str(),
+    c.tf.c_str(), bench.size, x.refSd, x.ref.first, x.ref.median);
+  std::fflush(stdout);
+  const auto stockFrames = stockRows(f, x);
+  for (const CsvConfig& cf : csvConfigs(c, sw))
+  {
+    bvhRow(f, x, cf, stockFrames);
   }
   bench.sampleDistance = 0.5;
 }
