@@ -18,7 +18,19 @@ Then the geometric mean speedup per variant over the sparse volumes (every
 volume but ch2better, the dense one) and ch2better's own, against the
 targets of issue 7 (>= 4x sparse, <= 3% slower dense).
 
+With a frame's fixed cost per window (--fixed 1024=1.07,2048=3.1 in ms, or
+the median of the `empty` variant's rows where the tables have them), a
+floor by sample class as well (since 2026-12-23): VTK's composite loop
+colours, shades and blends only the samples that read a positive opacity,
+so a stock frame is modelled as fixed + a * empty samples + b * useful
+samples, a and b fitted by least squares over the stock rows of a window
+(each stock row's fit is printed beside it); a variant's class floor is
+fixed + a * (its samples - useful) + b * useful: what its frame would take
+if skipping cost nothing beyond the samples it takes, each at its class's
+cost.
+
   python3 Testing/Benchmarks/floor.py OUT/a/bench.md OUT/b/bench.md [--variants base,r4]
+      [--fixed 1024=1.07,2048=3.1]
 """
 import argparse
 import statistics
@@ -88,6 +100,82 @@ def floors(groups, wanted=None):
     return out
 
 
+def fixed_costs(groups, given=None):
+    """The fixed cost of a frame per window (ms): `given`, else the median of
+    the `empty` variant's medians at that window (absent: no class floor)."""
+    out = dict(given or {})
+    empties = {}
+    for (volume, window), rows in groups.items():
+        if window not in out and "empty" in rows:
+            empties.setdefault(window, []).append(median_ms(rows["empty"]))
+    for window, values in empties.items():
+        values = [v for v in values if v is not None]
+        if values:
+            out[window] = statistics.median(values)
+    return out
+
+
+def class_costs(groups, fixed):
+    """Per window: (a, b), ms per empty and per useful sample, fitted by least
+    squares to stock_ms - fixed = a * (samples - useful) + b * useful over the
+    window's stock rows with counts; absent where fewer than two rows or a
+    singular fit."""
+    sums = {}
+    for (volume, window), rows in groups.items():
+        if window not in fixed or "stock" not in rows:
+            continue
+        n, u = number(rows["stock"][0], "samples"), number(rows["stock"][0], "useful")
+        ms = median_ms(rows["stock"])
+        if n is None or u is None or ms is None:
+            continue
+        e, y = n - u, ms - fixed[window]
+        s = sums.setdefault(window, [0.0] * 6)  # ee, eu, uu, ey, uy, count
+        for i, v in enumerate((e * e, e * u, u * u, e * y, u * y, 1.0)):
+            s[i] += v
+    out = {}
+    for window, (ee, eu, uu, ey, uy, count) in sums.items():
+        det = ee * uu - eu * eu
+        if count >= 2 and det > 1e-9 * ee * uu:
+            out[window] = ((ey * uu - uy * eu) / det, (uy * ee - ey * eu) / det)
+    return out
+
+
+def add_class_floors(rows, groups, fixed):
+    """Sets each row's class floor, ms / class floor and its stock row's fit;
+    returns the fitted costs per window."""
+    costs = class_costs(groups, fixed)
+    for f in rows:
+        f["class_floor"] = f["stock_fit"] = f["over_class"] = None
+        ab = costs.get(f["window"])
+        n = number(groups[(f["volume"], f["window"])]["stock"][0], "samples")
+        if ab is None or f["useful"] is None or n is None:
+            continue
+        a, b = ab
+        base = fixed[f["window"]]
+        f["stock_fit"] = base + a * (n - f["useful"]) + b * f["useful"]
+        if f["samples"] is not None:
+            f["class_floor"] = base + a * (f["samples"] - f["useful"]) + b * f["useful"]
+            f["over_class"] = f["ms"] / f["class_floor"] if f["ms"] else None
+    return costs
+
+
+def report_classes(rows, costs, fixed, out=sys.stdout):
+    out.write("\n| window | fixed ms | ms per M empty samples | ms per M useful samples |\n"
+              "|---|---|---|---|\n")
+    for window, (a, b) in sorted(costs.items()):
+        out.write("| %d² | %.2f | %.4f | %.4f |\n" % (window, fixed[window], a * 1e6, b * 1e6))
+    out.write("\n| volume | window | variant | stock ms | stock fit ms | ms | class floor ms "
+              "| ms / class floor | ms over it |\n|---|---|---|---|---|---|---|---|---|\n")
+    for f in rows:
+        if f.get("class_floor") is None:
+            continue
+        out.write("| %s | %d² | %s | %s | %s | %s | %s | %s | %s |\n" % (
+            f["volume"], f["window"], f["variant"], fmt(f["stock_ms"], ".2f"),
+            fmt(f["stock_fit"], ".2f"), fmt(f["ms"], ".2f"), fmt(f["class_floor"], ".2f"),
+            fmt(f["over_class"], ".2f", "x"),
+            fmt(f["ms"] - f["class_floor"] if f["ms"] else None, ".2f")))
+
+
 def fmt(x, spec, suffix=""):
     return "n/a" if x is None else format(x, spec) + suffix
 
@@ -126,6 +214,8 @@ def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("bench", nargs="+", help="bench.md files of bvhv_egl_bench --variants runs")
     ap.add_argument("--variants", help="comma-separated variants to show (default: all)")
+    ap.add_argument("--fixed", help="a frame's fixed cost per window in ms: 1024=1.07,2048=3.1 "
+                    "(default: the empty variant's rows, where present)")
     args = ap.parse_args(argv)
     lines = []
     for path in args.bench:
@@ -135,7 +225,16 @@ def main(argv=None):
     if not groups:
         ap.error("no variants table in " + ", ".join(args.bench))
     wanted = set(args.variants.split(",")) if args.variants else None
-    report(floors(groups, wanted))
+    rows = floors(groups, wanted)
+    report(rows)
+    given = {}
+    for item in (args.fixed.split(",") if args.fixed else []):
+        window, ms = item.split("=")
+        given[int(window)] = float(ms)
+    fixed = fixed_costs(groups, given)
+    costs = add_class_floors(rows, groups, fixed)
+    if costs:
+        report_classes(rows, costs, fixed)
     return 0
 
 

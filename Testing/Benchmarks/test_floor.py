@@ -78,5 +78,50 @@ class Floor(unittest.TestCase):
         self.assertNotIn("| r4 |", text)
 
 
+# Stock frames of 1 ms fixed + 0.1 ms per M empty + 0.4 ms per M useful samples.
+CLASSES = ("### variants, window 1024^2\n\n" + HEADER
+           + row("stent", "stock", 11.3, "100000000", "1000000")  # 1 + 9.9 + 0.4
+           + row("stent", "empty", 1.0)
+           + row("stent", "base", 6.6, "20000000")  # floor 1 + 1.9 + 0.4 = 3.3
+           + row("ch2better", "stock", 31.0, "150000000", "50000000")  # 1 + 10 + 20
+           + row("ch2better", "empty", 1.0)
+           + row("ch2better", "base", 31.0, "140000000"))  # floor 1 + 9 + 20 = 30
+
+
+class ClassFloor(unittest.TestCase):
+    def setUp(self):
+        self.groups = floor.parse(io.StringIO(CLASSES))
+        self.rows = floor.floors(self.groups, {"base"})
+
+    def test_fixed_cost_from_the_empty_rows_or_given(self):
+        self.assertEqual(floor.fixed_costs(self.groups), {1024: 1.0})
+        self.assertEqual(floor.fixed_costs(self.groups, {1024: 2.0}), {1024: 2.0})
+        self.assertEqual(floor.fixed_costs(floor.parse(io.StringIO(TABLE))), {})
+
+    def test_costs_and_floors(self):
+        costs = floor.add_class_floors(self.rows, self.groups, {1024: 1.0})
+        a, b = costs[1024]
+        self.assertAlmostEqual(a * 1e6, 0.1)
+        self.assertAlmostEqual(b * 1e6, 0.4)
+        f = {r["volume"]: r for r in self.rows}
+        self.assertAlmostEqual(f["stent"]["stock_fit"], 11.3)
+        self.assertAlmostEqual(f["stent"]["class_floor"], 3.3)
+        self.assertAlmostEqual(f["stent"]["over_class"], 2.0)
+        self.assertAlmostEqual(f["ch2better"]["class_floor"], 30.0)
+
+    def test_no_fit_from_one_stock_row(self):
+        one = floor.parse(io.StringIO(TABLE.replace("ch2better", "stent2").replace(
+            "| stent2 | 1024 | stock |", "| stent2 | 1024 | none |")))
+        self.assertEqual(floor.class_costs(one, {1024: 1.0}), {})
+
+    def test_report(self):
+        costs = floor.add_class_floors(self.rows, self.groups, {1024: 1.0})
+        out = io.StringIO()
+        floor.report_classes(self.rows, costs, {1024: 1.0}, out)
+        text = out.getvalue()
+        self.assertIn("| 1024² | 1.00 | 0.1000 | 0.4000 |", text)
+        self.assertIn("| stent | 1024² | base | 11.30 | 11.30 | 6.60 | 3.30 | 2.00x | 3.30 |", text)
+
+
 if __name__ == "__main__":
     unittest.main()
