@@ -27,7 +27,8 @@ samples, a and b fitted by least squares over the stock rows of a window
 (each stock row's fit is printed beside it); a variant's class floor is
 fixed + a * (its samples - useful) + b * useful: what its frame would take
 if skipping cost nothing beyond the samples it takes, each at its class's
-cost.
+cost. (The bench's counts are the first view's, its times medians over the
+views: both floors take them as they come.)
 
   python3 Testing/Benchmarks/floor.py OUT/a/bench.md OUT/b/bench.md [--variants base,r4]
       [--fixed 1024=1.07,2048=3.1]
