@@ -343,10 +343,12 @@ bool vtkBVHVolumeShaderPass::PreReplaceShaderValues(std::string&, std::string&,
     insertAfter(fs, "//VTK::Base::Impl",
       this->NextInLoop
         // The probe: every next interval is taken here, as many as the ray
-        // needs before the sample it lands on (the loop below ends: each
-        // pass takes an interval or ends the skipping, as in the outer loop).
+        // needs before the sample it lands on (the loop ends: each pass
+        // takes an interval or ends the skipping, whose BVH_END_RAY leaves
+        // it with g_bvhEnd set, as in the outer loop). The `if` keeps a
+        // sample inside its interval at one comparison.
         ? std::string("    if (g_currentT > g_bvhLastT)\n    {\n"
-                      "      while (g_currentT > g_bvhLastT && !g_bvhEnd)\n      {\n") +
+                      "      while (g_currentT > g_bvhLastT)\n      {\n") +
             vtkBVHVolumeNextFS + "\n      }\n      if (g_bvhEnd)\n      {\n        break;\n      }\n    }\n" +
             vtkBVHVolumeStepFS
         : std::string(vtkBVHVolumeStepFS));

@@ -43,10 +43,10 @@ bool g_bvhMore = false;
 bool g_bvhJumped = false;
 // Set when VTK's sample loop is left for the next interval.
 bool g_bvhNeedNext = false;
+#if BVH_NEXT_IN_LOOP
 // The probe BVH_NEXT_IN_LOOP: set where the skipping ends the ray, inside
 // the loop that takes the next intervals within VTK's sample loop.
 bool g_bvhEnd = false;
-#if BVH_NEXT_IN_LOOP
 #define BVH_END_RAY { g_bvhEnd = true; break; }
 #else
 #define BVH_END_RAY break

@@ -5,7 +5,9 @@
   g_bvhIntervals = 0;
   g_bvhNext = 0;
   g_bvhMore = false;
+#if BVH_NEXT_IN_LOOP
   g_bvhEnd = false;
+#endif
 #if BVH_DIAGNOSTIC == 6
   g_bvhStartPos = g_dataPos;
   g_bvhStartT = g_currentT;
