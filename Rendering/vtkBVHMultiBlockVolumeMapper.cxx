@@ -129,6 +129,7 @@ void vtkBVHMultiBlockVolumeMapper::CopySkippingSettings(
   to->SetRegionSizeByCost(from->GetRegionSizeByCost());
   to->SetCostModelNodeWeight(from->GetCostModelNodeWeight());
   to->SetCostModelEditInterval(from->GetCostModelEditInterval());
+  to->SetCostModelInBackground(from->GetCostModelInBackground());
   to->SetClusteringMethod(from->GetClusteringMethod());
   to->SetMaxEmptyFraction(from->GetMaxEmptyFraction());
   to->SetTightBoxes(from->GetTightBoxes());

@@ -16,7 +16,7 @@
  * The skipping settings of every block mapper are those of the Prototype, a
  * vtkBVHVolumeMapper that never renders (its own by default; SetPrototype()
  * shares another's): EmptySpaceSkipping, RegionSize, RegionSizeByCost,
- * CostModelNodeWeight, CostModelEditInterval, ClusteringMethod,
+ * CostModelNodeWeight, CostModelEditInterval, CostModelInBackground, ClusteringMethod,
  * MaxEmptyFraction, TightBoxes, MaxActiveFraction, Threading, the
  * diagnostic modes, InLoopRequery, ExactSamplePositions, IntervalsPerQuery
  * and IntervalMergeGap are copied to each block mapper when it is made and

@@ -17,7 +17,9 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <sstream>
+#include <thread>
 
 namespace bvhv
 {
@@ -189,6 +191,15 @@ RegionChoiceConfig choiceConfig(vtkBVHVolumeMapper* m, vtkVolumeProperty* prop,
   return config;
 }
 
+/// Test hook: BVHV_COST_MODEL_WORKER_DELAY_MS (milliseconds, default 0)
+/// makes each background choice sleep first, so that a test's next frames
+/// find it running (Lifecycle.BackgroundRegionChoices...). Read per choice.
+int workerDelayMs()
+{
+  const char* v = std::getenv("BVHV_COST_MODEL_WORKER_DELAY_MS");
+  return v ? std::max(0, std::min(10000, std::atoi(v))) : 0;
+}
+
 /// The choice's inputs other than the opacity, as a key.
 std::string settingsKey(const VolumeView& view, const RegionChoiceConfig& config, double sampleDistance)
 {
@@ -205,12 +216,55 @@ std::string settingsKey(const VolumeView& view, const RegionChoiceConfig& config
 
 void RegionSizeCost::clear()
 {
+  this->wait();
+  this->Pending = std::future<Result>();
+  this->Reading = nullptr;
   this->Chooser.reset();
   this->Key.clear();
   this->RestKey.clear();
   this->PendingKey.clear();
   this->Data = nullptr;
   this->Chosen = 0;
+}
+
+void RegionSizeCost::wait() const
+{
+  if (this->Pending.valid())
+  {
+    this->Pending.wait();
+  }
+}
+
+void RegionSizeCost::Take()
+{
+  if (!this->Pending.valid())
+  {
+    return;
+  }
+  this->Pending.wait();
+  this->Reading = nullptr; // the worker is done with the voxels
+  Result r = this->Pending.get(); // rethrows what the worker threw
+  this->Bytes = r.bytes;
+  this->Apply(r.choice, r.key, r.rest, r.perRay, r.ms, r.done);
+}
+
+void RegionSizeCost::Apply(const RegionChoice& choice, const std::string& full,
+  const std::string& rest, double perRay, double ms, std::chrono::steady_clock::time_point done)
+{
+  this->Chosen = choice.size;
+  this->Key = full;
+  this->RestKey = rest;
+  this->Last = Stats();
+  for (const auto& c : choice.candidates)
+  {
+    if (c.size == choice.size)
+    {
+      this->Last.samples = c.counts.samples * perRay;
+      this->Last.nodes = c.counts.nodes * perRay;
+    }
+  }
+  this->Last.ms = ms;
+  this->ChoiceClock = done;
 }
 
 bool RegionSizeCost::KeepDuringDrag(
@@ -236,6 +290,7 @@ bool RegionSizeCost::KeepDuringDrag(
 
 const RegionGrid* RegionSizeCost::grid(vtkDataArray* scalars, int gridSize, int apron) const
 {
+  this->wait();
   return scalars && this->Data == scalars && this->DataTime == scalars->GetMTime()
     ? this->Chooser.grid(gridSize, apron)
     : nullptr;
@@ -243,7 +298,8 @@ const RegionGrid* RegionSizeCost::grid(vtkDataArray* scalars, int gridSize, int 
 
 int RegionSizeCost::choose(vtkBVHVolumeMapper* mapper, vtkRenderer* ren, vtkVolume* vol,
   vtkImageData* input, const VolumeView& view, vtkDataArray* scalars, const ActivityParams& frame,
-  const std::string& key, double sampleDistance, bool softwareGL, double editInterval)
+  const std::string& key, double sampleDistance, bool softwareGL, double editInterval,
+  bool background)
 {
   vtkVolumeProperty* prop = vol->GetProperty();
   const RegionChoiceConfig config = choiceConfig(mapper, prop, view, frame, softwareGL);
@@ -251,6 +307,23 @@ int RegionSizeCost::choose(vtkBVHVolumeMapper* mapper, vtkRenderer* ren, vtkVolu
   // chooses at once, even during a drag.
   const std::string rest = settingsKey(view, config, sampleDistance);
   const std::string full = key + rest;
+  const bool sameData = this->Data == scalars && this->DataTime == scalars->GetMTime();
+  if (this->Pending.valid())
+  {
+    // A background choice: taken once done; until then only the opacity
+    // may have changed (anything else waits for it and chooses at once).
+    const bool done =
+      this->Pending.wait_for(std::chrono::seconds(0)) == std::future_status::ready;
+    if (!done && sameData && rest == this->PendingRest)
+    {
+      if (full != this->Key)
+      {
+        ++this->Deferred;
+      }
+      return this->Chosen;
+    }
+    this->Take();
+  }
   if (full == this->Key)
   {
     this->PendingKey.clear();
@@ -261,7 +334,12 @@ int RegionSizeCost::choose(vtkBVHVolumeMapper* mapper, vtkRenderer* ren, vtkVolu
   {
     return this->Chosen;
   }
-  if (this->Data != scalars || this->DataTime != scalars->GetMTime())
+  // Only the opacity is new since the last choice: its candidates (grids,
+  // fixed by the data and the settings) are all held, so a worker reads
+  // them, the rays, the tables and the voxels and writes nothing but the
+  // candidates' activity, boxes and BVHs, which only the chooser reads.
+  const bool inBackground = background && this->Chosen > 0 && sameData && rest == this->RestKey;
+  if (!sameData)
   {
     this->Chooser.reset(); // per volume: the candidates' grids
     this->Data = scalars;
@@ -293,32 +371,54 @@ int RegionSizeCost::choose(vtkBVHVolumeMapper* mapper, vtkRenderer* ren, vtkVolu
   // Composite rays stop where the opacity saturates; the other modes take
   // every sample to the end of the volume.
   const bool terminates = params.blend == BlendMode::Composite && view.components == 1;
-  const OpacityTable shown =
-    terminates ? shownOpacity(prop, params, 0, sampleDistance) : OpacityTable();
-  if (!terminates)
-  {
-    computeRayEnds(view, nullptr, rays, this->Parallel); // every ray to its last step
-  }
-  // With a table, the chooser sets the ends, marching inside the finest
-  // candidate's boxes only (the same ends as a full march, a fraction of it).
-  const RegionChoice choice =
-    this->Chooser.choose(view, params, rays, config, terminates ? &shown : nullptr);
-  this->Chosen = choice.size;
-  this->Key = full;
-  this->RestKey = rest;
+  OpacityTable shown = terminates ? shownOpacity(prop, params, 0, sampleDistance) : OpacityTable();
   const int* viewport = ren->GetSize();
   const double perRay = double(viewport[0]) * viewport[1] / (double(kRays) * kRays);
-  this->Last = Stats();
-  for (const auto& c : choice.candidates)
-  {
-    if (c.size == choice.size)
+  // With a table, the chooser sets the ends, marching inside the finest
+  // candidate's boxes only (the same ends as a full march, a fraction of it).
+  auto run = [this, view, config, terminates](ActivityParams& p, std::vector<CostRay>& r,
+               const OpacityTable& table) {
+    if (!terminates)
     {
-      this->Last.samples = c.counts.samples * perRay;
-      this->Last.nodes = c.counts.nodes * perRay;
+      computeRayEnds(view, nullptr, r, this->Parallel); // every ray to its last step
     }
+    return this->Chooser.choose(view, p, r, config, terminates ? &table : nullptr);
+  };
+  if (inBackground)
+  {
+    this->Reading = scalars; // the worker reads its voxels (the rays' ends)
+    this->PendingRest = rest;
+    this->Bytes = this->Chooser.memoryBytes();
+    ++this->Choices;
+    ++this->BackgroundChoices;
+    const double setup = std::chrono::duration<double, std::milli>(
+      std::chrono::steady_clock::now() - t0).count();
+    const int delayMs = workerDelayMs();
+    this->Pending = std::async(std::launch::async,
+      [this, run, params = std::move(params), rays = std::move(rays), shown = std::move(shown),
+        full, rest, perRay, setup, delayMs]() mutable {
+        const auto w0 = std::chrono::steady_clock::now();
+        if (delayMs > 0)
+        {
+          std::this_thread::sleep_for(std::chrono::milliseconds(delayMs));
+        }
+        Result r;
+        r.choice = run(params, rays, shown);
+        r.key = full;
+        r.rest = rest;
+        r.perRay = perRay;
+        r.bytes = this->Chooser.memoryBytes();
+        r.done = std::chrono::steady_clock::now();
+        r.ms = setup + std::chrono::duration<double, std::milli>(r.done - w0).count();
+        return r;
+      });
+    return this->Chosen; // this frame: the last size
   }
-  this->ChoiceClock = std::chrono::steady_clock::now();
-  this->Last.ms = std::chrono::duration<double, std::milli>(this->ChoiceClock - t0).count();
+  ++this->Choices;
+  const RegionChoice choice = run(params, rays, shown);
+  const auto done = std::chrono::steady_clock::now();
+  this->Apply(
+    choice, full, rest, perRay, std::chrono::duration<double, std::milli>(done - t0).count(), done);
   return this->Chosen;
 }
 

@@ -17,14 +17,16 @@
 #include "Activity.h"
 #include "SkipCost.h"
 
-#include "vtkType.h" // vtkMTimeType
+#include "vtkDataArray.h"    // vtkSmartPointer<vtkDataArray>
+#include "vtkSmartPointer.h" // the array a background choice reads
+#include "vtkType.h"         // vtkMTimeType
 
 #include <chrono>
+#include <future>
 #include <string>
 #include <vector>
 
 class vtkBVHVolumeMapper;
-class vtkDataArray;
 class vtkImageData;
 class vtkRenderer;
 class vtkVolume;
@@ -85,6 +87,11 @@ public:
     , Parallel(std::move(parallel))
   {
   }
+  /// Waits for a background choice (it reads the chooser and the array).
+  ~RegionSizeCost() { this->wait(); }
+  RegionSizeCost(const RegionSizeCost&) = delete;
+  RegionSizeCost& operator=(const RegionSizeCost&) = delete;
+
   /// The cost model's region edge for this frame, re-chosen only when its
   /// inputs changed; 0 when it cannot choose (the volume out of view, rays
   /// past kMaxCostSteps: warned once): the caller takes the automatic size.
@@ -93,23 +100,58 @@ public:
   /// before as well, within `editInterval` seconds of the last choice, the
   /// last choice is kept (deferred(): how often); the first frame whose
   /// opacity is the frame before's chooses (CostModelEditInterval).
+  /// With `background`, a choice whose only new input since the last one
+  /// is the opacity runs on a worker thread (CostModelInBackground): this
+  /// frame keeps the last size, and the first call after the worker is
+  /// done takes its size (and its stats). Any other change waits for it.
   int choose(vtkBVHVolumeMapper* mapper, vtkRenderer* ren, vtkVolume* vol, vtkImageData* input,
     const VolumeView& view, vtkDataArray* scalars, const ActivityParams& params,
-    const std::string& key, double sampleDistance, bool softwareGL, double editInterval);
+    const std::string& key, double sampleDistance, bool softwareGL, double editInterval,
+    bool background);
   /// RegionSizeByCost off: drops the candidates and the last choice.
   void clear();
+  /// Blocks until no background choice runs (its result waits for choose()).
+  void wait() const;
+  /// A background choice was started and its result not yet taken.
+  bool pending() const { return this->Pending.valid(); }
   const Stats& stats() const { return this->Last; }
   /// Frames that kept the last choice although the opacity had changed.
   long long deferred() const { return this->Deferred; }
+  /// Choices made (a background one counted when it starts), and of them,
+  /// those in the background.
+  long long choices() const { return this->Choices; }
+  long long backgroundChoices() const { return this->BackgroundChoices; }
   /// The candidates' grid of edge `gridSize` and `apron` when it was built
-  /// from `scalars` as they are now, else null.
+  /// from `scalars` as they are now, else null. Waits for a background
+  /// choice (the grids are the worker's while it runs).
   const RegionGrid* grid(vtkDataArray* scalars, int gridSize, int apron) const;
-  std::size_t memoryBytes() const { return this->Chooser.memoryBytes(); }
+  /// The candidates' bytes; while a background choice runs, those of the
+  /// last choice taken.
+  std::size_t memoryBytes() const
+  {
+    return this->Pending.valid() ? this->Bytes : this->Chooser.memoryBytes();
+  }
 
 private:
+  /// What a background choice hands back.
+  struct Result
+  {
+    RegionChoice choice;
+    std::string key, rest;
+    double perRay = 1.0;
+    double ms = 0.0; // set-up on the frame plus the worker's time
+    std::size_t bytes = 0;
+    std::chrono::steady_clock::time_point done;
+  };
+
   /// choose()'s rule for a TF drag: true to keep the last choice this frame.
   bool KeepDuringDrag(
     const std::string& full, const std::string& rest, vtkDataArray* scalars, double editInterval);
+  /// Waits for the background choice and takes its size, key and stats.
+  void Take();
+  /// The last choice's size, keys and stats from the chooser's `choice`.
+  void Apply(const RegionChoice& choice, const std::string& full, const std::string& rest,
+    double perRay, double ms, std::chrono::steady_clock::time_point done);
 
   RegionSizeChooser Chooser;
   ParallelFor Parallel;
@@ -123,6 +165,13 @@ private:
   int Chosen = 0;
   bool WarnedLong = false;
   Stats Last;
+  long long Choices = 0;
+  long long BackgroundChoices = 0;
+  std::size_t Bytes = 0;                ///< memoryBytes() while the worker runs
+  std::string PendingRest;              ///< the worker's settings key
+  vtkSmartPointer<vtkDataArray> Reading; ///< the array the worker reads, kept alive
+  /// The background choice (last member: destroyed, so waited for, first).
+  std::future<Result> Pending;
 };
 
 } // namespace rendering

@@ -191,6 +191,36 @@ vtkIdType vtkBVHVolumeMapper::GetRegionChoicesDeferred()
 }
 
 //------------------------------------------------------------------------------
+vtkIdType vtkBVHVolumeMapper::GetRegionChoices()
+{
+  return static_cast<vtkIdType>(this->Internals->Cost.choices());
+}
+
+//------------------------------------------------------------------------------
+vtkIdType vtkBVHVolumeMapper::GetRegionChoicesInBackground()
+{
+  return static_cast<vtkIdType>(this->Internals->Cost.backgroundChoices());
+}
+
+//------------------------------------------------------------------------------
+void vtkBVHVolumeMapper::WaitForRegionChoice()
+{
+  this->Internals->Cost.wait();
+}
+
+//------------------------------------------------------------------------------
+void vtkBVHVolumeMapper::SetThreading(int mode)
+{
+  mode = std::max<int>(THREADING_AUTO, std::min<int>(THREADING_VTK_SMP, mode));
+  if (mode != this->Threading)
+  {
+    this->Internals->Cost.wait(); // its worker's loops read Threading
+    this->Threading = mode;
+    this->Modified();
+  }
+}
+
+//------------------------------------------------------------------------------
 int vtkBVHVolumeMapper::ChooseRegionSize(vtkRenderer* ren, vtkVolume* vol, vtkImageData* input,
   const bvhv::VolumeView& view, vtkDataArray* scalars, const bvhv::ActivityParams* params,
   const std::string& key)
@@ -221,7 +251,7 @@ int vtkBVHVolumeMapper::ChooseRegionSize(vtkRenderer* ren, vtkVolume* vol, vtkIm
     : this->SampleDistance;
   const int size =
     in.Cost.choose(this, ren, vol, input, view, scalars, *params, key, sampleDistance, in.Software(),
-      this->CostModelEditInterval);
+      this->CostModelEditInterval, this->CostModelInBackground);
   const auto& stats = in.Cost.stats();
   this->LastRegionChoiceTime = stats.ms;
   this->EstimatedSamples = stats.samples;

@@ -139,8 +139,29 @@ public:
   /// behaviour before 2026-12-22). Default 0.5; 0..3600.
   vtkSetClampMacro(CostModelEditInterval, double, 0.0, 3600.0);
   vtkGetMacro(CostModelEditInterval, double);
+  /// A choice whose only new input since the last choice is the opacity
+  /// (a TF edit; the data, the view's settings and the mapper's the same)
+  /// runs on a worker thread when on (default): the frame of the edit
+  /// renders with the last size, and the first frame after the worker is
+  /// done takes its size (its image is the same; a changed size rebuilds
+  /// the clusters on that frame). A single edit then no longer pays the
+  /// choice on its frame (2.9-8 ms at 1024^2 on real volumes on an NVIDIA
+  /// H100, 27 ms at 2048^3). The worker reads the voxels (the rays' ends)
+  /// and holds a reference to the scalar array until it is done; a data
+  /// or settings change, RegionSizeByCost off, SetThreading and the
+  /// mapper's deletion wait for it. Off: every choice runs on its frame.
+  vtkSetMacro(CostModelInBackground, bool);
+  vtkGetMacro(CostModelInBackground, bool);
+  vtkBooleanMacro(CostModelInBackground, bool);
+  /// Blocks until no background choice runs; the next render takes its size.
+  void WaitForRegionChoice();
+  /// The cost model's choices since the mapper was made (one in the
+  /// background counted when it starts), and of them those in the background.
+  vtkIdType GetRegionChoices();
+  vtkIdType GetRegionChoicesInBackground();
   /// Frames that kept the cost model's last size although the opacity had
-  /// changed (CostModelEditInterval), since the mapper was made.
+  /// changed (CostModelEditInterval, or a background choice still running),
+  /// since the mapper was made.
   vtkIdType GetRegionChoicesDeferred();
   /// Milliseconds of the last choice (all candidates' passes and counts).
   vtkGetMacro(LastRegionChoiceTime, double);
@@ -202,7 +223,8 @@ public:
   /// on one host (pvserver) each use all its hardware threads in AUTO, as
   /// vtkSMPTools' STDThread backend does; THREADING_VTK_SMP with a
   /// Sequential backend keeps each rank on one.
-  vtkSetClampMacro(Threading, int, THREADING_AUTO, THREADING_VTK_SMP);
+  /// (Waits for a background choice of the cost model, which runs on it.)
+  void SetThreading(int mode);
   vtkGetMacro(Threading, int);
   void SetThreadingToAuto() { this->SetThreading(THREADING_AUTO); }
   void SetThreadingToVTKSMP() { this->SetThreading(THREADING_VTK_SMP); }
@@ -353,6 +375,7 @@ protected:
   int RegionSizeByCost = -1;
   double CostModelNodeWeight = -1.0;
   double CostModelEditInterval = 0.5;
+  bool CostModelInBackground = true;
   double LastRegionChoiceTime = 0.0;
   double EstimatedSamples = 0.0;
   double EstimatedNodeVisits = 0.0;

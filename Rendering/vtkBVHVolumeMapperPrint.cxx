@@ -22,6 +22,7 @@ void vtkBVHVolumeMapper::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "RegionSizeByCost: " << this->RegionSizeByCost << "\n";
   os << indent << "CostModelNodeWeight: " << this->CostModelNodeWeight << "\n";
   os << indent << "CostModelEditInterval: " << this->CostModelEditInterval << " s\n";
+  os << indent << "CostModelInBackground: " << (this->CostModelInBackground ? "On" : "Off") << "\n";
   os << indent << "LastRegionChoiceTime: " << this->LastRegionChoiceTime << " ms\n";
   os << indent << "EstimatedSamples: " << this->EstimatedSamples << "\n";
   os << indent << "EstimatedNodeVisits: " << this->EstimatedNodeVisits << "\n";

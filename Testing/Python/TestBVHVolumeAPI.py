@@ -91,6 +91,7 @@ class Scene:
         self.volume.SetMapper(mapper)
         self.volume.SetProperty(prop)
         self.camera = vtkCamera()
+        self.posed = False
 
     def render(self):
         w = window()
@@ -99,9 +100,11 @@ class Scene:
             ren.RemoveAllViewProps()
             ren.AddVolume(self.volume)
             ren.SetActiveCamera(self.camera)
-            ren.ResetCamera()
-            self.camera.Azimuth(30)
-            self.camera.Elevation(20)
+            if not getattr(self, "posed", False):  # the first time only: scenes that take turns keep their views
+                ren.ResetCamera()
+                self.camera.Azimuth(30)
+                self.camera.Elevation(20)
+                self.posed = True
             ren.ResetCameraClippingRange()
         w.Render()
         pixels = vtkUnsignedCharArray()

@@ -3,7 +3,8 @@
 (RegionSizeByCost, CostModelNodeWeight): its per-renderer defaults, that
 the image is the stock one for any size it picks, that its CPU counts match
 the shader's, and when it chooses again (CostModelEditInterval: not on
-every frame of a TF drag). Split from TestBVHVolumeAPI.py,
+every frame of a TF drag; CostModelInBackground: a TF edit's choice on a
+worker thread). Split from TestBVHVolumeAPI.py,
 whose helpers it uses.
 
 Run with the VTK the module was built against, e.g.
@@ -118,6 +119,7 @@ class CostModel(StentCase):
         self.assertEqual(m.GetCostModelEditInterval(), 0.0)
         self.assertIn("CostModelEditInterval", str(m))
         m.RegionSizeByCostOn()
+        m.CostModelInBackgroundOff()  # each choice on its frame (test_background)
         m.SetCostModelEditInterval(3600.0)  # every edit below is "in a drag"
         m.SetCostModelNodeWeight(1000.0)  # node visits dominate: 32^3 on this volume
         scene = Scene(m, self.image, prop)
@@ -162,6 +164,93 @@ class CostModel(StentCase):
             scene.render()
             self.assertNotEqual(m.GetLastRegionChoiceTime(), t, "edit %d" % i)
         self.assertEqual(m.GetRegionChoicesDeferred(), 3)
+
+    def test_background(self):
+        # CostModelInBackground (default on): an edit whose only change is
+        # the opacity starts the choice on a worker; the edit's frame keeps
+        # the last size (the image is stock's), the first frame after the
+        # worker is done takes the size and the counts a choice on the
+        # frame (CostModelInBackground off) gets for the same TF; any other
+        # change waits for the worker and chooses on its frame.
+        def ramp(fn, start):
+            fn.RemoveAllPoints()
+            fn.AddPoint(self.lo, 0.0)
+            fn.AddPoint(self.lo + start * (self.hi - self.lo), 0.0)
+            fn.AddPoint(self.lo + (start + 0.2) * (self.hi - self.lo), 0.3)
+            fn.AddPoint(self.hi, 0.3)
+        prop = make_property(self.lo, self.hi)
+        ramp(prop.GetScalarOpacity(), 0.1)
+        mappers = []
+        for background in (True, False):
+            m = bvhvolume.vtkBVHVolumeMapper()
+            self.assertTrue(m.GetCostModelInBackground())
+            self.assertIn("CostModelInBackground: On", str(m))
+            m.SetCostModelInBackground(background)
+            m.RegionSizeByCostOn()
+            m.SetCostModelNodeWeight(3.48)
+            m.SetCostModelEditInterval(0.0)
+            mappers.append((m, Scene(m, self.image, prop)))
+        (m, scene), (ref, ref_scene) = mappers
+        # The reference is a stock mapper edited in step (test_edit_interval).
+        stock = Scene(vtkOpenGLGPUVolumeRayCastMapper(), self.image, prop)
+        self.assertEqual(max_diff(scene.render(), stock.render()), 0)
+        ref_scene.render()
+        # The first choice has no last size to keep: on its frame.
+        self.assertEqual(m.GetRegionChoices(), 1)
+        self.assertEqual(m.GetRegionChoicesInBackground(), 0)
+        self.assertEqual(m.GetEffectiveRegionSize()[0], 32)  # this ramp: 32^3
+        self.assertEqual(m.GetEstimatedSamples(), ref.GetEstimatedSamples())
+        ramp(prop.GetScalarOpacity(), 0.2)  # this one: 8^3
+        im = scene.render()
+        self.assertEqual(m.GetRegionChoicesInBackground(), 1)
+        self.assertEqual(m.GetEffectiveRegionSize()[0], 32, "the edit's frame: the last size")
+        self.assertTrue(m.GetSkippingActive(), m.GetSkippingStatus())
+        self.assertEqual(max_diff(im, stock.render()), 0)
+        m.WaitForRegionChoice()
+        im = scene.render()
+        ref_scene.render()
+        self.assertEqual(ref.GetRegionChoices(), 2)
+        self.assertEqual(ref.GetRegionChoicesInBackground(), 0)
+        self.assertEqual(ref.GetEffectiveRegionSize()[0], 8)
+        self.assertEqual(m.GetRegionChoices(), 2)
+        self.assertEqual(m.GetEffectiveRegionSize()[0], 8, "the worker's size")
+        self.assertEqual(m.GetEstimatedSamples(), ref.GetEstimatedSamples())
+        self.assertEqual(m.GetEstimatedNodeVisits(), ref.GetEstimatedNodeVisits())
+        self.assertGreater(m.GetLastRegionChoiceTime(), 0.0)
+        self.assertEqual(m.GetRegionGridBuilds(), 0)  # 32^3 -> 8^3: the chooser's grid
+        self.assertEqual(max_diff(im, stock.render()), 0)
+        scene.render()  # nothing changed: no choice
+        self.assertEqual(m.GetRegionChoices(), 2)
+        # A setting with the edit: no worker, the choice on its frame.
+        ramp(prop.GetScalarOpacity(), 0.1)
+        m.SetCostModelNodeWeight(1000.0)
+        scene.render()
+        self.assertEqual(m.GetRegionChoices(), 3)
+        self.assertEqual(m.GetRegionChoicesInBackground(), 1)
+        self.assertEqual(m.GetEffectiveRegionSize()[0], 32)
+        # An edit starts a worker; a data change before the next frame waits
+        # for it (its choice counts) and chooses on the frame for the new data.
+        ramp(prop.GetScalarOpacity(), 0.2)
+        scene.render()
+        self.assertEqual(m.GetRegionChoicesInBackground(), 2)
+        self.image.GetPointData().GetScalars().Modified()
+        im = scene.render()
+        self.assertEqual(m.GetRegionChoices(), 5)
+        self.assertEqual(m.GetRegionChoicesInBackground(), 2)
+        self.assertEqual(max_diff(im, stock.render()), 0)
+        # Off: the edit's frame chooses.
+        m.CostModelInBackgroundOff()
+        ramp(prop.GetScalarOpacity(), 0.3)
+        scene.render()
+        self.assertEqual(m.GetRegionChoices(), 6)
+        self.assertEqual(m.GetRegionChoicesInBackground(), 2)
+        # An edit, then the mapper deleted with its worker running.
+        m.CostModelInBackgroundOn()
+        ramp(prop.GetScalarOpacity(), 0.2)
+        scene.render()
+        self.assertEqual(m.GetRegionChoicesInBackground(), 3)
+        del m, scene, mappers
+        stock.render()  # takes the volume out of the renderer: the mapper goes
 
 
 if __name__ == "__main__":

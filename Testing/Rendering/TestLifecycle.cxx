@@ -16,6 +16,8 @@
 #include <vtkMultiBlockDataSet.h>
 #include <vtkMultiBlockVolumeMapper.h>
 #include <vtkOpenGLGPUVolumeRayCastMapper.h>
+#include <vtkPiecewiseFunction.h>
+#include <vtkPointData.h>
 #include <vtkSmartVolumeMapper.h>
 
 #include <gtest/gtest.h>
@@ -213,6 +215,110 @@ TEST(Lifecycle, TwoWindowsShareOneMapper)
   std::printf("[lifecycle] uploads over 4 frames in 2 windows: %lld\n",
     (long long)mapper->GetBVHUploads());
   r1->RemoveAllViewProps();
+}
+
+/// The opacity of edit `i`: a band moving over the range.
+void bandOpacity(vtkPiecewiseFunction* o, int i)
+{
+  const double c = 30.0 + 140.0 * (0.5 + 0.5 * std::sin(0.9 * i));
+  o->RemoveAllPoints();
+  o->AddPoint(0, 0);
+  o->AddPoint(c - 15, 0);
+  o->AddPoint(c, 0.5);
+  o->AddPoint(c + 15, 0);
+  o->AddPoint(255, 0);
+}
+
+TEST(Lifecycle, BackgroundRegionChoicesMeetEditsDataChangesAndDeletion)
+{
+  // CostModelInBackground: TF edits start the cost model's choice on a
+  // worker thread while the frame renders. Mixed into the edits: a data
+  // change, a Threading change and a node-weight change (each waits for
+  // the worker), WaitForRegionChoice, and the mapper's deletion right after
+  // an edit started a choice. Every frame equals the stock mapper's, edited
+  // in step (AddressSanitizer's and UBSan's run of this test watches the
+  // worker's reads). Round 0 as it comes (on this volume a choice takes
+  // less than a frame); in round 1 each worker first sleeps 100 ms (the
+  // test hook BVHV_COST_MODEL_WORKER_DELAY_MS), so the next frames find it
+  // running, the disruptions wait for it, and the deletion meets it.
+  Case s = syntheticSetup(48);
+  const double dir[3] = { 0.6, -0.4, 0.7 };
+  lookAt(s.camera, s.image, dir);
+  vtkRenderWindow* window = sharedWindow(kWindow);
+  vtkRenderer* renderer = sharedRenderer(window);
+  vtkNew<vtkOpenGLGPUVolumeRayCastMapper> stock;
+  vtkPiecewiseFunction* o = s.property->GetScalarOpacity();
+  // The stock frames first, so that ours follow each other at once (a
+  // choice still running at the next frame).
+  const int edits = 24;
+  std::vector<std::vector<unsigned char>> reference;
+  for (int i = 0; i < edits; ++i)
+  {
+    bandOpacity(o, i);
+    reference.push_back(renderWith(stock, s, window).pixels);
+  }
+  vtkIdType background = 0, kept = 0;
+  int worst = 0;
+  for (int round = 0; round < 2; ++round)
+  {
+    if (round == 1)
+    {
+      setenv("BVHV_COST_MODEL_WORKER_DELAY_MS", "100", 1);
+    }
+    auto mapper = vtkSmartPointer<vtkBVHVolumeMapper>::New();
+    mapper->RegionSizeByCostOn();
+    mapper->SetCostModelEditInterval(0.0); // every edit chooses
+    EXPECT_TRUE(mapper->GetCostModelInBackground());
+    const vtkSmartPointer<vtkVolume> volume = showVolume(mapper, s, { renderer });
+    for (int i = 0; i < edits; ++i)
+    {
+      bandOpacity(o, i);
+      window->Render();
+      const ImageDiff d = compareImages(grabRGBA(window), reference[i]);
+      worst = std::max(worst, d.maxAbs);
+      EXPECT_EQ(d.maxAbs, 0) << "round " << round << ", edit " << i;
+      EXPECT_GT(d.covered, 0);
+      EXPECT_TRUE(mapper->GetSkippingActive()) << mapper->GetSkippingStatus();
+      if (round == 1 && i == edits - 1)
+      {
+        break; // deleted below with its choice most likely running
+      }
+      switch (i % 6)
+      {
+        case 1:
+          s.image->GetPointData()->GetScalars()->Modified(); // the data changed
+          break;
+        case 2:
+          mapper->SetThreading(i % 12 == 2 ? vtkBVHVolumeMapper::THREADING_VTK_SMP
+                                           : vtkBVHVolumeMapper::THREADING_AUTO);
+          break;
+        case 3:
+          mapper->SetCostModelNodeWeight(i % 12 == 3 ? 1.0 : -1.0);
+          break;
+        case 4:
+          mapper->WaitForRegionChoice();
+          break;
+        default:
+          break;
+      }
+    }
+    background += mapper->GetRegionChoicesInBackground();
+    kept += mapper->GetRegionChoicesDeferred();
+    std::printf("[lifecycle] round %d: %lld region choices, %lld of them in the background, "
+                "%lld frames kept the last size; last size %d\n",
+      round, (long long)mapper->GetRegionChoices(),
+      (long long)mapper->GetRegionChoicesInBackground(),
+      (long long)mapper->GetRegionChoicesDeferred(), mapper->GetEffectiveRegionSize()[0]);
+    if (round == 1)
+    {
+      EXPECT_GE(mapper->GetRegionChoicesDeferred(), 4) << "frames should find a choice running";
+    }
+    renderer->RemoveAllViewProps(); // round 1: the mapper goes at the end of this block
+  }
+  unsetenv("BVHV_COST_MODEL_WORKER_DELAY_MS");
+  std::printf("[lifecycle] background choices: vs stock max %d over 47 frames\n", worst);
+  EXPECT_GT(background, 10) << "the edits should choose in the background";
+  std::printf("[lifecycle] frames that found a choice running: %lld\n", (long long)kept);
 }
 
 TEST(Lifecycle, MultiBlockMapperAndItsBlockMappers)

@@ -141,6 +141,21 @@
           the same for any size). 0: choose on every edit.
         </Documentation>
       </DoubleVectorProperty>
+      <IntVectorProperty name="CostModelInBackground"
+                         label="Cost Model In Background"
+                         command="SetCostModelInBackground"
+                         number_of_elements="1"
+                         default_values="1"
+                         panel_visibility="advanced">
+        <BooleanDomain name="bool" />
+        <Documentation>
+          When a transfer-function edit is the only change since Region
+          Size By Cost's last choice, the choice runs on a worker thread:
+          the edit renders at once with the last size, and the first render
+          after the worker is done takes the new size (the image is the
+          same for any size). Off: the choice runs on the edit's render.
+        </Documentation>
+      </IntVectorProperty>
       <DoubleVectorProperty name="MaxActiveFraction"
                             label="Max Active Fraction"
                             command="SetMaxActiveFraction"
@@ -511,6 +526,7 @@
             <Property name="RegionSizeByCost" />
             <Property name="CostModelNodeWeight" />
             <Property name="CostModelEditInterval" />
+            <Property name="CostModelInBackground" />
             <Property name="MaxActiveFraction" />
             <Property name="DiagnosticMode" />
             <Property name="DiagnosticScale" />

@@ -65,6 +65,8 @@ public:
   double GetCostModelNodeWeight();
   void SetCostModelEditInterval(double value);
   double GetCostModelEditInterval();
+  void SetCostModelInBackground(bool value);
+  bool GetCostModelInBackground();
   void SetMaxActiveFraction(double value);
   double GetMaxActiveFraction();
   void SetDiagnosticMode(int value);
