@@ -167,6 +167,7 @@ struct VariantSpec
   bool edit = false; // one TF edit after the orbit, its rebuild printed
   bool drag = false; // a TF drag after the orbit: consecutive edits, one frame each
   double editInterval = -1.0; // CostModelEditInterval in s (-1: the default)
+  bool foreground = false;    // fg: CostModelInBackground off (the choice on the edit's frame)
   int jump = -1; // BVHV_JUMP_MODE for this variant (-1: unset)
   int layout = -1; // BVHV_NODE_LAYOUT for this variant (-1: unset)
   int queryEnd = -1; // BVHV_QUERY_END for this variant (-1: unset)

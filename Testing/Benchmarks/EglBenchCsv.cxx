@@ -40,7 +40,7 @@ const char* const kCsvFields[] = { "platform", "device", "group", "volume", "dim
   "skipping", "status", "regions", "active", "clusters", "bvh_nodes", "grid_ms",
   "build_activity_ms", "build_clustering_ms", "build_bvh_ms", "build_upload_ms", "edit_frame_ms",
   "edit_activity_ms", "edit_clustering_ms", "edit_bvh_ms", "edit_upload_ms", "edit_reclustered",
-  "host_bytes", "gpu_bytes" };
+  "edit_choice_bg", "edit_next_frame_ms", "host_bytes", "gpu_bytes" };
 
 struct CsvRow
 {
@@ -157,6 +157,7 @@ void editFrame(Bench& bench, vtkBVHVolumeMapper* m, const CsvCase& c, CsvRow& ro
   const double span = c.hi - c.lo;
   const long long passes = m->GetClusteringPasses();
   const long long builds = m->GetBVHBuilds(), uploads = m->GetBVHUploads();
+  const long long backgroundBefore = m->GetRegionChoicesInBackground();
   auto setPoints = [&](double shift) {
     o->RemoveAllPoints();
     o->AddPoint(c.lo, 0.0);
@@ -176,8 +177,22 @@ void editFrame(Bench& bench, vtkBVHVolumeMapper* m, const CsvCase& c, CsvRow& ro
   row.set("edit_bvh_ms", m->GetBVHBuilds() > builds ? m->GetLastBVHBuildTime() : 0.0);
   row.set("edit_upload_ms", m->GetBVHUploads() > uploads ? m->GetLastUploadTime() : 0.0);
   row.seti("edit_reclustered", m->GetClusteringPasses() - passes);
+  // The cost model's choice in the background (CostModelInBackground): its
+  // size arrives with the next frame, timed once the worker is done.
+  const bool background = m->GetRegionChoicesInBackground() > backgroundBefore;
+  row.seti("edit_choice_bg", background ? 1 : 0);
+  if (background)
+  {
+    m->WaitForRegionChoice();
+    row.set("edit_next_frame_ms", bench.renderTimed());
+  }
   setPoints(0.0);
   bench.window->Render(); // back to the row's TF: its counts and statistics are its
+  // The cost model keeps the edit's size on that frame (CostModelEditInterval)
+  // and chooses on the next, maybe in the background: the row's size too.
+  bench.window->Render();
+  m->WaitForRegionChoice();
+  bench.window->Render();
 }
 
 /// What every row of one volume and TF shares: the row's identity, the

@@ -36,7 +36,9 @@
 // frames that kept its size), eiN (CostModelEditInterval N/10 s; ei0:
 // choose on every edit), edit (after the orbit, one TF edit in the same pipeline: every opacity
 // point moved up by 3% of the scalar range, one frame, its rebuild's parts printed; the cost
-// model's choice among them), smp (Threading THREADING_VTK_SMP: the CPU
+// model's choice among them; with the choice in the background, the default since 2026-12-23,
+// also the frame that takes its size), fg (CostModelInBackground off: the choice on the edit's
+// frame, as before 2026-12-23), smp (Threading THREADING_VTK_SMP: the CPU
 // passes on vtkSMPTools whatever its backend; against base, what the own
 // threads buy where it is Sequential).
 // With counts, the stock row carries the stock loop's samples and the
@@ -93,6 +95,7 @@ bool parseVariant(const std::string& text, VariantSpec& v)
     else if (t == "il") { v.nextInLoop = 1; }
     else if (t == "edit") { v.edit = true; }
     else if (t == "drag") { v.drag = true; }
+    else if (t == "fg") { v.foreground = true; }
     else if (t.size() > 2 && t.compare(0, 2, "ei") == 0) { v.editInterval = std::atof(t.c_str() + 2) / 10.0; }
     else if (t == "walk") { v.walk = true; }
     else if (t == "empty") { v.empty = true; }
@@ -202,6 +205,10 @@ void configure(vtkBVHVolumeMapper* m, const VariantSpec& v)
   m->SetClusteringMethod(v.sat ? vtkBVHVolumeMapper::SAT_CUBES : vtkBVHVolumeMapper::GREEDY_BOXES);
   m->SetTightBoxes(v.tight);
   m->SetRegionSizeByCost(v.costModel);
+  if (v.foreground)
+  {
+    m->CostModelInBackgroundOff();
+  }
   if (v.editInterval >= 0.0)
   {
     m->SetCostModelEditInterval(v.editInterval);
@@ -306,19 +313,25 @@ DragFrames dragFrames(Bench& bench, vtkBVHVolumeMapper* m, const Loaded& l, vtkV
   // A drag after a pause, as a user's: its first frame may choose.
   std::this_thread::sleep_for(std::chrono::duration<double>(m->GetCostModelEditInterval()));
   const long long deferred = m->GetRegionChoicesDeferred();
-  double choice = m->GetLastRegionChoiceTime();
+  auto choices = [m]() { return m->GetRegionChoices(); }; // background ones when they start
+  const long long before = choices();
   for (int i = 0; i < 8; ++i)
   {
     shift.place(i % 2 == 0 ? 0.03 : 0.0);
     d.frames.push_back(bench.renderTimed());
-    d.choices += m->GetLastRegionChoiceTime() != choice ? 1 : 0;
-    choice = m->GetLastRegionChoiceTime();
   }
+  d.choices = choices() - before;
+  const long long drag = choices();
   d.settled = bench.renderTimed();
-  d.settleChose = m->GetLastRegionChoiceTime() != choice;
+  d.settleChose = choices() != drag;
   d.deferred = m->GetRegionChoicesDeferred() - deferred;
   shift.place(0.0);
   bench.window->Render(); // back to the orbit's TF: the row's counts and statistics are its
+  // The cost model keeps the edit's size on that frame (CostModelEditInterval)
+  // and chooses on the next, maybe in the background: the row's size too.
+  bench.window->Render();
+  m->WaitForRegionChoice();
+  bench.window->Render();
   return d;
 }
 
@@ -328,7 +341,8 @@ void printDrag(const DragFrames& d, const VariantSpec& v, double before)
   std::sort(t.begin(), t.end());
   const double median = 0.5 * (t[t.size() / 2 - 1] + t[t.size() / 2]);
   std::printf("(%s: TF drag, 8 edits in a row, same pipeline: frame median %.2f ms, max %.2f ms "
-              "(the same view before the drag %.2f ms); the cost model chose on %lld of them and "
+              "(the same view before the drag %.2f ms); the cost model chose (on the frame or in the "
+              "background) on %lld of them and "
               "kept its size on %lld; the frame after the drag %.2f ms%s)\n",
     v.name.c_str(), median, t.back(), before, d.choices, d.deferred, d.settled,
     d.settleChose ? ", a choice" : "");
@@ -340,11 +354,14 @@ struct EditFrame
 {
   bool ran = false;
   double frame = 0.0; // ms, up to glFinish
-  bool chose = false; // the cost model chose again
+  bool chose = false; // the cost model chose again on the edit's frame
+  bool background = false; // it started a choice in the background
   double choice = 0.0, activity = 0.0, clustering = 0.0, bvh = 0.0, upload = 0.0; // ms
   long long passes = 0;
   int region = 0;
   double active = 0.0; // % of the regions
+  double next = 0.0;   // background: ms of the frame after the worker is done
+  int nextRegion = 0;  // the size that frame took
 };
 
 /// One TF edit on `m` at the end of its orbit, in the same pipeline (the
@@ -358,7 +375,8 @@ EditFrame editFrame(Bench& bench, vtkBVHVolumeMapper* m, const Loaded& l, vtkVol
   const long long passes = m->GetClusteringPasses();
   const long long builds = m->GetBVHBuilds();
   const long long uploads = m->GetBVHUploads();
-  const double choice = m->GetLastRegionChoiceTime();
+  const long long choices = m->GetRegionChoices();
+  const long long background = m->GetRegionChoicesInBackground();
   // An edit after a pause, as a user's first one (the cost model keeps its
   // size for the frames of a drag, CostModelEditInterval; variant drag).
   std::this_thread::sleep_for(std::chrono::duration<double>(m->GetCostModelEditInterval()));
@@ -366,7 +384,8 @@ EditFrame editFrame(Bench& bench, vtkBVHVolumeMapper* m, const Loaded& l, vtkVol
   EditFrame e;
   e.ran = true;
   e.frame = bench.renderTimed();
-  e.chose = m->GetLastRegionChoiceTime() != choice;
+  e.background = m->GetRegionChoicesInBackground() > background;
+  e.chose = m->GetRegionChoices() > choices && !e.background;
   e.choice = e.chose ? m->GetLastRegionChoiceTime() : 0.0;
   // A pass that did not run keeps its last time: 0 then.
   e.passes = m->GetClusteringPasses() - passes;
@@ -378,20 +397,41 @@ EditFrame editFrame(Bench& bench, vtkBVHVolumeMapper* m, const Loaded& l, vtkVol
   e.active = m->GetNumberOfRegions()
     ? 100.0 * m->GetNumberOfActiveRegions() / m->GetNumberOfRegions()
     : 0.0;
+  if (e.background)
+  {
+    // The worker's size arrives with the next frame (a changed size
+    // rebuilds the clusters there).
+    m->WaitForRegionChoice();
+    e.next = bench.renderTimed();
+    e.choice = m->GetLastRegionChoiceTime();
+    e.nextRegion = m->GetEffectiveRegionSize()[0];
+  }
   shift.place(0.0);
   bench.window->Render(); // back to the orbit's TF: the row's counts and statistics are its
+  // The cost model keeps the edit's size on that frame (CostModelEditInterval)
+  // and chooses on the next, maybe in the background: the row's size too.
+  bench.window->Render();
+  m->WaitForRegionChoice();
+  bench.window->Render();
   return e;
 }
 
 /// `before`: the orbit's last frame, the same camera as the edit's.
 void printEdit(const EditFrame& e, const VariantSpec& v, double before)
 {
-  const char* choiceText = e.chose ? ", the cost model's choice " : ", no new choice ";
+  const char* choiceText = e.chose ? ", the cost model's choice "
+    : e.background                   ? ", the cost model's choice in the background "
+                                     : ", no new choice ";
   std::printf("(%s: TF edit (opacity +3%% of the range), same pipeline: frame %.1f ms (the same "
               "view before the edit %.2f ms); region size %d%s%.1f ms; activity %.1f ms, "
-              "clustering %.1f ms (%lld passes), BVH %.1f ms, upload %.1f ms; %.1f%% active)\n",
+              "clustering %.1f ms (%lld passes), BVH %.1f ms, upload %.1f ms; %.1f%% active",
     v.name.c_str(), e.frame, before, e.region, choiceText, e.choice, e.activity, e.clustering,
     e.passes, e.bvh, e.upload, e.active);
+  if (e.background)
+  {
+    std::printf("; the frame that takes its size (%d) %.1f ms", e.nextRegion, e.next);
+  }
+  std::printf(")\n");
 }
 
 /// The stock mapper on the all-transparent TF, and the window with no

@@ -21,7 +21,7 @@ FIELDS = [
     "skipping", "status", "regions", "active", "clusters", "bvh_nodes",
     "grid_ms", "build_activity_ms", "build_clustering_ms", "build_bvh_ms", "build_upload_ms",
     "edit_frame_ms", "edit_activity_ms", "edit_clustering_ms", "edit_bvh_ms", "edit_upload_ms",
-    "edit_reclustered", "host_bytes", "gpu_bytes",
+    "edit_reclustered", "edit_choice_bg", "edit_next_frame_ms", "host_bytes", "gpu_bytes",
 ]
 CORE_FIELDS = ["platform", "grid", "region", "regions", "active", "act_ms", "sat_clusters",
                "sat_ms", "greedy_clusters", "greedy_ms", "bvh_nodes", "bvh_ms", "greedy_total_ms",
