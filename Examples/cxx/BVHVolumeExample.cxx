@@ -111,20 +111,24 @@ double median(std::vector<double> v)
   const std::size_t n = v.size();
   return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
-} // namespace
 
-int main(int argc, char* argv[])
+struct Options
 {
-#ifdef BVHV_DATA_DIR
-  std::string volumePath = std::string(BVHV_DATA_DIR) + "/ch2better.nii.gz";
-#else
   std::string volumePath;
-#endif
   std::string png;
   int size = 512;
   int frames = 5;
   int regionSize = 0;
   bool ess = true;
+};
+
+/// The command line; exits with 0 (--help) or 2 (a bad argument).
+Options parseArgs(int argc, char* argv[])
+{
+  Options o;
+#ifdef BVHV_DATA_DIR
+  o.volumePath = std::string(BVHV_DATA_DIR) + "/ch2better.nii.gz";
+#endif
   for (int i = 1; i < argc; ++i)
   {
     const std::string a = argv[i];
@@ -139,62 +143,52 @@ int main(int argc, char* argv[])
     };
     if (a == "--png")
     {
-      png = next("a file name");
+      o.png = next("a file name");
     }
     else if (a == "--size")
     {
-      size = std::max(16, std::atoi(next("a pixel size")));
+      o.size = std::max(16, std::atoi(next("a pixel size")));
     }
     else if (a == "--frames")
     {
-      frames = std::max(1, std::atoi(next("a frame count")));
+      o.frames = std::max(1, std::atoi(next("a frame count")));
     }
     else if (a == "--region-size")
     {
-      regionSize = std::atoi(next("a region edge (0 = automatic)"));
+      o.regionSize = std::atoi(next("a region edge (0 = automatic)"));
     }
     else if (a == "--no-ess")
     {
-      ess = false;
+      o.ess = false;
     }
     else if (a == "-h" || a == "--help")
     {
       usage(argv[0]);
-      return 0;
+      std::exit(0);
     }
     else if (!a.empty() && a[0] == '-')
     {
       std::cerr << "unknown option " << a << "\n";
       usage(argv[0]);
-      return 2;
+      std::exit(2);
     }
     else
     {
-      volumePath = a;
+      o.volumePath = a;
     }
   }
-  if (volumePath.empty())
+  if (o.volumePath.empty())
   {
     usage(argv[0]);
-    return 2;
+    std::exit(2);
   }
+  return o;
+}
 
-  vtkSmartPointer<vtkImageData> image = readVolume(volumePath);
-  if (!image)
-  {
-    return 1;
-  }
-  int dims[3];
-  image->GetDimensions(dims);
-  double range[2];
-  image->GetPointData()->GetScalars()->GetRange(range);
-  const double* spacing = image->GetSpacing();
-  std::cout << "volume: " << volumePath << "\n  " << dims[0] << " x " << dims[1] << " x "
-            << dims[2] << " " << image->GetPointData()->GetScalars()->GetDataTypeAsString()
-            << ", range " << range[0] << " .. " << range[1] << ", spacing " << spacing[0] << " "
-            << spacing[1] << " " << spacing[2] << "\n";
-
-  // Transfer function: hide the lowest 15% of the range (air/background).
+/// Hides the lowest 15% of the scalar range (air/background), a ramp to 0.8
+/// over the next 10%.
+vtkSmartPointer<vtkVolumeProperty> makeProperty(const double range[2])
+{
   const double span = range[1] - range[0];
   const double lo = range[0] + 0.15 * span;
   const double hi = range[0] + 0.25 * span;
@@ -207,34 +201,18 @@ int main(int argc, char* argv[])
   color->AddRGBPoint(lo, 0.55, 0.25, 0.15);
   color->AddRGBPoint(hi, 0.95, 0.75, 0.55);
   color->AddRGBPoint(range[1], 1.0, 1.0, 0.95);
-  vtkNew<vtkVolumeProperty> property;
+  auto property = vtkSmartPointer<vtkVolumeProperty>::New();
   property->SetScalarOpacity(opacity);
   property->SetColor(color);
   property->SetInterpolationTypeToLinear();
   property->ShadeOff();
+  return property;
+}
 
-  vtkNew<vtkBVHVolumeMapper> mapper;
-  mapper->SetInputData(image);
-  mapper->SetEmptySpaceSkipping(ess);
-  mapper->SetRegionSize(regionSize);
-  mapper->SetBlendModeToComposite();
-  // Fixed sampling, so every frame takes the same samples.
-  mapper->AutoAdjustSampleDistancesOff();
-  mapper->SetSampleDistance(std::min({ spacing[0], spacing[1], spacing[2] }));
-
-  vtkNew<vtkVolume> volume;
-  volume->SetMapper(mapper);
-  volume->SetProperty(property);
-
-  vtkNew<vtkRenderer> renderer;
-  renderer->SetBackground(0, 0, 0);
-  renderer->AddVolume(volume);
-  vtkNew<vtkRenderWindow> window;
-  window->SetOffScreenRendering(1);
-  window->SetSize(size, size);
-  window->AddRenderer(renderer);
-  // Looking along -y (the front of an RAS head), +z up, turned a little;
-  // the same view as Examples/render_png.py.
+/// Looking along -y (the front of an RAS head), +z up, turned a little;
+/// the same view as Examples/render_png.py.
+void placeCamera(vtkRenderer* renderer)
+{
   vtkCamera* camera = renderer->GetActiveCamera();
   camera->SetFocalPoint(0, 0, 0);
   camera->SetPosition(0, 1, 0);
@@ -245,35 +223,30 @@ int main(int argc, char* argv[])
   camera->OrthogonalizeViewUp();
   camera->Zoom(1.3);
   renderer->ResetCameraClippingRange();
+}
 
-  using clock = std::chrono::steady_clock;
-  std::vector<double> times;
-  for (int f = 0; f < frames + 1; ++f)
+/// The GL renderer, from the window's capability report.
+std::string glRendererName(vtkRenderWindow* window)
+{
+  const char* caps = window->ReportCapabilities();
+  if (!caps)
   {
-    const auto t0 = clock::now();
-    window->Render();
-    window->WaitForCompletion();
-    times.push_back(std::chrono::duration<double, std::milli>(clock::now() - t0).count());
+    return "?";
   }
-  const double first = times.front();
-  times.erase(times.begin());
+  const std::string report = caps;
+  const std::string tag = "OpenGL renderer string:";
+  const std::size_t at = report.find(tag);
+  if (at == std::string::npos)
+  {
+    return "?";
+  }
+  const std::size_t begin = report.find_first_not_of(' ', at + tag.size());
+  return report.substr(begin, report.find('\n', begin) - begin);
+}
 
-  // The GL renderer, from the window's capability report.
-  std::string glRenderer = "?";
-  if (const char* caps = window->ReportCapabilities())
-  {
-    const std::string report = caps;
-    const std::string tag = "OpenGL renderer string:";
-    const std::size_t at = report.find(tag);
-    if (at != std::string::npos)
-    {
-      const std::size_t begin = report.find_first_not_of(' ', at + tag.size());
-      glRenderer = report.substr(begin, report.find('\n', begin) - begin);
-    }
-  }
-  std::printf("OpenGL renderer: %s\n", glRenderer.c_str());
-  std::printf("frame time: first %.1f ms, median of %d %.1f ms (%dx%d)\n", first, frames,
-    median(times), size, size);
+/// The mapper's skipping state, region statistics, pass times and counts, memory.
+void printStats(vtkBVHVolumeMapper* mapper)
+{
   std::printf("skipping: %s (active=%d)\n", mapper->GetSkippingStatus(),
     mapper->GetSkippingActive() ? 1 : 0);
   const int* rs = mapper->GetEffectiveRegionSize();
@@ -297,19 +270,82 @@ int main(int argc, char* argv[])
     static_cast<long long>(mapper->GetBVHUploads()));
   std::printf("memory: host %.1f KiB, GPU %.1f KiB\n", mapper->GetHostMemoryBytes() / 1024.0,
     mapper->GetGPUMemoryBytes() / 1024.0);
+}
 
-  if (!png.empty())
+void writePng(vtkRenderWindow* window, const std::string& png)
+{
+  vtkNew<vtkWindowToImageFilter> grab;
+  grab->SetInput(window);
+  grab->SetInputBufferTypeToRGB();
+  grab->ReadFrontBufferOff();
+  grab->Update();
+  vtkNew<vtkPNGWriter> writer;
+  writer->SetFileName(png.c_str());
+  writer->SetInputConnection(grab->GetOutputPort());
+  writer->Write();
+  std::printf("wrote %s\n", png.c_str());
+}
+} // namespace
+
+int main(int argc, char* argv[])
+{
+  const Options o = parseArgs(argc, argv);
+  vtkSmartPointer<vtkImageData> image = readVolume(o.volumePath);
+  if (!image)
   {
-    vtkNew<vtkWindowToImageFilter> grab;
-    grab->SetInput(window);
-    grab->SetInputBufferTypeToRGB();
-    grab->ReadFrontBufferOff();
-    grab->Update();
-    vtkNew<vtkPNGWriter> writer;
-    writer->SetFileName(png.c_str());
-    writer->SetInputConnection(grab->GetOutputPort());
-    writer->Write();
-    std::printf("wrote %s\n", png.c_str());
+    return 1;
+  }
+  int dims[3];
+  image->GetDimensions(dims);
+  double range[2];
+  image->GetPointData()->GetScalars()->GetRange(range);
+  const double* spacing = image->GetSpacing();
+  std::cout << "volume: " << o.volumePath << "\n  " << dims[0] << " x " << dims[1] << " x "
+            << dims[2] << " " << image->GetPointData()->GetScalars()->GetDataTypeAsString()
+            << ", range " << range[0] << " .. " << range[1] << ", spacing " << spacing[0] << " "
+            << spacing[1] << " " << spacing[2] << "\n";
+
+  vtkNew<vtkBVHVolumeMapper> mapper;
+  mapper->SetInputData(image);
+  mapper->SetEmptySpaceSkipping(o.ess);
+  mapper->SetRegionSize(o.regionSize);
+  mapper->SetBlendModeToComposite();
+  // Fixed sampling, so every frame takes the same samples.
+  mapper->AutoAdjustSampleDistancesOff();
+  mapper->SetSampleDistance(std::min({ spacing[0], spacing[1], spacing[2] }));
+
+  vtkNew<vtkVolume> volume;
+  volume->SetMapper(mapper);
+  volume->SetProperty(makeProperty(range));
+
+  vtkNew<vtkRenderer> renderer;
+  renderer->SetBackground(0, 0, 0);
+  renderer->AddVolume(volume);
+  vtkNew<vtkRenderWindow> window;
+  window->SetOffScreenRendering(1);
+  window->SetSize(o.size, o.size);
+  window->AddRenderer(renderer);
+  placeCamera(renderer);
+
+  using clock = std::chrono::steady_clock;
+  std::vector<double> times;
+  for (int f = 0; f < o.frames + 1; ++f)
+  {
+    const auto t0 = clock::now();
+    window->Render();
+    window->WaitForCompletion();
+    times.push_back(std::chrono::duration<double, std::milli>(clock::now() - t0).count());
+  }
+  const double first = times.front();
+  times.erase(times.begin());
+
+  std::printf("OpenGL renderer: %s\n", glRendererName(window).c_str());
+  std::printf("frame time: first %.1f ms, median of %d %.1f ms (%dx%d)\n", first, o.frames,
+    median(times), o.size, o.size);
+  printStats(mapper);
+  if (!o.png.empty())
+  {
+    writePng(window, o.png);
   }
   return 0;
 }

@@ -229,6 +229,31 @@ void bandOpacity(vtkPiecewiseFunction* o, int i)
   o->AddPoint(255, 0);
 }
 
+/// After frame `i`: a data change, a Threading change, a node-weight change,
+/// a wait for the background choice, or nothing (each waits for a running
+/// worker but the last two).
+void disrupt(vtkBVHVolumeMapper* mapper, vtkImageData* image, int i)
+{
+  switch (i % 6)
+  {
+    case 1:
+      image->GetPointData()->GetScalars()->Modified(); // the data changed
+      break;
+    case 2:
+      mapper->SetThreading(
+        i % 12 == 2 ? vtkBVHVolumeMapper::THREADING_VTK_SMP : vtkBVHVolumeMapper::THREADING_AUTO);
+      break;
+    case 3:
+      mapper->SetCostModelNodeWeight(i % 12 == 3 ? 1.0 : -1.0);
+      break;
+    case 4:
+      mapper->WaitForRegionChoice();
+      break;
+    default:
+      break;
+  }
+}
+
 TEST(Lifecycle, BackgroundRegionChoicesMeetEditsDataChangesAndDeletion)
 {
   // CostModelInBackground: TF edits start the cost model's choice on a
@@ -283,24 +308,7 @@ TEST(Lifecycle, BackgroundRegionChoicesMeetEditsDataChangesAndDeletion)
       {
         break; // deleted below with its choice most likely running
       }
-      switch (i % 6)
-      {
-        case 1:
-          s.image->GetPointData()->GetScalars()->Modified(); // the data changed
-          break;
-        case 2:
-          mapper->SetThreading(i % 12 == 2 ? vtkBVHVolumeMapper::THREADING_VTK_SMP
-                                           : vtkBVHVolumeMapper::THREADING_AUTO);
-          break;
-        case 3:
-          mapper->SetCostModelNodeWeight(i % 12 == 3 ? 1.0 : -1.0);
-          break;
-        case 4:
-          mapper->WaitForRegionChoice();
-          break;
-        default:
-          break;
-      }
+      disrupt(mapper, s.image, i);
     }
     background += mapper->GetRegionChoicesInBackground();
     kept += mapper->GetRegionChoicesDeferred();

@@ -180,17 +180,150 @@ class Lossless : public ::testing::TestWithParam<std::string>
 {
 };
 
+/// Scene `scene`'s transfer function on `image` (random, from `rng`; the
+/// MinIP, MIP and isosurface scenes get opacities that show something),
+/// interpolation, shading and isovalues (a second one when `second`).
+void sceneTransfer(vtkVolumeProperty* property, vtkImageData* image, const Scene& scene,
+  const double range[2], std::mt19937& rng, bool second)
+{
+  randomTransfer(property, image->GetPointData()->GetScalars(), rng);
+  if (scene.blend == vtkVolumeMapper::MINIMUM_INTENSITY_BLEND)
+  {
+    // MinIP shows the ray's minimum: make low values visible, high ones not.
+    vtkPiecewiseFunction* o = property->GetScalarOpacity();
+    o->RemoveAllPoints();
+    o->AddPoint(range[0], 0.8);
+    o->AddPoint(range[0] + 0.4 * (range[1] - range[0]), 0.5);
+    o->AddPoint(range[0] + 0.45 * (range[1] - range[0]), 0.0);
+    o->AddPoint(range[1], 0.0);
+  }
+  if (scene.blend == vtkVolumeMapper::MAXIMUM_INTENSITY_BLEND)
+  {
+    // MIP shows the ray's maximum: zero below a random voxel's value, a
+    // ramp above it.
+    vtkDataArray* s = image->GetPointData()->GetScalars();
+    std::uniform_int_distribution<vtkIdType> any(0, s->GetNumberOfTuples() - 1);
+    double v = range[0];
+    for (int tries = 0; tries < 1000 && v <= range[0] + 0.05 * (range[1] - range[0]); ++tries)
+    {
+      v = s->GetComponent(any(rng), 0);
+    }
+    vtkPiecewiseFunction* o = property->GetScalarOpacity();
+    o->RemoveAllPoints();
+    o->AddPoint(range[0], 0.0);
+    o->AddPoint(v, 0.0);
+    o->AddPoint(v + 0.5 * (range[1] - v), 0.7);
+    o->AddPoint(range[1], 1.0);
+  }
+  if (scene.blend == vtkVolumeMapper::ISOSURFACE_BLEND)
+  {
+    // The surface takes the opacity at the isovalue: keep it visible.
+    vtkPiecewiseFunction* o = property->GetScalarOpacity();
+    o->RemoveAllPoints();
+    o->AddPoint(range[0], 0.9);
+    o->AddPoint(range[1], 0.9);
+  }
+  if (scene.nearest)
+  {
+    property->SetInterpolationTypeToNearest();
+  }
+  else
+  {
+    property->SetInterpolationTypeToLinear();
+  }
+  property->SetShade(scene.shade ? 1 : 0);
+  // Isovalues: values of random voxels above the minimum (surfaces exist).
+  vtkDataArray* scalars = image->GetPointData()->GetScalars();
+  std::uniform_int_distribution<vtkIdType> pick(0, scalars->GetNumberOfTuples() - 1);
+  auto someValue = [&]() {
+    double v = range[0];
+    for (int tries = 0; tries < 1000 && v <= range[0] + 0.02 * (range[1] - range[0]); ++tries)
+    {
+      v = scalars->GetComponent(pick(rng), 0);
+    }
+    return v;
+  };
+  property->GetIsoSurfaceValues()->SetValue(0, someValue());
+  if (second)
+  {
+    property->GetIsoSurfaceValues()->SetValue(1, someValue());
+  }
+}
+
+/// What a failing scene's ESS-on and ESS-off images and opacity look like.
+void printMismatch(vtkVolumeProperty* property, const std::vector<unsigned char>& imOn,
+  const std::vector<unsigned char>& imOff)
+{
+  vtkPiecewiseFunction* f = property->GetScalarOpacity();
+  std::printf("  opacity nodes:");
+  for (int n = 0; n < f->GetSize(); ++n)
+  {
+    double node[4];
+    f->GetNodeValue(n, node);
+    std::printf(" (%.9g, %.9g)", node[0], node[1]);
+  }
+  std::printf("\n");
+  int shown = 0;
+  for (std::size_t p = 0; p < imOn.size() && shown < 4; p += 4)
+  {
+    int m = 0;
+    for (int c = 0; c < 4; ++c)
+    {
+      m = std::max(m, std::abs(int(imOn[p + c]) - int(imOff[p + c])));
+    }
+    if (m > kBound)
+    {
+      std::printf("  pixel (%zu, %zu): on %d %d %d %d, off %d %d %d %d\n", (p / 4) % kWindow,
+        (p / 4) / kWindow, imOn[p], imOn[p + 1], imOn[p + 2], imOn[p + 3], imOff[p],
+        imOff[p + 1], imOff[p + 2], imOff[p + 3]);
+      ++shown;
+    }
+  }
+}
+
+/// A mapper with skipping forced on (MaxActiveFraction 1), tight or plain
+/// boxes. The hardware path (collect more intervals inside the loop) on
+/// this machine too: BVHV_TEST_REQUERY=1, with few intervals per walk
+/// (BVHV_TEST_INTERVALS=2) so that rays re-collect often.
+vtkSmartPointer<vtkBVHVolumeMapper> essOn(bool tight)
+{
+  auto m = vtkSmartPointer<vtkBVHVolumeMapper>::New();
+  m->SetMaxActiveFraction(1.0);
+  m->SetTightBoxes(tight);
+  if (tight)
+  {
+    if (const char* requery = std::getenv("BVHV_TEST_REQUERY"))
+    {
+      m->SetInLoopRequery(std::atoi(requery));
+    }
+    if (const char* k = std::getenv("BVHV_TEST_INTERVALS"))
+    {
+      m->SetIntervalsPerQuery(std::atoi(k));
+    }
+  }
+  return m;
+}
+
+/// An X-only VTK (Debian's) aborts without a display; an EGL or OSMesa VTK
+/// (VTK_DEFAULT_OPENGL_WINDOW) needs none.
+bool haveDisplay(std::string& why)
+{
+  vtkNew<vtkRenderWindow> probe;
+  if (std::string(probe->GetClassName()).find("XOpenGL") != std::string::npos &&
+    !std::getenv("DISPLAY"))
+  {
+    why = std::string(probe->GetClassName()) + " needs an X display: run under xvfb-run -a";
+    return false;
+  }
+  return true;
+}
+
 TEST_P(Lossless, EssOnEqualsEssOffAndStock)
 {
-  // An X-only VTK (Debian's) aborts without a display; an EGL or OSMesa VTK
-  // (VTK_DEFAULT_OPENGL_WINDOW) needs none.
+  std::string why;
+  if (!haveDisplay(why))
   {
-    vtkNew<vtkRenderWindow> probe;
-    if (std::string(probe->GetClassName()).find("XOpenGL") != std::string::npos &&
-      !std::getenv("DISPLAY"))
-    {
-      FAIL() << probe->GetClassName() << " needs an X display: run under xvfb-run -a";
-    }
+    FAIL() << why;
   }
   const std::string name = GetParam();
   vtkSmartPointer<vtkImageData> image = readImage(name);
@@ -202,92 +335,17 @@ TEST_P(Lossless, EssOnEqualsEssOffAndStock)
   {
     const Scene& scene = scenes()[i];
     vtkNew<vtkVolumeProperty> property;
-    randomTransfer(property, image->GetPointData()->GetScalars(), rng);
-    if (scene.blend == vtkVolumeMapper::MINIMUM_INTENSITY_BLEND)
-    {
-      // MinIP shows the ray's minimum: make low values visible, high ones not.
-      vtkPiecewiseFunction* o = property->GetScalarOpacity();
-      o->RemoveAllPoints();
-      o->AddPoint(range[0], 0.8);
-      o->AddPoint(range[0] + 0.4 * (range[1] - range[0]), 0.5);
-      o->AddPoint(range[0] + 0.45 * (range[1] - range[0]), 0.0);
-      o->AddPoint(range[1], 0.0);
-    }
-    if (scene.blend == vtkVolumeMapper::MAXIMUM_INTENSITY_BLEND)
-    {
-      // MIP shows the ray's maximum: zero below a random voxel's value, a
-      // ramp above it.
-      vtkDataArray* s = image->GetPointData()->GetScalars();
-      std::uniform_int_distribution<vtkIdType> any(0, s->GetNumberOfTuples() - 1);
-      double v = range[0];
-      for (int tries = 0; tries < 1000 && v <= range[0] + 0.05 * (range[1] - range[0]); ++tries)
-      {
-        v = s->GetComponent(any(rng), 0);
-      }
-      vtkPiecewiseFunction* o = property->GetScalarOpacity();
-      o->RemoveAllPoints();
-      o->AddPoint(range[0], 0.0);
-      o->AddPoint(v, 0.0);
-      o->AddPoint(v + 0.5 * (range[1] - v), 0.7);
-      o->AddPoint(range[1], 1.0);
-    }
-    if (scene.blend == vtkVolumeMapper::ISOSURFACE_BLEND)
-    {
-      // The surface takes the opacity at the isovalue: keep it visible.
-      vtkPiecewiseFunction* o = property->GetScalarOpacity();
-      o->RemoveAllPoints();
-      o->AddPoint(range[0], 0.9);
-      o->AddPoint(range[1], 0.9);
-    }
-    if (scene.nearest)
-    {
-      property->SetInterpolationTypeToNearest();
-    }
-    else
-    {
-      property->SetInterpolationTypeToLinear();
-    }
-    property->SetShade(scene.shade ? 1 : 0);
-    // Isovalues: values of random voxels above the minimum (surfaces exist).
-    vtkDataArray* scalars = image->GetPointData()->GetScalars();
-    std::uniform_int_distribution<vtkIdType> pick(0, scalars->GetNumberOfTuples() - 1);
-    auto someValue = [&]() {
-      double v = range[0];
-      for (int tries = 0; tries < 1000 && v <= range[0] + 0.02 * (range[1] - range[0]); ++tries)
-      {
-        v = scalars->GetComponent(pick(rng), 0);
-      }
-      return v;
-    };
-    property->GetIsoSurfaceValues()->SetValue(0, someValue());
-    if (i % 2 == 1)
-    {
-      property->GetIsoSurfaceValues()->SetValue(1, someValue());
-    }
+    sceneTransfer(property, image, scene, range, rng, i % 2 == 1);
     vtkNew<vtkCamera> camera;
     setupCamera(camera, image, scene, rng);
 
     vtkNew<vtkOpenGLGPUVolumeRayCastMapper> stock;
     vtkNew<vtkBVHVolumeMapper> off;
     off->SetEmptySpaceSkipping(false);
-    vtkNew<vtkBVHVolumeMapper> on;
-    on->SetMaxActiveFraction(1.0);
-    // The hardware path (collect more intervals inside the loop) on this
-    // machine too: BVHV_TEST_REQUERY=1, with few intervals per walk
-    // (BVHV_TEST_INTERVALS=2) so that rays re-collect often.
-    if (const char* requery = std::getenv("BVHV_TEST_REQUERY"))
-    {
-      on->SetInLoopRequery(std::atoi(requery));
-    }
-    if (const char* k = std::getenv("BVHV_TEST_INTERVALS"))
-    {
-      on->SetIntervalsPerQuery(std::atoi(k));
-    }
     // Plain boxes (whole-region activity: TightBoxes off) on the same scene;
     // `on` has the default, tight boxes.
-    vtkNew<vtkBVHVolumeMapper> plain;
-    plain->SetMaxActiveFraction(1.0);
-    plain->SetTightBoxes(false);
+    const vtkSmartPointer<vtkBVHVolumeMapper> on = essOn(true);
+    const vtkSmartPointer<vtkBVHVolumeMapper> plain = essOn(false);
     for (vtkGPUVolumeRayCastMapper* m : { static_cast<vtkGPUVolumeRayCastMapper*>(stock.Get()),
            static_cast<vtkGPUVolumeRayCastMapper*>(off.Get()),
            static_cast<vtkGPUVolumeRayCastMapper*>(on.Get()),
@@ -315,31 +373,7 @@ TEST_P(Lossless, EssOnEqualsEssOffAndStock)
     std::fflush(stdout);
     if (onOff.maxAbs > kBound)
     {
-      vtkPiecewiseFunction* f = property->GetScalarOpacity();
-      std::printf("  opacity nodes:");
-      for (int n = 0; n < f->GetSize(); ++n)
-      {
-        double node[4];
-        f->GetNodeValue(n, node);
-        std::printf(" (%.9g, %.9g)", node[0], node[1]);
-      }
-      std::printf("\n");
-      int shown = 0;
-      for (std::size_t p = 0; p < imOn.size() && shown < 4; p += 4)
-      {
-        int m = 0;
-        for (int c = 0; c < 4; ++c)
-        {
-          m = std::max(m, std::abs(int(imOn[p + c]) - int(imOff[p + c])));
-        }
-        if (m > kBound)
-        {
-          std::printf("  pixel (%zu, %zu): on %d %d %d %d, off %d %d %d %d\n", (p / 4) % kWindow,
-            (p / 4) / kWindow, imOn[p], imOn[p + 1], imOn[p + 2], imOn[p + 3], imOff[p],
-            imOff[p + 1], imOff[p + 2], imOff[p + 3]);
-          ++shown;
-        }
-      }
+      printMismatch(property, imOn, imOff);
     }
     EXPECT_GT(onStock.covered, 0) << describe(scene) << ": the scene shows nothing";
     EXPECT_TRUE(on->GetSkippingActive()) << describe(scene) << ": " << on->GetSkippingStatus();
