@@ -115,6 +115,9 @@ c.check(display.RegionSizeByCost == "Automatic" and display.CostModelNodeWeight 
         " (%s, %s)" % (display.RegionSizeByCost, display.CostModelNodeWeight))
 c.check(display.CostModelEditInterval == 0.5,
         "CostModelEditInterval is 0.5 s by default (%s)" % display.CostModelEditInterval)
+c.check(display.CostModelInBackground == 1,
+        "CostModelInBackground is on by default (%s)" % display.CostModelInBackground)
+display.CostModelInBackground = 0  # the choice on the edit's frame: its size checked below
 display.CostModelEditInterval = 0.0  # a choice on every edit, as before 2026-12-22
 display.RegionSize = 0
 display.RegionSizeByCost = "On"
@@ -127,6 +130,7 @@ c.image_equal("RegionSizeByCost vs Volume", imgC, ref4)
 display.RegionSizeByCost = "Automatic"
 display.CostModelNodeWeight = -1.0
 display.CostModelEditInterval = 0.5
+display.CostModelInBackground = 1
 display.RegionSize = 16
 display.IntervalsPerQuery = 4
 img8, _ = render()
