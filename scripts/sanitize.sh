@@ -9,6 +9,10 @@
 #      reduced scene set, TestRegressionImages) under Xvfb; leak detection is
 #      on everywhere, Testing/Sanitizers/lsan.supp names the third-party
 #      leaks left out (OSMesa's only);
+#      then build/tsan: TestParallel and the threads-meet cases of
+#      TestStiffCases (the cost model's background choice, the thread
+#      loops) under ThreadSanitizer, Testing/Sanitizers/tsan.supp naming
+#      Mesa's own races;
 #   2. build/fuzz: Testing/Fuzz configured on its own with clang++-14
 #      (-fsanitize=fuzzer,address,undefined), run for a fixed time; prints
 #      libFuzzer's number of executed units.
@@ -26,7 +30,7 @@ while [ $# -gt 0 ]; do
     --fuzz-seconds) fuzz_seconds=${2:?}; shift ;;
     --no-fuzz) do_fuzz=0 ;;
     --no-tests) do_tests=0 ;;
-    -h|--help) sed -n '2,18p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    -h|--help) sed -n '2,22p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
     *) echo "sanitize.sh: unknown option $1" >&2; exit 2 ;;
   esac
   shift
@@ -72,6 +76,25 @@ if [ "$do_tests" = 1 ]; then
   (cd "$repo/build/asan" && xvfb-run -a -s "-screen 0 1280x1024x24 -noreset" env LD_PRELOAD="$preload" \
     ctest --output-on-failure -j "$jobs" -L rendering -LE 'python|package') || status=1
   log "sanitizer tests: $([ $status = 0 ] && echo passed || echo FAILED)"
+
+  # ThreadSanitizer over the tests whose threads meet: the core's thread
+  # loop and the cost model's background choice (Lifecycle.Background*:
+  # edits, data and settings changes and the mapper's deletion meeting a
+  # running worker). Only these targets are built (TSan and ASan do not mix).
+  log "configure + build build/tsan (gcc, thread): TestStiffCases, TestParallel"
+  cmake -S "$repo" -B "$repo/build/tsan" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+    -DVTK_DIR="$VTK92_DIR" -DBVHV_DATA_DIR="$repo/data" -DPython3_EXECUTABLE="$PYTHON3_EXECUTABLE" \
+    -DBVHV_SANITIZE=thread -DBVHV_WRAP_PYTHON=OFF -DBVHV_BUILD_PARAVIEW_PLUGIN=OFF \
+    > "$repo/build/tsan-configure.log" 2>&1 || { tail -30 "$repo/build/tsan-configure.log" >&2; exit 1; }
+  cmake --build "$repo/build/tsan" -j "$jobs" --target TestStiffCases TestParallel
+  tsan_status=0
+  export TSAN_OPTIONS="halt_on_error=1:second_deadlock_stack=1:suppressions=$repo/Testing/Sanitizers/tsan.supp"
+  (cd "$repo/build/tsan" && ./Testing/Core/TestParallel) || tsan_status=1
+  (cd "$repo/build/tsan" && xvfb-run -a -s "-screen 0 1280x1024x24 -noreset" \
+    ./Testing/Rendering/TestStiffCases --gtest_filter='Lifecycle.Background*:Threading.*') || tsan_status=1
+  unset TSAN_OPTIONS
+  [ $tsan_status = 0 ] || status=1
+  log "ThreadSanitizer tests: $([ $tsan_status = 0 ] && echo passed || echo FAILED)"
 fi
 
 if [ "$do_fuzz" = 1 ]; then

@@ -263,7 +263,7 @@ TEST(Lifecycle, BackgroundRegionChoicesMeetEditsDataChangesAndDeletion)
   // an edit started a choice. Every frame equals the stock mapper's, edited
   // in step (AddressSanitizer's and UBSan's run of this test watches the
   // worker's reads). Round 0 as it comes (on this volume a choice takes
-  // less than a frame); in round 1 each worker first sleeps 100 ms (the
+  // less than a frame); in round 1 each worker first sleeps 300 ms (the
   // test hook BVHV_COST_MODEL_WORKER_DELAY_MS), so the next frames find it
   // running, the disruptions wait for it, and the deletion meets it.
   Case s = syntheticSetup(48);
@@ -288,7 +288,7 @@ TEST(Lifecycle, BackgroundRegionChoicesMeetEditsDataChangesAndDeletion)
   {
     if (round == 1)
     {
-      setenv("BVHV_COST_MODEL_WORKER_DELAY_MS", "100", 1);
+      setenv("BVHV_COST_MODEL_WORKER_DELAY_MS", "300", 1);
     }
     auto mapper = vtkSmartPointer<vtkBVHVolumeMapper>::New();
     mapper->RegionSizeByCostOn();
