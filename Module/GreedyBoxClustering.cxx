@@ -100,157 +100,227 @@ private:
 constexpr int kSlabLayers = 32;
 
 /// Greedy boxes of the slab of region layers [zBegin, zEnd): boxes never
-/// leave it, so slabs are independent.
-std::vector<RegionBox> clusterSlab(const ActivityMask& mask, double maxEmptyFraction, int zBegin,
-  int zEnd, BitRows& avail, BitRows& active, BitRows& open)
+/// leave it, so slabs are independent. Seeds are taken in x, y, z order;
+/// each box grows along x (over gaps of free inactive regions, partial
+/// boxes only), then y, then z, as far as every row it adds fits.
+class SlabClusterer
 {
-  const glm::ivec3 n = mask.counts();
-  const bool partial = maxEmptyFraction > 0.0;
-  for (int z = zBegin; z < zEnd; ++z)
+public:
+  SlabClusterer(const ActivityMask& mask, double maxEmptyFraction, int zBegin, int zEnd,
+    BitRows& avail, BitRows& active, BitRows& open)
+    : Mask(mask)
+    , N(mask.counts())
+    , MaxEmpty(maxEmptyFraction)
+    , Partial(maxEmptyFraction > 0.0)
+    , Z0(zBegin)
+    , Z1(zEnd)
+    , Avail(avail)
+    , Active(active)
+    , Open(open)
   {
-    for (int y = 0; y < n.y; ++y)
+  }
+
+  std::vector<RegionBox> run()
+  {
+    this->LoadRows();
+    std::vector<RegionBox> boxes;
+    for (int z = this->Z0; z < this->Z1; ++z)
     {
-      std::uint64_t* a = avail.row(y, z);
-      // Copy the row's n.x bits, which start at any bit of the mask's words.
-      const std::size_t base = mask.index(glm::ivec3(0, y, z));
-      const std::vector<std::uint64_t>& src = mask.words();
-      for (int w = 0; w < avail.words(); ++w)
+      for (int y = 0; y < this->N.y; ++y)
       {
-        const std::size_t bit = base + static_cast<std::size_t>(w) * 64;
-        const std::size_t sw = bit >> 6;
-        const unsigned sh = bit & 63;
-        std::uint64_t v = src[sw] >> sh;
-        if (sh && sw + 1 < src.size())
+        std::uint64_t* seedRow = this->Avail.row(y, z);
+        for (int w = 0; w < this->Avail.words(); ++w)
         {
-          v |= src[sw + 1] << (64 - sh);
+          while (seedRow[w] != 0)
+          {
+            boxes.push_back(this->GrowFrom(w * 64 + __builtin_ctzll(seedRow[w]), y, z));
+          }
         }
-        a[w] = v & BitRows::span(w, 0, n.x);
       }
-      if (partial)
+    }
+    return boxes;
+  }
+
+private:
+  /// A growing box: [x0, x1) x [y0, y1) x [z0, z1), `vol` regions of which
+  /// `act` are active.
+  struct Box
+  {
+    int x0, x1, y0, y1, z0, z1;
+    std::uint64_t vol, act;
+  };
+
+  /// The slab's rows of the mask into avail (and active, open: partial).
+  void LoadRows()
+  {
+    const std::vector<std::uint64_t>& src = this->Mask.words();
+    for (int z = this->Z0; z < this->Z1; ++z)
+    {
+      for (int y = 0; y < this->N.y; ++y)
       {
-        std::copy_n(a, avail.words(), active.row(y, z));
-        std::uint64_t* o = open.row(y, z);
-        for (int w = 0; w < open.words(); ++w)
+        std::uint64_t* a = this->Avail.row(y, z);
+        // Copy the row's n.x bits, which start at any bit of the mask's words.
+        const std::size_t base = this->Mask.index(glm::ivec3(0, y, z));
+        for (int w = 0; w < this->Avail.words(); ++w)
         {
-          o[w] = BitRows::span(w, 0, n.x);
+          const std::size_t bit = base + static_cast<std::size_t>(w) * 64;
+          const std::size_t sw = bit >> 6;
+          const unsigned sh = bit & 63;
+          std::uint64_t v = src[sw] >> sh;
+          if (sh && sw + 1 < src.size())
+          {
+            v |= src[sw + 1] << (64 - sh);
+          }
+          a[w] = v & BitRows::span(w, 0, this->N.x);
+        }
+        if (this->Partial)
+        {
+          std::copy_n(a, this->Avail.words(), this->Active.row(y, z));
+          std::uint64_t* o = this->Open.row(y, z);
+          for (int w = 0; w < this->Open.words(); ++w)
+          {
+            o[w] = BitRows::span(w, 0, this->N.x);
+          }
         }
       }
     }
   }
 
-  // Partial boxes: may a box of `volume` regions with `empty` inactive ones grow by
-  // `addVolume` regions of which `addActive` are active?
-  auto fits = [&](std::uint64_t volume, std::uint64_t empty, std::uint64_t addVolume,
-                std::uint64_t addActive) {
+  /// Partial boxes: may `box` grow by `addVolume` regions of which
+  /// `addActive` are active?
+  bool Fits(const Box& box, std::uint64_t addVolume, std::uint64_t addActive) const
+  {
+    const std::uint64_t empty = box.vol - box.act;
     return addActive > 0 &&
-      double(empty + addVolume - addActive) <= maxEmptyFraction * double(volume + addVolume);
-  };
-  // Can the x-span [x0, x1) of row (y, z) join the box? Sets `act` to its active count.
-  auto rowFits = [&](int y, int z, int x0, int x1, int& act) {
-    if (!partial)
+      double(empty + addVolume - addActive) <= this->MaxEmpty * double(box.vol + addVolume);
+  }
+
+  /// Can the x-span [x0, x1) of row (y, z) join a box? Sets `act` to its
+  /// active count.
+  bool RowFits(int y, int z, int x0, int x1, int& act) const
+  {
+    if (!this->Partial)
     {
       act = x1 - x0;
-      return BitRows::allSet(avail.row(y, z), x0, x1);
+      return BitRows::allSet(this->Avail.row(y, z), x0, x1);
     }
-    if (!BitRows::allSet(open.row(y, z), x0, x1))
+    if (!BitRows::allSet(this->Open.row(y, z), x0, x1))
     {
       return false;
     }
-    act = BitRows::count(active.row(y, z), x0, x1);
+    act = BitRows::count(this->Active.row(y, z), x0, x1);
     return true;
-  };
+  }
 
-  std::vector<RegionBox> boxes;
-  for (int z = zBegin; z < zEnd; ++z)
+  static bool bit(const std::uint64_t* row, int x) { return (row[x >> 6] >> (x & 63)) & 1; }
+
+  /// Partial boxes: bridges gaps of free inactive regions after x1 up to
+  /// the next free active run while the box fits.
+  void BridgeGaps(Box& box)
   {
-    for (int y = 0; y < n.y; ++y)
+    const std::uint64_t* seedRow = this->Avail.row(box.y0, box.z0);
+    const std::uint64_t* o = this->Open.row(box.y0, box.z0);
+    const int n = this->N.x;
+    while (box.x1 < n)
     {
-      std::uint64_t* seedRow = avail.row(y, z);
-      for (int w = 0; w < avail.words(); ++w)
+      int gapEnd = box.x1;
+      while (gapEnd < n && !bit(seedRow, gapEnd) && bit(o, gapEnd))
       {
-        while (seedRow[w] != 0)
+        ++gapEnd;
+      }
+      if (gapEnd >= n || !bit(seedRow, gapEnd))
+      {
+        return; // ran out of row or hit a region already in a box
+      }
+      const int runEnd = BitRows::runEnd(seedRow, gapEnd, n);
+      const auto addVol = static_cast<std::uint64_t>(runEnd - box.x1);
+      const auto addAct = static_cast<std::uint64_t>(runEnd - gapEnd);
+      if (!this->Fits(box, addVol, addAct))
+      {
+        return;
+      }
+      box.vol += addVol;
+      box.act += addAct;
+      box.x1 = runEnd;
+    }
+  }
+
+  /// Adds rows y1, y1 + 1, ... of layer z0 while they fit.
+  void GrowY(Box& box) const
+  {
+    const auto rowVol = static_cast<std::uint64_t>(box.x1 - box.x0);
+    for (int a = 0; box.y1 < this->N.y && this->RowFits(box.y1, box.z0, box.x0, box.x1, a);
+         ++box.y1)
+    {
+      if (this->Partial && !this->Fits(box, rowVol, static_cast<std::uint64_t>(a)))
+      {
+        return;
+      }
+      box.vol += rowVol;
+      box.act += static_cast<std::uint64_t>(a);
+    }
+  }
+
+  /// Adds layers z1, z1 + 1, ... (within the slab) while every row fits.
+  void GrowZ(Box& box) const
+  {
+    const auto sliceVol =
+      static_cast<std::uint64_t>(box.x1 - box.x0) * static_cast<std::uint64_t>(box.y1 - box.y0);
+    for (; box.z1 < this->Z1; ++box.z1)
+    {
+      std::uint64_t sliceAct = 0;
+      bool ok = true;
+      for (int j = box.y0; j < box.y1 && ok; ++j)
+      {
+        int a = 0;
+        ok = this->RowFits(j, box.z1, box.x0, box.x1, a);
+        sliceAct += static_cast<std::uint64_t>(a);
+      }
+      if (!ok || (this->Partial && !this->Fits(box, sliceVol, sliceAct)))
+      {
+        return;
+      }
+      box.vol += sliceVol;
+      box.act += sliceAct;
+    }
+  }
+
+  /// The box grown from the free active region (x0, y, z); its regions
+  /// are taken out of avail (and open).
+  RegionBox GrowFrom(int x0, int y, int z)
+  {
+    Box box{ x0, BitRows::runEnd(this->Avail.row(y, z), x0, this->N.x), y, y + 1, z, z + 1, 0, 0 };
+    box.act = box.vol = static_cast<std::uint64_t>(box.x1 - box.x0);
+    if (this->Partial)
+    {
+      this->BridgeGaps(box);
+    }
+    this->GrowY(box);
+    this->GrowZ(box);
+    for (int k = box.z0; k < box.z1; ++k)
+    {
+      for (int j = box.y0; j < box.y1; ++j)
+      {
+        BitRows::clear(this->Avail.row(j, k), box.x0, box.x1);
+        if (this->Partial)
         {
-          const int x0 = w * 64 + __builtin_ctzll(seedRow[w]);
-          int x1 = BitRows::runEnd(seedRow, x0, n.x);
-          std::uint64_t act = static_cast<std::uint64_t>(x1 - x0);
-          std::uint64_t vol = act;
-          if (partial)
-          {
-            // Bridge gaps of free inactive regions up to the next free active run.
-            const std::uint64_t* o = open.row(y, z);
-            while (x1 < n.x)
-            {
-              int gapEnd = x1;
-              while (gapEnd < n.x && !(seedRow[gapEnd >> 6] >> (gapEnd & 63) & 1) &&
-                (o[gapEnd >> 6] >> (gapEnd & 63) & 1))
-              {
-                ++gapEnd;
-              }
-              if (gapEnd >= n.x || !(seedRow[gapEnd >> 6] >> (gapEnd & 63) & 1))
-              {
-                break; // ran out of row or hit a region already in a box
-              }
-              const int runEnd = BitRows::runEnd(seedRow, gapEnd, n.x);
-              const std::uint64_t addVol = static_cast<std::uint64_t>(runEnd - x1);
-              const std::uint64_t addAct = static_cast<std::uint64_t>(runEnd - gapEnd);
-              if (!fits(vol, vol - act, addVol, addAct))
-              {
-                break;
-              }
-              vol += addVol;
-              act += addAct;
-              x1 = runEnd;
-            }
-          }
-          const std::uint64_t rowVol = static_cast<std::uint64_t>(x1 - x0);
-          int y1 = y + 1;
-          for (int a = 0; y1 < n.y && rowFits(y1, z, x0, x1, a); ++y1)
-          {
-            if (partial && !fits(vol, vol - act, rowVol, static_cast<std::uint64_t>(a)))
-            {
-              break;
-            }
-            vol += rowVol;
-            act += static_cast<std::uint64_t>(a);
-          }
-          const std::uint64_t sliceVol = rowVol * static_cast<std::uint64_t>(y1 - y);
-          int z1 = z + 1;
-          for (; z1 < zEnd; ++z1)
-          {
-            std::uint64_t sliceAct = 0;
-            bool ok = true;
-            for (int j = y; j < y1 && ok; ++j)
-            {
-              int a = 0;
-              ok = rowFits(j, z1, x0, x1, a);
-              sliceAct += static_cast<std::uint64_t>(a);
-            }
-            if (!ok || (partial && !fits(vol, vol - act, sliceVol, sliceAct)))
-            {
-              break;
-            }
-            vol += sliceVol;
-            act += sliceAct;
-          }
-          for (int k = z; k < z1; ++k)
-          {
-            for (int j = y; j < y1; ++j)
-            {
-              BitRows::clear(avail.row(j, k), x0, x1);
-              if (partial)
-              {
-                BitRows::clear(open.row(j, k), x0, x1);
-              }
-            }
-          }
-          boxes.push_back(
-            { glm::ivec3(x0, y, z), glm::ivec3(x1, y1, z1), static_cast<std::uint32_t>(act) });
+          BitRows::clear(this->Open.row(j, k), box.x0, box.x1);
         }
       }
     }
+    return { glm::ivec3(box.x0, box.y0, box.z0), glm::ivec3(box.x1, box.y1, box.z1),
+      static_cast<std::uint32_t>(box.act) };
   }
-  return boxes;
-}
+
+  const ActivityMask& Mask;
+  const glm::ivec3 N;
+  const double MaxEmpty;
+  const bool Partial;
+  const int Z0, Z1;
+  BitRows& Avail;
+  BitRows& Active;
+  BitRows& Open;
+};
 
 } // namespace
 
@@ -271,8 +341,9 @@ std::vector<RegionBox> clusterGreedyBoxes(
     for (std::size_t i = b; i < e; ++i)
     {
       const int z0 = static_cast<int>(i) * kSlabLayers;
-      perSlab[i] = clusterSlab(
-        mask, maxEmptyFraction, z0, std::min(n.z, z0 + kSlabLayers), avail, active, open);
+      perSlab[i] =
+        SlabClusterer(mask, maxEmptyFraction, z0, std::min(n.z, z0 + kSlabLayers), avail, active, open)
+          .run();
     }
   });
   std::vector<RegionBox> boxes;
