@@ -29,6 +29,10 @@ c = T.Checker()
 scene = T.Scene(args, "BVH Volume")
 reader, name, rng = scene.reader, scene.name, scene.range
 view, display, lut, pwf = scene.view, scene.display, scene.lut, scene.pwf
+# The statistics below are each edit's own frame's: with the cost model
+# (hardware GL's default) its choice runs on the edit's frame, not on a
+# worker whose size a later frame takes (TestBVHVolumeCostModel.py tests that).
+display.CostModelInBackground = 0
 simple.Render(view)
 s = T.stats(display)
 print("BVH Volume statistics:", T.format_stats(s))

@@ -21,6 +21,12 @@ c = T.Checker()
 scene = T.Scene(args, "BVH Volume")
 reader, name, rng = scene.reader, scene.name, scene.range
 view, display, lut, pwf = scene.view, scene.display, scene.lut, scene.pwf
+c.check(display.CostModelInBackground == 1,
+        "CostModelInBackground is on by default (%s)" % display.CostModelInBackground)
+# The pass counts below are each edit's own frame's: with the cost model
+# (hardware GL's default) its choice runs on the edit's frame, not on a
+# worker whose size a later frame takes (TestBVHVolumeCostModel.py tests that).
+display.CostModelInBackground = 0
 
 
 def render(representation="BVH Volume"):
@@ -115,9 +121,6 @@ c.check(display.RegionSizeByCost == "Automatic" and display.CostModelNodeWeight 
         " (%s, %s)" % (display.RegionSizeByCost, display.CostModelNodeWeight))
 c.check(display.CostModelEditInterval == 0.5,
         "CostModelEditInterval is 0.5 s by default (%s)" % display.CostModelEditInterval)
-c.check(display.CostModelInBackground == 1,
-        "CostModelInBackground is on by default (%s)" % display.CostModelInBackground)
-display.CostModelInBackground = 0  # the choice on the edit's frame: its size checked below
 display.CostModelEditInterval = 0.0  # a choice on every edit, as before 2026-12-22
 display.RegionSize = 0
 display.RegionSizeByCost = "On"
@@ -130,7 +133,6 @@ c.image_equal("RegionSizeByCost vs Volume", imgC, ref4)
 display.RegionSizeByCost = "Automatic"
 display.CostModelNodeWeight = -1.0
 display.CostModelEditInterval = 0.5
-display.CostModelInBackground = 1
 display.RegionSize = 16
 display.IntervalsPerQuery = 4
 img8, _ = render()
