@@ -35,13 +35,15 @@ namespace
 // rendered the same images (max diff 0 against stock, five volumes) in less
 // time than mode 3, geometric mean of the speedups over stock 2.89x against
 // 2.38x at 2048x2048 and 2.48x against 2.15x at 1024x1024. Benchmark probe
-// BVHV_JUMP_MODE (issue 7): 0-3, where 1 = four additions per iteration and
-// 2 = four per iteration on a `precise` position (GL_ARB_gpu_shader5).
+// BVHV_JUMP_MODE (issue 7): 0-4, where 1 = four additions per iteration,
+// 2 = four per iteration on a `precise` position (GL_ARB_gpu_shader5) and
+// 4 = at most one binade run (O(1): one integer addition per axis while
+// the jump stays inside one binade on all three), the rest by additions.
 int jumpMode(bool softwareGL)
 {
   if (const char* v = std::getenv("BVHV_JUMP_MODE"))
   {
-    return std::max(0, std::min(3, std::atoi(v)));
+    return std::max(0, std::min(4, std::atoi(v)));
   }
   // glew's flag for the current context (the shader is built while it is
   // current) and the mapper's answer for its renderer.
@@ -393,7 +395,7 @@ bool vtkBVHVolumeShaderPass::PostReplaceShaderValues(std::string&, std::string&,
   // whatever the jump coding. (Until 2026-12-21 the directive came only with
   // the jumps; with additions, the hardware-GL default since then, the
   // rectilinear shader failed to compile on an H100.)
-  const bool exactJumps = (this->JumpMode == 2 || this->JumpMode == 3) && this->ExactPositions;
+  const bool exactJumps = this->JumpMode >= 2 && this->ExactPositions;
   std::string extensions;
   if (exactJumps || this->Rectilinear || this->NodeLayout == 3)
   {

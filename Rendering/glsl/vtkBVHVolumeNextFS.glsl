@@ -52,6 +52,12 @@
             bvhAdvanceExact(g_dataPos, g_dirStep, bvhSteps);
             bvhSteps = 0;
           }
+#elif BVH_JUMP_MODE == 4
+          // The probe: one binade run at most, the rest by the additions below.
+          if (bvhSteps >= BVH_RUN_MIN_STEPS)
+          {
+            bvhSteps = bvhAdvanceOneRun(g_dataPos, g_dirStep, bvhSteps);
+          }
 #endif
 #if BVH_JUMP_MODE == 2
           // `precise`: the additions happen as written, one by one.

@@ -441,7 +441,7 @@ int bvhMergeLeaves(float gap)
   return n + 1;
 }
 
-#if BVH_JUMP_MODE == 3 && BVH_EXACT_POSITIONS
+#if (BVH_JUMP_MODE == 3 || BVH_JUMP_MODE == 4) && BVH_EXACT_POSITIONS
 // n additions p += d in O(binades crossed), bit for bit (GL_ARB_shader_bit_encoding):
 // Module/ExactSteps.cxx binadeRun and advanceExact, the same rules, here
 // branch-free over the three components (see the comment there). While p stays inside one binade every addition adds the
@@ -498,6 +498,19 @@ void bvhBinadeRuns(vec3 p, vec3 d, out uvec3 steps, out ivec3 mstep)
   bvec3 stays = equal(floatBitsToUint(p + d), b);
   steps = bvhSelU(steps, uvec3(0xFFFFFFFFu), stays);
   mstep = bvhSelI(s, ivec3(0), bvec3(uvec3(ordinary) | uvec3(stays)));
+}
+
+// The probe BVH_JUMP_MODE 4: at most one run of bvhAdvanceExact, so a jump
+// costs one bvhBinadeRuns whatever its length; returns the additions left
+// (n when the run is empty), which the caller takes one by one.
+int bvhAdvanceOneRun(inout vec3 p, vec3 d, int n)
+{
+  uvec3 steps;
+  ivec3 ms;
+  bvhBinadeRuns(p, d, steps, ms);
+  uint k = min(uint(n), min(steps.x, min(steps.y, steps.z)));
+  p = uintBitsToFloat(floatBitsToUint(p) + uvec3(ivec3(int(k)) * ms));
+  return n - int(k);
 }
 
 void bvhAdvanceExact(inout vec3 p, vec3 d, int n)
