@@ -112,8 +112,6 @@ public:
   void clear();
   /// Blocks until no background choice runs (its result waits for choose()).
   void wait() const;
-  /// A background choice was started and its result not yet taken.
-  bool pending() const { return this->Pending.valid(); }
   const Stats& stats() const { return this->Last; }
   /// Frames that kept the last choice although the opacity had changed.
   long long deferred() const { return this->Deferred; }

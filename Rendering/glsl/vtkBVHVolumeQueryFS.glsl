@@ -500,15 +500,17 @@ void bvhBinadeRuns(vec3 p, vec3 d, out uvec3 steps, out ivec3 mstep)
   mstep = bvhSelI(s, ivec3(0), bvec3(uvec3(ordinary) | uvec3(stays)));
 }
 
-// The probe BVH_JUMP_MODE 4: at most one run of bvhAdvanceExact, so a jump
-// costs one bvhBinadeRuns whatever its length; returns the additions left
-// (n when the run is empty), which the caller takes one by one.
+// One run of at most n additions (one integer addition per component);
+// returns the additions left, n when the run is empty (a binade edge, a
+// tie, zero or a denormal: one ordinary addition comes next). The probe
+// BVH_JUMP_MODE 4 takes one run per jump, bvhAdvanceExact as many as it needs.
 int bvhAdvanceOneRun(inout vec3 p, vec3 d, int n)
 {
   uvec3 steps;
   ivec3 ms;
   bvhBinadeRuns(p, d, steps, ms);
   uint k = min(uint(n), min(steps.x, min(steps.y, steps.z)));
+  // |k * ms| < 2^24: the mantissa field absorbs it.
   p = uintBitsToFloat(floatBitsToUint(p) + uvec3(ivec3(int(k)) * ms));
   return n - int(k);
 }
@@ -517,15 +519,14 @@ void bvhAdvanceExact(inout vec3 p, vec3 d, int n)
 {
   while (n > 0)
   {
-    uvec3 steps;
-    ivec3 ms;
-    bvhBinadeRuns(p, d, steps, ms);
-    uint k = min(uint(n), min(steps.x, min(steps.y, steps.z)));
-    // k == 0: one ordinary addition; else one integer addition per
-    // component (|k * ms| < 2^24: the mantissa field absorbs it).
-    vec3 runEnd = uintBitsToFloat(floatBitsToUint(p) + uvec3(ivec3(int(k)) * ms));
-    p = k == 0u ? p + d : runEnd;
-    n -= max(int(k), 1);
+    // An empty run: one ordinary addition.
+    int left = bvhAdvanceOneRun(p, d, n);
+    if (left == n)
+    {
+      p += d;
+      --left;
+    }
+    n = left;
   }
 }
 #endif

@@ -118,6 +118,12 @@ struct Bench
 
   double renderTimed();
 
+  /// After a TF edit is put back: the frame with the TF, the frame after it
+  /// (the cost model keeps the edit's size on the first, CostModelEditInterval,
+  /// and chooses on the next, maybe in the background), and once that choice
+  /// is done one more, so the mapper's size and statistics are the TF's.
+  void settle(vtkBVHVolumeMapper* m);
+
   /// First frame (the mapper's set-up included), then `views` frames over an
   /// orbit; keepFrames keeps every frame's pixels (else the first only).
   /// `data`: a vtkImageData or vtkRectilinearGrid (the sample distance is

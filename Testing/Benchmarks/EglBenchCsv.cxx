@@ -187,12 +187,7 @@ void editFrame(Bench& bench, vtkBVHVolumeMapper* m, const CsvCase& c, CsvRow& ro
     row.set("edit_next_frame_ms", bench.renderTimed());
   }
   setPoints(0.0);
-  bench.window->Render(); // back to the row's TF: its counts and statistics are its
-  // The cost model keeps the edit's size on that frame (CostModelEditInterval)
-  // and chooses on the next, maybe in the background: the row's size too.
-  bench.window->Render();
-  m->WaitForRegionChoice();
-  bench.window->Render();
+  bench.settle(m); // back to the row's TF: its counts and statistics are its
 }
 
 /// What every row of one volume and TF shares: the row's identity, the

@@ -42,6 +42,14 @@ double Bench::renderTimed()
   return std::chrono::duration<double, std::milli>(Clock::now() - t).count();
 }
 
+void Bench::settle(vtkBVHVolumeMapper* m)
+{
+  window->Render();
+  window->Render();
+  m->WaitForRegionChoice();
+  window->Render();
+}
+
 Run Bench::run(vtkVolumeMapper* mapper, vtkDataSet* data, vtkVolumeProperty* prop, int views,
   bool keepFrames)
 {

@@ -314,25 +314,20 @@ DragFrames dragFrames(Bench& bench, vtkBVHVolumeMapper* m, const Loaded& l, vtkV
   // A drag after a pause, as a user's: its first frame may choose.
   std::this_thread::sleep_for(std::chrono::duration<double>(m->GetCostModelEditInterval()));
   const long long deferred = m->GetRegionChoicesDeferred();
-  auto choices = [m]() { return m->GetRegionChoices(); }; // background ones when they start
-  const long long before = choices();
+  // (GetRegionChoices counts a background choice when it starts.)
+  const long long before = m->GetRegionChoices();
   for (int i = 0; i < 8; ++i)
   {
     shift.place(i % 2 == 0 ? 0.03 : 0.0);
     d.frames.push_back(bench.renderTimed());
   }
-  d.choices = choices() - before;
-  const long long drag = choices();
+  const long long drag = m->GetRegionChoices();
+  d.choices = drag - before;
   d.settled = bench.renderTimed();
-  d.settleChose = choices() != drag;
+  d.settleChose = m->GetRegionChoices() != drag;
   d.deferred = m->GetRegionChoicesDeferred() - deferred;
   shift.place(0.0);
-  bench.window->Render(); // back to the orbit's TF: the row's counts and statistics are its
-  // The cost model keeps the edit's size on that frame (CostModelEditInterval)
-  // and chooses on the next, maybe in the background: the row's size too.
-  bench.window->Render();
-  m->WaitForRegionChoice();
-  bench.window->Render();
+  bench.settle(m); // back to the orbit's TF: the row's counts and statistics are its
   return d;
 }
 
@@ -408,12 +403,7 @@ EditFrame editFrame(Bench& bench, vtkBVHVolumeMapper* m, const Loaded& l, vtkVol
     e.nextRegion = m->GetEffectiveRegionSize()[0];
   }
   shift.place(0.0);
-  bench.window->Render(); // back to the orbit's TF: the row's counts and statistics are its
-  // The cost model keeps the edit's size on that frame (CostModelEditInterval)
-  // and chooses on the next, maybe in the background: the row's size too.
-  bench.window->Render();
-  m->WaitForRegionChoice();
-  bench.window->Render();
+  bench.settle(m); // back to the orbit's TF: the row's counts and statistics are its
   return e;
 }
 

@@ -70,6 +70,17 @@ vtkSmartPointer<vtkVolume> showVolume(
   return volume;
 }
 
+/// An opacity band over 0..255: zero but a tent of `peak` at `c`, `half` wide on each side.
+void bandOpacity(vtkPiecewiseFunction* o, double c, double half, double peak)
+{
+  o->RemoveAllPoints();
+  o->AddPoint(0, 0);
+  o->AddPoint(c - half, 0);
+  o->AddPoint(c, peak);
+  o->AddPoint(c + half, 0);
+  o->AddPoint(255, 0);
+}
+
 TEST(Lifecycle, ThousandTransferFunctionEdits)
 {
   // 1000 opacity edits that move a band across the range (the bits change on
@@ -88,13 +99,7 @@ TEST(Lifecycle, ThousandTransferFunctionEdits)
   const int edits = 1000;
   for (int i = 0; i < edits; ++i)
   {
-    const double c = 20.0 + 160.0 * (0.5 + 0.5 * std::sin(0.37 * i));
-    o->RemoveAllPoints();
-    o->AddPoint(0, 0);
-    o->AddPoint(c - 10, 0);
-    o->AddPoint(c, 0.6);
-    o->AddPoint(c + 10, 0);
-    o->AddPoint(255, 0);
+    bandOpacity(o, 20.0 + 160.0 * (0.5 + 0.5 * std::sin(0.37 * i)), 10.0, 0.6);
     window->Render();
     maxGpu = std::max<long>(maxGpu, mapper->GetGPUMemoryBytes());
     if (i == 99)
@@ -217,18 +222,6 @@ TEST(Lifecycle, TwoWindowsShareOneMapper)
   r1->RemoveAllViewProps();
 }
 
-/// The opacity of edit `i`: a band moving over the range.
-void bandOpacity(vtkPiecewiseFunction* o, int i)
-{
-  const double c = 30.0 + 140.0 * (0.5 + 0.5 * std::sin(0.9 * i));
-  o->RemoveAllPoints();
-  o->AddPoint(0, 0);
-  o->AddPoint(c - 15, 0);
-  o->AddPoint(c, 0.5);
-  o->AddPoint(c + 15, 0);
-  o->AddPoint(255, 0);
-}
-
 /// After frame `i`: a data change, a Threading change, a node-weight change,
 /// a wait for the background choice, or nothing (each waits for a running
 /// worker but the last two).
@@ -279,7 +272,7 @@ TEST(Lifecycle, BackgroundRegionChoicesMeetEditsDataChangesAndDeletion)
   std::vector<std::vector<unsigned char>> reference;
   for (int i = 0; i < edits; ++i)
   {
-    bandOpacity(o, i);
+    bandOpacity(o, 30.0 + 140.0 * (0.5 + 0.5 * std::sin(0.9 * i)), 15.0, 0.5);
     reference.push_back(renderWith(stock, s, window).pixels);
   }
   vtkIdType background = 0, kept = 0;
@@ -297,7 +290,7 @@ TEST(Lifecycle, BackgroundRegionChoicesMeetEditsDataChangesAndDeletion)
     const vtkSmartPointer<vtkVolume> volume = showVolume(mapper, s, { renderer });
     for (int i = 0; i < edits; ++i)
     {
-      bandOpacity(o, i);
+      bandOpacity(o, 30.0 + 140.0 * (0.5 + 0.5 * std::sin(0.9 * i)), 15.0, 0.5);
       window->Render();
       const ImageDiff d = compareImages(grabRGBA(window), reference[i]);
       worst = std::max(worst, d.maxAbs);
