@@ -110,8 +110,31 @@ bool EmptySpaceSkipper::update(const ActivityParams& params, const ClusteringCon
   s.Linear = linearize(buildBvh(s.VoxelBoxes, this->Parallel));
   this->Timings.bvhMs = msSince(t0);
   this->Counters.bvhBuilds++;
-  s.Build = this->Counters.bvhBuilds; // unique: the counter never goes back
+  s.Build = ++this->LastBuild; // unique: the counter never goes back
   s.Valid = true;
+  return true;
+}
+
+bool EmptySpaceSkipper::adopt(const EmptySpaceSkipper& from, const ClusteringConfig& clustering)
+{
+  const State& f = from.current();
+  const RegionGrid& g = from.regionGrid();
+  if (!f.Valid || !sameClustering(f.LastClustering, clustering) ||
+    g.regionSize() != this->Grid.regionSize() || g.config().apron != this->Grid.config().apron ||
+    g.volumeDims() != this->Grid.volumeDims() || g.components() != this->Grid.components())
+  {
+    return false;
+  }
+  State& s = this->current();
+  s.Activity = f.Activity;
+  s.ActiveCount = f.ActiveCount;
+  s.LastClustering = f.LastClustering;
+  s.Boxes = f.Boxes;
+  s.VoxelBoxes = f.VoxelBoxes;
+  s.Linear = f.Linear;
+  s.Build = ++this->LastBuild;
+  s.Valid = true;
+  this->Counters.adoptions++;
   return true;
 }
 

@@ -32,6 +32,7 @@ struct SkipperCounters
   unsigned long long activityPasses = 0;
   unsigned long long clusterPasses = 0;
   unsigned long long bvhBuilds = 0;
+  unsigned long long adoptions = 0; ///< adopt()s that copied a state
 };
 
 struct SkipperTimings
@@ -63,6 +64,13 @@ public:
 
   /// Per-TF: returns true when the current owner's BVH changed.
   bool update(const ActivityParams& params, const ClusteringConfig& clustering);
+  /// Instead of an update(): copies `from`'s current owner's bits, boxes and
+  /// BVH into the current owner (a new build number; the pass counters stay)
+  /// when `from` holds a valid state clustered with `clustering` over a grid
+  /// of this grid's region edge, apron and volume dims. The caller vouches
+  /// that both grids come from the same voxels and that `from` was updated
+  /// with the ActivityParams this update() would get. False: nothing copied.
+  bool adopt(const EmptySpaceSkipper& from, const ClusteringConfig& clustering);
 
   /// The caller's name for what the current owner's state was computed from
   /// (the mapper's activity key); empty after setRegionGrid().
@@ -113,6 +121,7 @@ private:
 
   SkipperCounters Counters;
   SkipperTimings Timings;
+  unsigned long long LastBuild = 0; ///< build numbers handed out (update and adopt)
 };
 
 } // namespace bvhv

@@ -300,6 +300,12 @@ const RegionGrid* RegionSizeChooser::grid(int gridSize, int apron) const
   return it == this->Candidates.end() ? nullptr : &it->second.regionGrid();
 }
 
+const EmptySpaceSkipper* RegionSizeChooser::skipper(int gridSize, int apron) const
+{
+  const auto it = this->Candidates.find(std::make_pair(gridSize, apron));
+  return it == this->Candidates.end() ? nullptr : &it->second;
+}
+
 std::size_t RegionSizeChooser::memoryBytes() const
 {
   std::size_t bytes = 0;

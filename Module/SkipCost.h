@@ -168,6 +168,9 @@ public:
   /// the last choose() calls since reset()), or null: the renderer's skipper
   /// takes the chosen size's grid from here instead of building it again.
   const RegionGrid* grid(int gridSize, int apron) const;
+  /// That candidate's skipper (its bits, boxes and BVH from the last
+  /// choose() that reached it), or null.
+  const EmptySpaceSkipper* skipper(int gridSize, int apron) const;
   /// Bytes held by the candidates' grids, bits, boxes and nodes.
   std::size_t memoryBytes() const;
 

@@ -296,6 +296,18 @@ const RegionGrid* RegionSizeCost::grid(vtkDataArray* scalars, int gridSize, int 
     : nullptr;
 }
 
+const EmptySpaceSkipper* RegionSizeCost::chosenState(
+  vtkDataArray* scalars, const std::string& key, int gridSize, int apron) const
+{
+  // A background choice, running or done and not taken, has changed (or is
+  // changing) the candidates for an opacity this->Key does not name yet.
+  const bool current = !this->Pending.valid() && this->Chosen > 0 && scalars &&
+    this->Data == scalars && this->DataTime == scalars->GetMTime() &&
+    this->Key.size() == key.size() + this->RestKey.size() &&
+    this->Key.compare(0, key.size(), key) == 0;
+  return current ? this->Chooser.skipper(gridSize, apron) : nullptr;
+}
+
 int RegionSizeCost::choose(vtkBVHVolumeMapper* mapper, vtkRenderer* ren, vtkVolume* vol,
   vtkImageData* input, const VolumeView& view, vtkDataArray* scalars, const ActivityParams& frame,
   const std::string& key, double sampleDistance, bool softwareGL, double editInterval,

@@ -123,6 +123,13 @@ public:
   /// from `scalars` as they are now, else null. Waits for a background
   /// choice (the grids are the worker's while it runs).
   const RegionGrid* grid(vtkDataArray* scalars, int gridSize, int apron) const;
+  /// The candidates' skipper of edge `gridSize` and `apron` when the last
+  /// choice taken was made for the opacity `key` (makeActivityParams') and
+  /// `scalars` as they are now, and no background choice has run since:
+  /// its bits, boxes and BVH are what the renderer's update would compute
+  /// on that grid (EmptySpaceSkipper::adopt checks the clustering). Else null.
+  const EmptySpaceSkipper* chosenState(
+    vtkDataArray* scalars, const std::string& key, int gridSize, int apron) const;
   /// The candidates' bytes; while a background choice runs, those of the
   /// last choice taken.
   std::size_t memoryBytes() const

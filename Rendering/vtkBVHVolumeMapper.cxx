@@ -321,6 +321,7 @@ void vtkBVHVolumeMapper::UpdateClusters(
   clustering.maxEmptyFraction = this->MaxEmptyFraction;
   clustering.blockFactor = tight ? 2 : 1;
   clustering.wrapLowFaces = in.Rectilinear; // see vtkBVHVolumeRectilinear.h
+  const std::string opacityKey = key;
   {
     std::ostringstream k;
     k << key << "|c" << this->ClusteringMethod << "|e" << this->MaxEmptyFraction << "|b"
@@ -328,7 +329,19 @@ void vtkBVHVolumeMapper::UpdateClusters(
     key = k.str();
   }
   in.SelectOwner(vol);
-  if (key != in.Skipper.tag())
+  // The cost model's candidate at this grid, when it was just updated with
+  // this opacity (its choice this frame, or a background one taken this
+  // frame), holds these bits, boxes and BVH already: copied, not computed.
+  const bvhv::EmptySpaceSkipper* chosen = key == in.Skipper.tag()
+    ? nullptr
+    : in.Cost.chosenState(in.GridScalars, opacityKey, in.GridRegionSize[0], in.GridApron);
+  if (chosen && in.Skipper.adopt(*chosen, clustering))
+  {
+    ++this->ClustersFromCostModel;
+    this->LastActivityTime = this->LastClusteringTime = this->LastBVHBuildTime = 0.0;
+    in.Skipper.setTag(key);
+  }
+  else if (key != in.Skipper.tag())
   {
     bvhv::rendering::fillOpacityTables(prop, params);
     const auto before = in.Skipper.counters();

@@ -334,6 +334,12 @@ public:
   vtkGetMacro(ClusteringPasses, vtkIdType);
   vtkGetMacro(BVHBuilds, vtkIdType);
   vtkGetMacro(BVHUploads, vtkIdType);
+  /// Per-TF states (activity bits, boxes, BVH) copied from RegionSizeByCost's
+  /// candidate instead of computed: the frame whose choice (or whose taken
+  /// background choice) was made for its TF, at a size the cost model
+  /// tried. Not counted in the three passes above; the Last*Time of those
+  /// passes read 0 on such a frame (LastRegionChoiceTime holds their cost).
+  vtkGetMacro(ClustersFromCostModel, vtkIdType);
   /// Host bytes held for skipping (grid, and every drawn volume's bits,
   /// boxes, nodes), and GPU bytes of the node textures (one per volume and
   /// GL context).
@@ -413,6 +419,7 @@ protected:
   vtkIdType ClusteringPasses = 0;
   vtkIdType BVHBuilds = 0;
   vtkIdType BVHUploads = 0;
+  vtkIdType ClustersFromCostModel = 0;
   vtkIdType HostMemoryBytes = 0;
   vtkIdType GPUMemoryBytes = 0;
   int NodeLayoutActive = 0;

@@ -62,6 +62,7 @@ void vtkBVHVolumeMapper::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "ActivityPasses: " << this->ActivityPasses << "\n";
   os << indent << "ClusteringPasses: " << this->ClusteringPasses << "\n";
   os << indent << "BVHBuilds: " << this->BVHBuilds << "\n";
+  os << indent << "ClustersFromCostModel: " << this->ClustersFromCostModel << "\n";
   os << indent << "BVHUploads: " << this->BVHUploads << "\n";
   os << indent << "HostMemoryBytes: " << this->HostMemoryBytes << "\n";
   os << indent << "GPUMemoryBytes: " << this->GPUMemoryBytes << "\n";

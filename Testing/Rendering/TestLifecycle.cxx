@@ -322,6 +322,125 @@ TEST(Lifecycle, BackgroundRegionChoicesMeetEditsDataChangesAndDeletion)
   std::printf("[lifecycle] frames that found a choice running: %lld\n", (long long)kept);
 }
 
+TEST(Lifecycle, CostModelStatesAreCopiedNotRecomputed)
+{
+  // RegionSizeByCost updates every candidate size's bits, boxes and BVH for
+  // the TF it chooses for; the renderer copies the state of its own size
+  // from there instead of computing it again (ClustersFromCostModel) when
+  // the choice was made for this frame's TF. Three phases, every frame
+  // against the stock mapper's, edited in step:
+  //   0. choices on the frame (no background, no drag rule): each edit
+  //      copies, no pass runs;
+  //   1. the drag rule (a long edit interval): edits in a row keep the
+  //      last choice, made for another TF, so they compute; the frame
+  //      after the drag chooses, and copies when the size changed;
+  //   2. background choices: the edit's frame computes at the last size;
+  //      the frame that takes the worker's choice copies when the size
+  //      changed, else has nothing to do.
+  Case s = syntheticSetup(48);
+  const double dir[3] = { 0.5, 0.6, -0.6 };
+  lookAt(s.camera, s.image, dir);
+  vtkRenderWindow* window = sharedWindow(kWindow);
+  vtkRenderer* renderer = sharedRenderer(window);
+  renderer->RemoveAllViewProps();
+  vtkNew<vtkOpenGLGPUVolumeRayCastMapper> stock;
+  vtkPiecewiseFunction* o = s.property->GetScalarOpacity();
+  // Narrow and wide bands, so that the chosen size moves, from the blobs'
+  // cores down to their rims: a state kept from an earlier band would miss
+  // regions of the later ones.
+  auto edit = [o](int i) {
+    bandOpacity(o, 190.0 - 25.0 * (i % 7), i % 2 ? 40.0 : 6.0, 0.4);
+  };
+  const int edits = 8;
+  std::vector<std::vector<unsigned char>> reference;
+  for (int i = 0; i < edits; ++i)
+  {
+    edit(i);
+    reference.push_back(renderWith(stock, s, window).pixels);
+  }
+  vtkNew<vtkBVHVolumeMapper> mapper;
+  mapper->RegionSizeByCostOn();
+  const vtkSmartPointer<vtkVolume> volume = showVolume(mapper, s, { renderer });
+  int worst = 0;
+  auto frame = [&](int phase, int i) {
+    window->Render();
+    const ImageDiff d = compareImages(grabRGBA(window), reference[i]);
+    worst = std::max(worst, d.maxAbs);
+    EXPECT_EQ(d.maxAbs, 0) << "phase " << phase << ", edit " << i;
+    EXPECT_GT(d.covered, 0);
+    EXPECT_TRUE(mapper->GetSkippingActive()) << mapper->GetSkippingStatus();
+  };
+  std::vector<int> sizes;
+  for (int phase = 0; phase < 3; ++phase)
+  {
+    mapper->SetCostModelInBackground(phase == 2);
+    mapper->SetCostModelEditInterval(phase == 1 ? 60.0 : 0.0);
+    vtkIdType copies = 0, computed = 0;
+    for (int i = 0; i < edits; ++i)
+    {
+      edit(i);
+      const vtkIdType c0 = mapper->GetClustersFromCostModel();
+      const vtkIdType a0 = mapper->GetActivityPasses();
+      const int size0 = mapper->GetEffectiveRegionSize()[0];
+      frame(phase, i);
+      const vtkIdType c1 = mapper->GetClustersFromCostModel();
+      const vtkIdType a1 = mapper->GetActivityPasses();
+      copies += c1 - c0;
+      computed += a1 - a0;
+      if (phase == 0)
+      {
+        EXPECT_EQ(c1 - c0, 1) << "phase " << phase << ", edit " << i << ": not copied";
+        EXPECT_EQ(a1 - a0, 0) << "phase " << phase << ", edit " << i;
+        sizes.push_back(mapper->GetEffectiveRegionSize()[0]);
+      }
+      else if (phase == 1)
+      {
+        EXPECT_EQ(c1 - c0, 0) << "edit " << i << ": the kept choice was made for another TF";
+        EXPECT_EQ(a1 - a0, 1) << "edit " << i;
+        EXPECT_EQ(mapper->GetEffectiveRegionSize()[0], size0) << "edit " << i;
+      }
+      else
+      {
+        EXPECT_EQ(c1 - c0, 0) << "edit " << i << ": the worker is choosing for this TF";
+        EXPECT_EQ(a1 - a0, 1) << "edit " << i;
+        EXPECT_EQ(mapper->GetEffectiveRegionSize()[0], size0) << "edit " << i;
+        mapper->WaitForRegionChoice();
+        frame(phase, i); // takes the worker's choice
+        const bool moved = mapper->GetEffectiveRegionSize()[0] != size0;
+        EXPECT_EQ(mapper->GetClustersFromCostModel() - c1, moved ? 1 : 0) << "edit " << i;
+        EXPECT_EQ(mapper->GetActivityPasses(), a1) << "edit " << i;
+        copies += mapper->GetClustersFromCostModel() - c1;
+      }
+    }
+    if (phase == 1)
+    {
+      // The drag ends: the first frame without an edit chooses for its TF;
+      // a new size copies, the same size has nothing to do.
+      const vtkIdType c0 = mapper->GetClustersFromCostModel();
+      const vtkIdType a0 = mapper->GetActivityPasses();
+      const int size0 = mapper->GetEffectiveRegionSize()[0];
+      frame(phase, edits - 1);
+      const bool moved = mapper->GetEffectiveRegionSize()[0] != size0;
+      EXPECT_EQ(mapper->GetClustersFromCostModel() - c0, moved ? 1 : 0);
+      EXPECT_EQ(mapper->GetActivityPasses(), a0);
+      copies += mapper->GetClustersFromCostModel() - c0;
+    }
+    std::printf("[lifecycle] phase %d: %lld states copied from the cost model, %lld computed\n",
+      phase, (long long)copies, (long long)computed);
+  }
+  std::string seen;
+  for (int size : sizes)
+  {
+    seen += " " + std::to_string(size);
+  }
+  std::printf("[lifecycle] cost model states: vs stock max %d over %d frames; sizes chosen:%s\n",
+    worst, 4 * edits + 1, seen.c_str());
+  EXPECT_NE(*std::min_element(sizes.begin(), sizes.end()),
+    *std::max_element(sizes.begin(), sizes.end()))
+    << "the edits should move the chosen size (phase 2 copies only then)";
+  renderer->RemoveAllViewProps();
+}
+
 TEST(Lifecycle, MultiBlockMapperAndItsBlockMappers)
 {
   // The blob volume as two blocks (halves in x): vtkBVHMultiBlockVolumeMapper

@@ -464,6 +464,17 @@
           How many times the BVH was built.
         </Documentation>
       </IdTypeVectorProperty>
+      <IdTypeVectorProperty name="ClustersFromCostModel"
+                            label="Clusters From Cost Model"
+                            command="GetClustersFromCostModel"
+                            information_only="1"
+                            panel_visibility="advanced">
+        <Documentation>
+          How many times the activity bits, boxes and BVH were copied from the
+          region-size cost model's candidate (chosen for the same transfer
+          function) instead of computed; not counted in the passes above.
+        </Documentation>
+      </IdTypeVectorProperty>
       <IdTypeVectorProperty name="NumberOfRenders"
                             label="Number Of Renders"
                             command="GetNumberOfRenders"
@@ -558,6 +569,7 @@
             <Property name="ActivityPasses" />
             <Property name="ClusteringPasses" />
             <Property name="BVHBuilds" />
+            <Property name="ClustersFromCostModel" />
             <Property name="NumberOfRenders" />
             <Property name="GatherStatistics" />
             <Property name="AllRanksStatistics" />

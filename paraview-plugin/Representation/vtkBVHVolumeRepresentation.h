@@ -136,6 +136,8 @@ public:
   vtkIdType GetActivityPasses();
   vtkIdType GetClusteringPasses();
   vtkIdType GetBVHBuilds();
+  /// Per-TF states copied from the cost model's candidates instead of computed.
+  vtkIdType GetClustersFromCostModel();
   /// Number of renders of the mapper seen by this representation.
   vtkIdType GetNumberOfRenders() { return this->NumberOfRenders; }
   ///@}

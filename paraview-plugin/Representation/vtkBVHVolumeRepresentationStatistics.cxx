@@ -188,6 +188,7 @@ BVHV_STAT(vtkIdType, RegionGridBuilds)
 BVHV_STAT(vtkIdType, ActivityPasses)
 BVHV_STAT(vtkIdType, ClusteringPasses)
 BVHV_STAT(vtkIdType, BVHBuilds)
+BVHV_STAT(vtkIdType, ClustersFromCostModel)
 #undef BVHV_STAT
 
 //------------------------------------------------------------------------------

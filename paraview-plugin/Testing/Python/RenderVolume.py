@@ -74,7 +74,8 @@ if os.environ.get("BVHV_OVERRIDE_GPU_MAPPER") == "1" and os.environ.get("BVHV_PY
     sys.path.insert(0, os.environ["BVHV_PYTHON_PACKAGE_DIR"])
     import bvhvolume
     F = bvhvolume.vtkBVHVolumeObjectFactory
-    drawn = [F.GetMapper(i) for i in range(F.GetNumberOfMappers()) if F.GetMapper(i).GetBVHBuilds() > 0]
+    made = [F.GetMapper(i) for i in range(F.GetNumberOfMappers())]
+    drawn = [m for m in made if m.GetBVHBuilds() + m.GetClustersFromCostModel() > 0]
     print("override on rank 0: %d vtkBVHVolumeMapper rendered, skipping %s"
           % (len(drawn), [int(m.GetSkippingActive()) for m in drawn]), flush=True)
 if args.representation == "BVH Volume":

@@ -40,7 +40,7 @@ def made():
 
 
 def rendered_since(before):
-    return [m for m in made()[before:] if m.GetBVHBuilds() > 0]
+    return [m for m in made()[before:] if m.GetBVHBuilds() + m.GetClustersFromCostModel() > 0]
 
 
 def volume_view(source):

@@ -84,8 +84,12 @@ display.RegionSize = 0
 T.set_tf(display, name, 0.35, 0.45, scalar_range=rng)
 ours2, stock2, s2 = both()
 print("after an opacity edit:", T.format_stats(s2))
-c.check(s2["ActivityPasses"] > s16["ActivityPasses"], "the edit reran the activity passes (%s -> %s)"
-        % (s16["ActivityPasses"], s2["ActivityPasses"]))
+# (or, on hardware GL, took the state the cost model computed for the edit)
+c.check(s2["ActivityPasses"] + s2["ClustersFromCostModel"]
+        > s16["ActivityPasses"] + s16["ClustersFromCostModel"],
+        "the edit reran the activity passes (%s -> %s, from the cost model %s -> %s)"
+        % (s16["ActivityPasses"], s2["ActivityPasses"], s16["ClustersFromCostModel"],
+           s2["ClustersFromCostModel"]))
 c.check(s2["NumberOfActiveRegions"] != s["NumberOfActiveRegions"], "the active regions changed")
 c.check(T.diff(ours, ours2)[0] > 0, "the edit changed the image")
 c.image_equal("after the edit: 'BVH Volume' vs 'Volume'", ours2, stock2)

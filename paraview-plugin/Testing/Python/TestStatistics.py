@@ -122,11 +122,15 @@ c.check(auto.startswith("own std::thread loop") == expect_own,
 def render_ramp(start):
     """An opacity ramp from start (fraction of the range) to 0.8 at the top:
     an edit that reruns every pass."""
-    before = T.stats(display)["ActivityPasses"]
+    # The cost model (hardware GL) may hand over the state it chose for the
+    # edit's TF instead of the passes running.
+    def work(s):
+        return s["ActivityPasses"] + s["ClustersFromCostModel"]
+    before = work(T.stats(display))
     T.set_tf(display, name, start, 1.0, scalar_range=rng)
     simple.Render(view)
     after = T.stats(display)
-    c.check(after["ActivityPasses"] > before, "the opacity edit to %.2f ran the passes" % start)
+    c.check(work(after) > before, "the opacity edit to %.2f ran the passes" % start)
     return after
 
 

@@ -16,7 +16,8 @@ STAT_NAMES = [
     "SkippingActive", "SkippingStatus", "EffectiveRegionSize", "NumberOfRegions",
     "NumberOfActiveRegions", "NumberOfClusters", "NumberOfBVHNodes",
     "LastActivityTime", "LastClusteringTime", "LastBVHBuildTime", "LastRebuildTime",
-    "RegionGridBuilds", "ActivityPasses", "ClusteringPasses", "BVHBuilds", "NumberOfRenders",
+    "RegionGridBuilds", "ActivityPasses", "ClusteringPasses", "BVHBuilds", "ClustersFromCostModel",
+    "NumberOfRenders",
 ]
 
 
