@@ -137,6 +137,9 @@ class Arrays(StentCase):
         prop = make_property(self.lo, self.hi)
         stock = vtkOpenGLGPUVolumeRayCastMapper()
         m = bvhvolume.vtkBVHVolumeMapper()
+        # The renderer builds its grids itself (with the cost model, the
+        # default on hardware GL, they come from its candidates, not counted).
+        m.SetRegionSizeByCost(0)
         ours = Scene(m, self.points, prop)
         theirs = Scene(stock, self.points, prop)
         builds = m.GetRegionGridBuilds()
