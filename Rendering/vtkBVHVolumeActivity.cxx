@@ -125,46 +125,44 @@ bool needsGradients(vtkVolumeProperty* property, int components)
   return false;
 }
 
-std::string makeActivityParams(vtkGPUVolumeRayCastMapper* mapper, vtkVolumeProperty* property,
-  vtkDataArray* scalars, ActivityParams& params, std::string& key)
+namespace
 {
-  std::ostringstream k;
-  k.precision(17);
-  const int blend = mapper->GetBlendMode();
-  switch (blend)
+/// VTK's blend mode as ActivityParams' (false: not covered).
+bool blendOf(int vtkBlend, BlendMode& blend)
+{
+  switch (vtkBlend)
   {
     case vtkVolumeMapper::COMPOSITE_BLEND:
-      params.blend = BlendMode::Composite;
-      break;
+      blend = BlendMode::Composite;
+      return true;
     case vtkVolumeMapper::MAXIMUM_INTENSITY_BLEND:
-      params.blend = BlendMode::MaximumIntensity;
-      break;
+      blend = BlendMode::MaximumIntensity;
+      return true;
     case vtkVolumeMapper::MINIMUM_INTENSITY_BLEND:
-      params.blend = BlendMode::MinimumIntensity;
-      break;
+      blend = BlendMode::MinimumIntensity;
+      return true;
     case vtkVolumeMapper::AVERAGE_INTENSITY_BLEND:
-      params.blend = BlendMode::AverageIntensity;
-      break;
+      blend = BlendMode::AverageIntensity;
+      return true;
     case vtkVolumeMapper::ADDITIVE_BLEND:
-      params.blend = BlendMode::Additive;
-      break;
+      blend = BlendMode::Additive;
+      return true;
     case vtkVolumeMapper::ISOSURFACE_BLEND:
-      params.blend = BlendMode::Isosurface;
-      break;
+      blend = BlendMode::Isosurface;
+      return true;
     default:
-      return "blend mode " + std::to_string(blend) + " is not covered";
+      return false;
   }
-  k << "b" << blend;
+}
 
+/// One ComponentTransfer per opacity table the shader reads (its range;
+/// the table itself is filled by fillOpacityTables), each added to `k`.
+void addTransfers(vtkVolumeProperty* property, vtkDataArray* scalars, bool nativeRange,
+  ActivityParams& params, std::ostringstream& k)
+{
   const int components = scalars->GetNumberOfComponents();
   const bool independent = property->GetIndependentComponents() != 0;
-  if (!independent && components != 1 && components != 2 && components != 4)
-  {
-    return "dependent components need 2 (LA) or 4 (RGBA) components";
-  }
-  const bool nativeRange = mapper->GetScalarOpacityRangeType() == vtkGPUVolumeRayCastMapper::NATIVE;
   const int tables = independent ? components : 1;
-  k << "|s" << scalars << ":" << scalars->GetMTime() << "|r" << nativeRange;
   // Independent components of weight 0 add nothing where VTK's shader sums
   // the components' colours and opacities times their weights (composite,
   // maximum, minimum, additive): they make no region active, unless every
@@ -205,6 +203,30 @@ std::string makeActivityParams(vtkGPUVolumeRayCastMapper* mapper, vtkVolumePrope
     k << "|t" << t << ":" << f << ":" << (f ? f->GetMTime() : 0) << ":" << range[0] << ","
       << range[1];
   }
+}
+} // namespace
+
+std::string makeActivityParams(vtkGPUVolumeRayCastMapper* mapper, vtkVolumeProperty* property,
+  vtkDataArray* scalars, ActivityParams& params, std::string& key)
+{
+  std::ostringstream k;
+  k.precision(17);
+  const int blend = mapper->GetBlendMode();
+  if (!blendOf(blend, params.blend))
+  {
+    return "blend mode " + std::to_string(blend) + " is not covered";
+  }
+  k << "b" << blend;
+
+  const int components = scalars->GetNumberOfComponents();
+  const bool independent = property->GetIndependentComponents() != 0;
+  if (!independent && components != 1 && components != 2 && components != 4)
+  {
+    return "dependent components need 2 (LA) or 4 (RGBA) components";
+  }
+  const bool nativeRange = mapper->GetScalarOpacityRangeType() == vtkGPUVolumeRayCastMapper::NATIVE;
+  k << "|s" << scalars << ":" << scalars->GetMTime() << "|r" << nativeRange;
+  addTransfers(property, scalars, nativeRange, params, k);
 
   if (params.blend == BlendMode::Isosurface)
   {
