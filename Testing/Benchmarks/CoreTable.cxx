@@ -111,14 +111,17 @@ std::vector<int> parseSizes(const std::string& s)
   return out;
 }
 
-} // namespace
-
-int main(int argc, char* argv[])
+struct Options
 {
   std::string volume = "ch2better";
   std::vector<int> sizes = { 128, 64, 32, 16, 8 };
   int resample = 0, repeats = 5, threads = 0;
   double threshold = 0.15;
+};
+
+/// The command line; returns -1 to go on, else the exit status.
+int parseOptions(int argc, char* argv[], Options& o)
+{
   for (int i = 1; i < argc; ++i)
   {
     const std::string arg = argv[i];
@@ -131,17 +134,17 @@ int main(int argc, char* argv[])
       return argv[++i];
     };
     if (arg == "--volume")
-      volume = next();
+      o.volume = next();
     else if (arg == "--sizes")
-      sizes = parseSizes(next());
+      o.sizes = parseSizes(next());
     else if (arg == "--resample")
-      resample = std::atoi(next().c_str());
+      o.resample = std::atoi(next().c_str());
     else if (arg == "--repeats")
-      repeats = std::max(1, std::atoi(next().c_str()));
+      o.repeats = std::max(1, std::atoi(next().c_str()));
     else if (arg == "--threshold")
-      threshold = std::atof(next().c_str());
+      o.threshold = std::atof(next().c_str());
     else if (arg == "--threads")
-      threads = std::max(0, std::atoi(next().c_str()));
+      o.threads = std::max(0, std::atoi(next().c_str()));
     else
     {
       std::fprintf(stderr,
@@ -151,90 +154,117 @@ int main(int argc, char* argv[])
       return arg == "--help" ? 0 : 2;
     }
   }
+  return -1;
+}
 
-  const unsigned nThreads = threads > 0 ? static_cast<unsigned>(threads)
-                                        : std::max(1u, std::thread::hardware_concurrency());
+/// The region grid of `cfg` over the volume as read, or resampled to
+/// `resample`^3 (uint8 and int16 only; an empty grid otherwise).
+RegionGrid buildGrid(
+  const test::OwnedVolume& vol, int resample, const RegionGridConfig& cfg, const ParallelFor& parallel)
+{
+  if (resample <= 0)
+  {
+    return RegionGrid::build(vol.view, cfg, parallel);
+  }
+  switch (vol.view.type)
+  {
+    case ScalarType::UInt8:
+      return resampledGrid<std::uint8_t>(vol, resample, cfg, parallel);
+    case ScalarType::Int16:
+      return resampledGrid<std::int16_t>(vol, resample, cfg, parallel);
+    default:
+      return RegionGrid();
+  }
+}
+
+/// One table row: activity, both clusterings and the BVH at one region
+/// size, each the median of `repeats`.
+void printRow(int size, const RegionGrid& grid, double gridMs, const ActivityParams& params,
+  int repeats, const ParallelFor& parallel)
+{
+  ActivityMask mask;
+  const double tAct = medianMs(repeats, [&] { mask = computeActivity(grid, params, parallel); });
+  std::vector<RegionBox> sat, ours;
+  const double tSat = medianMs(repeats, [&] {
+    sat = clusterRegions(mask, { ClusteringMethod::SatCubes, 64, 0.0 }, parallel);
+  });
+  const double tOurs = medianMs(repeats, [&] {
+    ours = clusterRegions(mask, { ClusteringMethod::GreedyBoxes, 64, 0.0 }, parallel);
+  });
+  std::vector<VoxelBox> boxes(ours.size());
+  LinearBvh bvh;
+  const double tBvh = medianMs(repeats, [&] {
+    for (std::size_t i = 0; i < ours.size(); ++i)
+      boxes[i] = voxelBounds(ours[i], grid.regionSize(), grid.volumeDims());
+    bvh = linearize(buildBvh(boxes, parallel));
+  });
+  const std::size_t active = mask.activeCount();
+  const double pa = active ? 100.0 / double(active) : 0.0;
+  std::printf("| %d | %zu | %zu (%.1f%%) | %.3f | %zu (%.1f%%) | %.2f | %zu (%.1f%%) | %.2f | %zu | "
+              "%.2f | %.2f | %.0f |\n",
+    size, grid.regionCount(), active, 100.0 * double(active) / double(grid.regionCount()), tAct,
+    sat.size(), pa * double(sat.size()), tSat, ours.size(), pa * double(ours.size()), tOurs,
+    bvh.nodes.size(), tBvh, tAct + tOurs + tBvh, gridMs);
+  std::fflush(stdout);
+}
+
+} // namespace
+
+int main(int argc, char* argv[])
+{
+  Options o;
+  const int status = parseOptions(argc, argv, o);
+  if (status >= 0)
+  {
+    return status;
+  }
+  const unsigned nThreads = o.threads > 0 ? static_cast<unsigned>(o.threads)
+                                          : std::max(1u, std::thread::hardware_concurrency());
   const ParallelFor parallel = threadParallelFor(nThreads);
   test::OwnedVolume vol;
   try
   {
-    vol = test::loadVolume(volume);
+    vol = test::loadVolume(o.volume);
   }
   catch (const std::exception& e)
   {
     std::fprintf(stderr, "error: %s\n", e.what());
     return 1;
   }
-  if (resample > 0 && vol.view.components != 1)
+  if (o.resample > 0 && vol.view.components != 1)
   {
     std::fprintf(stderr, "error: --resample needs a single-component volume\n");
     return 1;
   }
-  const glm::ivec3 dims = resample > 0 ? glm::ivec3(resample) : vol.view.dims;
+  const glm::ivec3 dims = o.resample > 0 ? glm::ivec3(o.resample) : vol.view.dims;
   // The TF a user would pick to hide air/background: zero below
   // min + threshold * range, ramping to 0.8 over the next 10% of the range.
   const double lo = vol.scalarMin, hi = vol.scalarMax;
-  const double t0 = lo + threshold * (hi - lo);
+  const double t0 = lo + o.threshold * (hi - lo);
   ActivityParams params;
   params.transfers.push_back(
     { 0, samplePiecewiseLinear({ { t0, 0.0 }, { t0 + 0.1 * (hi - lo), 0.8 } }, lo, hi, 1024) });
 
   std::printf("volume %s: %dx%dx%d %s (scalars %.6g..%.6g), %s; TF zero below %.6g; %d threads "
               "(std::thread), median of %d\n",
-    volume.c_str(), dims.x, dims.y, dims.z, scalarTypeName(vol.view.type), lo, hi,
-    resample > 0 ? "resampled trilinearly" : "as read", t0,
-    static_cast<int>(nThreads), repeats);
+    o.volume.c_str(), dims.x, dims.y, dims.z, scalarTypeName(vol.view.type), lo, hi,
+    o.resample > 0 ? "resampled trilinearly" : "as read", t0,
+    static_cast<int>(nThreads), o.repeats);
   std::printf("| region | regions | active | T_act ms | SAT clusters | T_SAT ms | ours clusters | "
               "T_ours ms | BVH nodes | T_bvh ms | ours total ms | grid build ms |\n");
   std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|\n");
-  for (int size : sizes)
+  for (int size : o.sizes)
   {
     RegionGridConfig cfg;
     cfg.regionSize = glm::ivec3(size);
     const auto g0 = Clock::now();
-    RegionGrid grid;
-    if (resample > 0)
+    const RegionGrid grid = buildGrid(vol, o.resample, cfg, parallel);
+    if (grid.regionCount() == 0)
     {
-      grid = vol.view.type == ScalarType::UInt8
-        ? resampledGrid<std::uint8_t>(vol, resample, cfg, parallel)
-        : (vol.view.type == ScalarType::Int16 ? resampledGrid<std::int16_t>(vol, resample, cfg, parallel)
-                                              : RegionGrid());
-      if (grid.regionCount() == 0)
-      {
-        std::fprintf(stderr, "error: --resample supports uint8 and int16 volumes\n");
-        return 1;
-      }
+      std::fprintf(stderr, "error: --resample supports uint8 and int16 volumes\n");
+      return 1;
     }
-    else
-    {
-      grid = RegionGrid::build(vol.view, cfg, parallel);
-    }
-    const double gridMs = ms(g0, Clock::now());
-
-    ActivityMask mask;
-    const double tAct = medianMs(repeats, [&] { mask = computeActivity(grid, params, parallel); });
-    std::vector<RegionBox> sat, ours;
-    const double tSat = medianMs(repeats, [&] {
-      sat = clusterRegions(mask, { ClusteringMethod::SatCubes, 64, 0.0 }, parallel);
-    });
-    const double tOurs = medianMs(repeats, [&] {
-      ours = clusterRegions(mask, { ClusteringMethod::GreedyBoxes, 64, 0.0 }, parallel);
-    });
-    std::vector<VoxelBox> boxes(ours.size());
-    LinearBvh bvh;
-    const double tBvh = medianMs(repeats, [&] {
-      for (std::size_t i = 0; i < ours.size(); ++i)
-        boxes[i] = voxelBounds(ours[i], grid.regionSize(), grid.volumeDims());
-      bvh = linearize(buildBvh(boxes, parallel));
-    });
-    const std::size_t active = mask.activeCount();
-    const double pa = active ? 100.0 / double(active) : 0.0;
-    std::printf("| %d | %zu | %zu (%.1f%%) | %.3f | %zu (%.1f%%) | %.2f | %zu (%.1f%%) | %.2f | %zu | "
-                "%.2f | %.2f | %.0f |\n",
-      size, grid.regionCount(), active, 100.0 * double(active) / double(grid.regionCount()), tAct,
-      sat.size(), pa * double(sat.size()), tSat, ours.size(), pa * double(ours.size()), tOurs,
-      bvh.nodes.size(), tBvh, tAct + tOurs + tBvh, gridMs);
-    std::fflush(stdout);
+    printRow(size, grid, ms(g0, Clock::now()), params, o.repeats, parallel);
   }
   return 0;
 }
