@@ -87,49 +87,147 @@ bool slab(glm::vec3 o, glm::vec3 d, glm::vec3 lo, glm::vec3 hi, float& t0, float
   return t0 < t1;
 }
 
-} // namespace
-
-int main(int argc, char** argv)
+struct Options
 {
   int rays = 96, window = 384;
   bool requery = false;
   std::vector<int> sizes = { 4, 8, 16 };
   double coefS = 11.1, coefN = 13.8; // llvmpipe, 384^2 (gpu-opt-notes-2026-12-18.md)
   std::vector<std::string> names;
+};
+
+/// The command line; false on a bad one (the usage printed).
+bool parseOptions(int argc, char** argv, Options& o)
+{
   for (int i = 1; i < argc; ++i)
   {
     const std::string a = argv[i];
-    if (a == "--rays" && i + 1 < argc) rays = std::atoi(argv[++i]);
-    else if (a == "--window" && i + 1 < argc) window = std::atoi(argv[++i]);
-    else if (a == "--sizes" && i + 1 < argc) sizes = parseInts(argv[++i]);
-    else if (a == "--requery" && i + 1 < argc) requery = std::atoi(argv[++i]) != 0;
+    if (a == "--rays" && i + 1 < argc) o.rays = std::atoi(argv[++i]);
+    else if (a == "--window" && i + 1 < argc) o.window = std::atoi(argv[++i]);
+    else if (a == "--sizes" && i + 1 < argc) o.sizes = parseInts(argv[++i]);
+    else if (a == "--requery" && i + 1 < argc) o.requery = std::atoi(argv[++i]) != 0;
     else if (a == "--coef" && i + 1 < argc)
     {
-      if (std::sscanf(argv[++i], "%lf,%lf", &coefS, &coefN) != 2)
+      if (std::sscanf(argv[++i], "%lf,%lf", &o.coefS, &o.coefN) != 2)
       {
         std::fprintf(stderr, "--coef S,N (ms per M samples, ms per M nodes)\n");
-        return 2;
+        return false;
       }
     }
     else if (a[0] == '-')
     {
       std::fprintf(stderr, "usage: bvhv_skip_cost [--rays N] [--window W] [--sizes 4,8,16] "
                            "[--requery 0|1] [--coef S,N] [volume ...]\n");
-      return 2;
+      return false;
     }
-    else names.push_back(a);
+    else o.names.push_back(a);
   }
-  if (names.empty())
+  if (o.names.empty())
   {
-    names = { "cthead", "stent", "frog", "ch2better", "lung1" };
+    o.names = { "cthead", "stent", "frog", "ch2better", "lung1" };
   }
-  const double scale = double(window) * window / (double(rays) * rays);
+  return true;
+}
+
+/// A ray in voxel index space, its last step and where its opacity saturates.
+struct StepRayEnd
+{
+  Ray ray;
+  float last, end;
+};
+
+/// The bench's first view, `rays` x `rays`, in world units (index *
+/// spacing), then index space, one sample distance `sd` per unit t.
+std::vector<StepRayEnd> castRays(const test::OwnedVolume& vol, const OpacityTable& shown, int rays, float sd)
+{
+  const glm::vec3 spacing(vol.spacing);
+  const glm::vec3 d = glm::vec3(vol.view.dims - 1);
+  const glm::vec3 ext = d * spacing;
+  const glm::vec3 centre = 0.5f * ext;
+  const float radius = 0.5f * glm::length(ext);
+  const float half = glm::radians(15.0f);
+  const float dist = radius / std::sin(half);
+  const float el = glm::radians(20.0f);
+  const glm::vec3 eye = centre + dist * glm::vec3(0.0f, std::sin(el), std::cos(el));
+  const glm::vec3 fwd = glm::normalize(centre - eye);
+  const glm::vec3 up = glm::vec3(0.0f, std::cos(el), -std::sin(el));
+  const glm::vec3 right = glm::normalize(glm::cross(fwd, up));
+  std::vector<StepRayEnd> cast;
+  for (int py = 0; py < rays; ++py)
+  {
+    for (int px = 0; px < rays; ++px)
+    {
+      const float sx = (2.0f * (px + 0.5f) / rays - 1.0f) * std::tan(half);
+      const float sy = (2.0f * (py + 0.5f) / rays - 1.0f) * std::tan(half);
+      const glm::vec3 dw = glm::normalize(fwd + sx * right + sy * up);
+      float t0, t1;
+      if (!slab(eye, dw, glm::vec3(0.0f), ext, t0, t1))
+      {
+        continue;
+      }
+      Ray r;
+      r.origin = (eye + t0 * dw) / spacing;
+      r.direction = dw * sd / spacing;
+      const float last = std::floor((t1 - t0) / sd);
+      cast.push_back({ r, last, rayEnd(vol.view, shown, r, last) });
+    }
+  }
+  return cast;
+}
+
+/// One volume's rows: per region size, the skipper as the mapper builds it
+/// and the shader's loop counted over `cast`.
+void printSizes(const std::string& name, const test::OwnedVolume& vol,
+  const std::vector<std::pair<double, double>>& points, const std::vector<StepRayEnd>& cast,
+  double endMs, const Options& o)
+{
+  const double lo = vol.scalarMin, hi = vol.scalarMax;
+  const double scale = double(o.window) * o.window / (double(o.rays) * o.rays);
+  for (int size : o.sizes)
+  {
+    const auto t0 = std::chrono::steady_clock::now();
+    const bool tight = tightBoxesApply(vol.view.dims, size);
+    RegionGridConfig gc;
+    gc.regionSize = glm::ivec3(tight ? size / 2 : size);
+    EmptySpaceSkipper skip;
+    skip.setRegionGrid(RegionGrid::build(vol.view, gc));
+    ActivityParams params;
+    params.transfers.push_back({ 0, conservativeTable(points, true, lo, hi, 1024) });
+    ClusteringConfig cc;
+    cc.blockFactor = tight ? 2 : 1;
+    skip.update(params, cc);
+    SkipLoopConfig loop;
+    loop.inLoopRequery = o.requery;
+    SkipCounts total;
+    for (const StepRayEnd& r : cast)
+    {
+      total += walkLikeTheShader(skip.bvh(), r.ray, r.last, r.end, loop);
+    }
+    const double ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    const double S = total.samples * scale, N = total.nodes * scale;
+    std::printf("| %s | %d | %d | %zu | %.0f | %.0f | %.0f | %.0f | %.1f | %.1f (+%.1f ray ends) |\n",
+      name.c_str(), size, tight ? 1 : 0, skip.boxes().size(), S, N, total.intervals * scale,
+      total.queries * scale, o.coefS * S / 1e6 + o.coefN * N / 1e6, ms, endMs);
+    std::fflush(stdout);
+  }
+}
+
+} // namespace
+
+int main(int argc, char** argv)
+{
+  Options o;
+  if (!parseOptions(argc, argv, o))
+  {
+    return 2;
+  }
   std::printf("# CPU counts of the skipping loop, first view, %dx%d rays scaled to %d^2; "
               "in-loop requery %d; cost = %.2f ms/M samples + %.2f ms/M nodes\n",
-    rays, rays, window, requery ? 1 : 0, coefS, coefN);
+    o.rays, o.rays, o.window, o.requery ? 1 : 0, o.coefS, o.coefN);
   std::printf("| volume | region | tight | boxes | samples | nodes | intervals | queries | "
               "model ms | estimate ms (CPU) |\n|---|---|---|---|---|---|---|---|---|---|\n");
-  for (const std::string& name : names)
+  for (const std::string& name : o.names)
   {
     const auto spec = kSpecs.find(name);
     if (spec == kSpecs.end())
@@ -155,76 +253,11 @@ int main(int argc, char** argv)
     {
       v = 1.0f - std::pow(1.0f - v, sd);
     }
-
-    // The bench's first view, in world units (index * spacing), then index space.
-    const glm::vec3 d = glm::vec3(vol.view.dims - 1);
-    const glm::vec3 ext = d * spacing;
-    const glm::vec3 centre = 0.5f * ext;
-    const float radius = 0.5f * glm::length(ext);
-    const float half = glm::radians(15.0f);
-    const float dist = radius / std::sin(half);
-    const float el = glm::radians(20.0f);
-    const glm::vec3 eye = centre + dist * glm::vec3(0.0f, std::sin(el), std::cos(el));
-    const glm::vec3 fwd = glm::normalize(centre - eye);
-    const glm::vec3 up = glm::vec3(0.0f, std::cos(el), -std::sin(el));
-    const glm::vec3 right = glm::normalize(glm::cross(fwd, up));
-    struct StepRayEnd
-    {
-      Ray ray;
-      float last, end;
-    };
-    std::vector<StepRayEnd> cast;
     const auto tEnd0 = std::chrono::steady_clock::now();
-    for (int py = 0; py < rays; ++py)
-    {
-      for (int px = 0; px < rays; ++px)
-      {
-        const float sx = (2.0f * (px + 0.5f) / rays - 1.0f) * std::tan(half);
-        const float sy = (2.0f * (py + 0.5f) / rays - 1.0f) * std::tan(half);
-        const glm::vec3 dw = glm::normalize(fwd + sx * right + sy * up);
-        float t0, t1;
-        if (!slab(eye, dw, glm::vec3(0.0f), ext, t0, t1))
-        {
-          continue;
-        }
-        Ray r;
-        r.origin = (eye + t0 * dw) / spacing;
-        r.direction = dw * sd / spacing;
-        const float last = std::floor((t1 - t0) / sd);
-        cast.push_back({ r, last, rayEnd(vol.view, shown, r, last) });
-      }
-    }
+    const std::vector<StepRayEnd> cast = castRays(vol, shown, o.rays, sd);
     const double endMs =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - tEnd0).count();
-
-    for (int size : sizes)
-    {
-      const auto t0 = std::chrono::steady_clock::now();
-      const bool tight = tightBoxesApply(vol.view.dims, size);
-      RegionGridConfig gc;
-      gc.regionSize = glm::ivec3(tight ? size / 2 : size);
-      EmptySpaceSkipper skip;
-      skip.setRegionGrid(RegionGrid::build(vol.view, gc));
-      ActivityParams params;
-      params.transfers.push_back({ 0, conservativeTable(points, true, lo, hi, 1024) });
-      ClusteringConfig cc;
-      cc.blockFactor = tight ? 2 : 1;
-      skip.update(params, cc);
-      SkipLoopConfig loop;
-      loop.inLoopRequery = requery;
-      SkipCounts total;
-      for (const StepRayEnd& r : cast)
-      {
-        total += walkLikeTheShader(skip.bvh(), r.ray, r.last, r.end, loop);
-      }
-      const double ms =
-        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-      const double S = total.samples * scale, N = total.nodes * scale;
-      std::printf("| %s | %d | %d | %zu | %.0f | %.0f | %.0f | %.0f | %.1f | %.1f (+%.1f ray ends) |\n",
-        name.c_str(), size, tight ? 1 : 0, skip.boxes().size(), S, N, total.intervals * scale,
-        total.queries * scale, coefS * S / 1e6 + coefN * N / 1e6, ms, endMs);
-      std::fflush(stdout);
-    }
+    printSizes(name, vol, points, cast, endMs, o);
   }
   return 0;
 }
