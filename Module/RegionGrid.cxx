@@ -120,6 +120,33 @@ void foldRow(const T* row, std::size_t n, T* mn, T* mx, std::uint8_t* nan)
   }
 }
 
+/// Widens one region's ranges (`out`: lo, hi per component) by the folded
+/// row's entries xlo..xhi (per component, interleaved); true when one of
+/// them saw a NaN.
+template <typename T>
+bool widenRegion(const T* mn, const T* mx, const std::uint8_t* nan, int xlo, int xhi, int comps,
+  float* out)
+{
+  bool sawNaN = false;
+  for (int c = 0; c < comps; ++c)
+  {
+    T lo = lowestStart<T>(), hi = highestStart<T>();
+    for (int i = xlo; i <= xhi; ++i)
+    {
+      const std::size_t e = static_cast<std::size_t>(i) * comps + c;
+      lo = mn[e] < lo ? mn[e] : lo;
+      hi = hi < mx[e] ? mx[e] : hi;
+      sawNaN |= nan[e] != 0;
+    }
+    if (lo <= hi)
+    {
+      out[2 * c] = std::min(out[2 * c], floatDown(lo));
+      out[2 * c + 1] = std::max(out[2 * c + 1], floatUp(hi));
+    }
+  }
+  return sawNaN;
+}
+
 template <typename T>
 void accumulateTyped(const VolumeView& part, const RegionGridConfig& config, glm::ivec3 counts,
   glm::ivec3 volumeDims, std::vector<float>& ranges, std::vector<std::uint8_t>& forced,
@@ -183,33 +210,16 @@ void accumulateTyped(const VolumeView& part, const RegionGridConfig& config, glm
       {
         int xlo, xhi;
         window(0, rx, xlo, xhi);
-        if (xlo > xhi)
+        if (xlo <= xhi)
         {
-          continue;
-        }
-        const std::size_t region =
-          (static_cast<std::size_t>(rz) * counts.y + ry) * counts.x + rx;
-        bool sawNaN = false;
-        for (int c = 0; c < comps; ++c)
-        {
-          T lo = lowestStart<T>(), hi = highestStart<T>();
-          for (int i = xlo; i <= xhi; ++i)
+          const std::size_t region =
+            (static_cast<std::size_t>(rz) * counts.y + ry) * counts.x + rx;
+          const bool sawNaN = widenRegion(mn.data(), mx.data(), nan.data(), xlo, xhi, comps,
+            &ranges[region * comps * 2]);
+          if (sawNaN && config.nanPolicy == NonFinitePolicy::MarkActive)
           {
-            const std::size_t e = static_cast<std::size_t>(i) * comps + c;
-            lo = mn[e] < lo ? mn[e] : lo;
-            hi = hi < mx[e] ? mx[e] : hi;
-            sawNaN |= nan[e] != 0;
+            forced[region] = 1;
           }
-          if (lo <= hi)
-          {
-            float* out = &ranges[(region * comps + c) * 2];
-            out[0] = std::min(out[0], floatDown(lo));
-            out[1] = std::max(out[1], floatUp(hi));
-          }
-        }
-        if (sawNaN && config.nanPolicy == NonFinitePolicy::MarkActive)
-        {
-          forced[region] = 1;
         }
       }
     }
