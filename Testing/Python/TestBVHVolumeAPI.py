@@ -166,7 +166,7 @@ class Api(StentCase):
         text = str(m)
         for key in ("EmptySpaceSkipping", "RegionSize", "ClusteringMethod", "MaxEmptyFraction",
                     "MaxActiveFraction", "DiagnosticMode", "NumberOfActiveRegions",
-                    "LastActivityTime", "BVHUploads", "GPUMemoryBytes"):
+                    "LastActivityTime", "BVHUploads", "ClustersFromCostModel", "GPUMemoryBytes"):
             self.assertIn(key, text)
 
     def test_image_equals_stock_and_stats(self):
