@@ -80,7 +80,8 @@ if [ "$do_tests" = 1 ]; then
   # ThreadSanitizer over the tests whose threads meet: the core's thread
   # loop and the cost model's background choice (Lifecycle.Background*:
   # edits, data and settings changes and the mapper's deletion meeting a
-  # running worker). Only these targets are built (TSan and ASan do not mix).
+  # running worker; Lifecycle.CostModel*: the renderer copying the state a
+  # worker's choice left). Only these targets are built (TSan and ASan do not mix).
   log "configure + build build/tsan (gcc, thread): TestStiffCases, TestParallel"
   cmake -S "$repo" -B "$repo/build/tsan" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
     -DVTK_DIR="$VTK92_DIR" -DBVHV_DATA_DIR="$repo/data" -DPython3_EXECUTABLE="$PYTHON3_EXECUTABLE" \
@@ -91,7 +92,7 @@ if [ "$do_tests" = 1 ]; then
   export TSAN_OPTIONS="halt_on_error=1:second_deadlock_stack=1:suppressions=$repo/Testing/Sanitizers/tsan.supp"
   (cd "$repo/build/tsan" && ./Testing/Core/TestParallel) || tsan_status=1
   (cd "$repo/build/tsan" && xvfb-run -a -s "-screen 0 1280x1024x24 -noreset" \
-    ./Testing/Rendering/TestStiffCases --gtest_filter='Lifecycle.Background*:Threading.*') || tsan_status=1
+    ./Testing/Rendering/TestStiffCases --gtest_filter='Lifecycle.Background*:Lifecycle.CostModel*:Threading.*') || tsan_status=1
   unset TSAN_OPTIONS
   [ $tsan_status = 0 ] || status=1
   log "ThreadSanitizer tests: $([ $tsan_status = 0 ] && echo passed || echo FAILED)"
