@@ -134,7 +134,6 @@ bool EmptySpaceSkipper::adopt(const EmptySpaceSkipper& from, const ClusteringCon
   s.Linear = f.Linear;
   s.Build = ++this->LastBuild;
   s.Valid = true;
-  this->Counters.adoptions++;
   return true;
 }
 

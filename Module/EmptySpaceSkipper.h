@@ -32,7 +32,6 @@ struct SkipperCounters
   unsigned long long activityPasses = 0;
   unsigned long long clusterPasses = 0;
   unsigned long long bvhBuilds = 0;
-  unsigned long long adoptions = 0; ///< adopt()s that copied a state
 };
 
 struct SkipperTimings

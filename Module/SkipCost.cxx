@@ -296,8 +296,8 @@ RegionChoice RegionSizeChooser::choose(const VolumeView& view, const ActivityPar
 
 const RegionGrid* RegionSizeChooser::grid(int gridSize, int apron) const
 {
-  const auto it = this->Candidates.find(std::make_pair(gridSize, apron));
-  return it == this->Candidates.end() ? nullptr : &it->second.regionGrid();
+  const EmptySpaceSkipper* s = this->skipper(gridSize, apron);
+  return s ? &s->regionGrid() : nullptr;
 }
 
 const EmptySpaceSkipper* RegionSizeChooser::skipper(int gridSize, int apron) const

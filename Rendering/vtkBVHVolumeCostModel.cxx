@@ -303,8 +303,7 @@ const EmptySpaceSkipper* RegionSizeCost::chosenState(
   // changing) the candidates for an opacity this->Key does not name yet.
   const bool current = !this->Pending.valid() && this->Chosen > 0 && scalars &&
     this->Data == scalars && this->DataTime == scalars->GetMTime() &&
-    this->Key.size() == key.size() + this->RestKey.size() &&
-    this->Key.compare(0, key.size(), key) == 0;
+    this->Key == key + this->RestKey;
   return current ? this->Chooser.skipper(gridSize, apron) : nullptr;
 }
 

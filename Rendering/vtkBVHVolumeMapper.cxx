@@ -311,7 +311,7 @@ bool vtkBVHVolumeMapper::UpdateRegionGrid(
 
 //------------------------------------------------------------------------------
 void vtkBVHVolumeMapper::UpdateClusters(
-  vtkVolume* vol, bool tight, std::string key, bvhv::ActivityParams& params)
+  vtkVolume* vol, bool tight, const std::string& key, bvhv::ActivityParams& params)
 {
   vtkInternals& in = *this->Internals;
   vtkVolumeProperty* prop = vol->GetProperty();
@@ -321,39 +321,37 @@ void vtkBVHVolumeMapper::UpdateClusters(
   clustering.maxEmptyFraction = this->MaxEmptyFraction;
   clustering.blockFactor = tight ? 2 : 1;
   clustering.wrapLowFaces = in.Rectilinear; // see vtkBVHVolumeRectilinear.h
-  const std::string opacityKey = key;
-  {
-    std::ostringstream k;
-    k << key << "|c" << this->ClusteringMethod << "|e" << this->MaxEmptyFraction << "|b"
-      << clustering.blockFactor << "|w" << clustering.wrapLowFaces;
-    key = k.str();
-  }
+  std::ostringstream k;
+  k << key << "|c" << this->ClusteringMethod << "|e" << this->MaxEmptyFraction << "|b"
+    << clustering.blockFactor << "|w" << clustering.wrapLowFaces;
+  const std::string clusterKey = k.str();
   in.SelectOwner(vol);
-  // The cost model's candidate at this grid, when it was just updated with
-  // this opacity (its choice this frame, or a background one taken this
-  // frame), holds these bits, boxes and BVH already: copied, not computed.
-  const bvhv::EmptySpaceSkipper* chosen = key == in.Skipper.tag()
-    ? nullptr
-    : in.Cost.chosenState(in.GridScalars, opacityKey, in.GridRegionSize[0], in.GridApron);
-  if (chosen && in.Skipper.adopt(*chosen, clustering))
+  if (clusterKey != in.Skipper.tag())
   {
-    ++this->ClustersFromCostModel;
-    this->LastActivityTime = this->LastClusteringTime = this->LastBVHBuildTime = 0.0;
-    in.Skipper.setTag(key);
-  }
-  else if (key != in.Skipper.tag())
-  {
-    bvhv::rendering::fillOpacityTables(prop, params);
-    const auto before = in.Skipper.counters();
-    in.Skipper.update(params, clustering);
-    const auto& after = in.Skipper.counters();
-    this->ActivityPasses += after.activityPasses - before.activityPasses;
-    this->ClusteringPasses += after.clusterPasses - before.clusterPasses;
-    this->BVHBuilds += after.bvhBuilds - before.bvhBuilds;
-    this->LastActivityTime = in.Skipper.timings().activityMs;
-    this->LastClusteringTime = in.Skipper.timings().clusteringMs;
-    this->LastBVHBuildTime = in.Skipper.timings().bvhMs;
-    in.Skipper.setTag(key);
+    // The cost model's candidate at this grid, when it was just updated with
+    // this opacity (its choice this frame, or a background one taken this
+    // frame), holds these bits, boxes and BVH already: copied, not computed.
+    const bvhv::EmptySpaceSkipper* chosen =
+      in.Cost.chosenState(in.GridScalars, key, in.GridRegionSize[0], in.GridApron);
+    if (chosen && in.Skipper.adopt(*chosen, clustering))
+    {
+      ++this->ClustersFromCostModel;
+      this->LastActivityTime = this->LastClusteringTime = this->LastBVHBuildTime = 0.0;
+    }
+    else
+    {
+      bvhv::rendering::fillOpacityTables(prop, params);
+      const auto before = in.Skipper.counters();
+      in.Skipper.update(params, clustering);
+      const auto& after = in.Skipper.counters();
+      this->ActivityPasses += after.activityPasses - before.activityPasses;
+      this->ClusteringPasses += after.clusterPasses - before.clusterPasses;
+      this->BVHBuilds += after.bvhBuilds - before.bvhBuilds;
+      this->LastActivityTime = in.Skipper.timings().activityMs;
+      this->LastClusteringTime = in.Skipper.timings().clusteringMs;
+      this->LastBVHBuildTime = in.Skipper.timings().bvhMs;
+    }
+    in.Skipper.setTag(clusterKey);
   }
   const auto& grid = in.Skipper.regionGrid();
   this->NumberOfRegions = static_cast<vtkIdType>(grid.regionCount());

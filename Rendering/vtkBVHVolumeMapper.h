@@ -445,7 +445,8 @@ private:
     vtkVolume* vol, const bvhv::VolumeView& view, vtkDataArray* scalars, int size);
   /// Per TF: activity, clusters and BVH when their inputs changed (`key`
   /// and `params` from makeActivityParams; the tables are filled here).
-  void UpdateClusters(vtkVolume* vol, bool tight, std::string key, bvhv::ActivityParams& params);
+  void UpdateClusters(
+    vtkVolume* vol, bool tight, const std::string& key, bvhv::ActivityParams& params);
   /// Brings the node texture of this context up to date; false (skipping
   /// off, with a VTK error) when it cannot be created.
   bool UploadNodes(vtkRenderer* ren, vtkVolume* vol, vtkImageData* input);
