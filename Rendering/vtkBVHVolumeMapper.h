@@ -79,7 +79,9 @@ public:
     DIAGNOSTIC_MISSED_SAMPLES = 4, ///< verification: positive-opacity samples skipping would drop
     DIAGNOSTIC_WALK_ONLY = 5, ///< cost probe: every ray walks the BVH, then takes every sample
     DIAGNOSTIC_NEEDED_NODES = 6, ///< BVH nodes one query over only the marched part of the ray visits
-    DIAGNOSTIC_INTERVALS = 7 ///< intervals entered (each a jump and a re-entry into the sample loop)
+    DIAGNOSTIC_INTERVALS = 7, ///< intervals entered (each a jump and a re-entry into the sample loop)
+    DIAGNOSTIC_JUMP_ADDITIONS = 8, ///< float additions the jumps made one by one
+    DIAGNOSTIC_JUMP_RUNS = 9 ///< binade runs the jumps took (one integer addition per axis each)
   };
 
   ///@{
@@ -248,7 +250,12 @@ public:
   /// marched (to early termination or the last interval) visits: against
   /// DIAGNOSTIC_BVH_NODES, what walking the whole ray up front costs.
   /// DIAGNOSTIC_INTERVALS counts the intervals each ray entered.
-  vtkSetClampMacro(DiagnosticMode, int, DIAGNOSTIC_OFF, DIAGNOSTIC_INTERVALS);
+  /// DIAGNOSTIC_JUMP_ADDITIONS and DIAGNOSTIC_JUMP_RUNS count what the ray's
+  /// jumps to its intervals cost in the jump coding in use
+  /// (GetJumpCodingActive): the float additions made one by one (all the
+  /// steps jumped, on the coding that makes every addition) and the binade
+  /// runs taken; both 0 without ExactSamplePositions (one multiply-add).
+  vtkSetClampMacro(DiagnosticMode, int, DIAGNOSTIC_OFF, DIAGNOSTIC_JUMP_RUNS);
   vtkGetMacro(DiagnosticMode, int);
   vtkSetClampMacro(DiagnosticScale, double, 1.0, 1.0e9);
   vtkGetMacro(DiagnosticScale, double);

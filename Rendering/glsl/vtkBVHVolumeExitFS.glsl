@@ -5,7 +5,8 @@
   // would have dropped (0 everywhere = lossless; composite blending), 5 = cost
   // probe: the normal image, every sample taken after the ray's BVH walk,
   // 6 = BVH nodes one query over only the marched part of the ray visits,
-  // 7 = intervals entered.
+  // 7 = intervals entered, 8 = the float additions jumps made one by one,
+  // 9 = the binade runs jumps took.
   // BVH_DIAGNOSTIC_COUNT 0 draws a
   // heat ramp over in_bvhDiagnosticScale; 1 writes the exact count as a
   // 24-bit integer in RGB (R lowest byte), for benchmarks.
@@ -27,7 +28,9 @@
     int bvhCount = (BVH_DIAGNOSTIC == 1 || BVH_DIAGNOSTIC == 6) ? g_bvhNodesVisited
       : (BVH_DIAGNOSTIC == 2 ? g_bvhSamples
       : (BVH_DIAGNOSTIC == 3 ? g_bvhUseful
-      : (BVH_DIAGNOSTIC == 7 ? g_bvhIntervalsEntered : g_bvhMissed)));
+      : (BVH_DIAGNOSTIC == 7 ? g_bvhIntervalsEntered
+      : (BVH_DIAGNOSTIC == 8 ? g_bvhJumpAdditions
+      : (BVH_DIAGNOSTIC == 9 ? g_bvhJumpRuns : g_bvhMissed)))));
 #if BVH_DIAGNOSTIC_COUNT
     g_fragColor = vec4(float(bvhCount % 256), float((bvhCount / 256) % 256),
       float((bvhCount / 65536) % 256), 255.0) / 255.0;

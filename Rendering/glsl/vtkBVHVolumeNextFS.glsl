@@ -57,7 +57,13 @@
           if (bvhSteps >= BVH_RUN_MIN_STEPS)
           {
             bvhSteps = bvhAdvanceOneRun(g_dataPos, g_dirStep, bvhSteps);
+#if BVH_DIAGNOSTIC == 9
+            ++g_bvhJumpRuns;
+#endif
           }
+#endif
+#if BVH_DIAGNOSTIC == 8
+          g_bvhJumpAdditions += bvhSteps; // the additions below
 #endif
 #if BVH_JUMP_MODE == 2
           // `precise`: the additions happen as written, one by one.

@@ -50,6 +50,10 @@ uniform float in_bvhMargin;
 #define BVH_STACK 66
 
 int g_bvhNodesVisited = 0;
+// DIAGNOSTIC 8 and 9: the float additions the ray's jumps made one by one,
+// and the binade runs they took (vtkBVHVolumeNextFS.glsl).
+int g_bvhJumpAdditions = 0;
+int g_bvhJumpRuns = 0;
 
 uvec4 bvhTexel(int t)
 {
@@ -521,10 +525,16 @@ void bvhAdvanceExact(inout vec3 p, vec3 d, int n)
   {
     // An empty run: one ordinary addition.
     int left = bvhAdvanceOneRun(p, d, n);
+#if BVH_DIAGNOSTIC == 9
+    ++g_bvhJumpRuns;
+#endif
     if (left == n)
     {
       p += d;
       --left;
+#if BVH_DIAGNOSTIC == 8
+      ++g_bvhJumpAdditions;
+#endif
     }
     n = left;
   }

@@ -467,8 +467,11 @@ double variantRow(Bench& bench, const Loaded& l, const VariantSpec& v, vtkVolume
   const Diff diff = diffImages(r.frames, base.frames);
   const double speed = base.median / r.median;
   std::string samples, visited, needed, intervals;
+  long long jumpAdds = -1, jumpRuns = -1;
   if (counts && v.ess && !v.walk && m->GetSkippingActive())
   {
+    jumpAdds = bench.count(m, l.image, prop, vtkBVHVolumeMapper::DIAGNOSTIC_JUMP_ADDITIONS);
+    jumpRuns = bench.count(m, l.image, prop, vtkBVHVolumeMapper::DIAGNOSTIC_JUMP_RUNS);
     samples = std::to_string(bench.count(m, l.image, prop, vtkBVHVolumeMapper::DIAGNOSTIC_SAMPLES));
     visited = std::to_string(bench.count(m, l.image, prop, vtkBVHVolumeMapper::DIAGNOSTIC_BVH_NODES));
     needed = std::to_string(bench.count(m, l.image, prop, vtkBVHVolumeMapper::DIAGNOSTIC_NEEDED_NODES));
@@ -484,6 +487,13 @@ double variantRow(Bench& bench, const Loaded& l, const VariantSpec& v, vtkVolume
     m->GetLastActivityTime() + m->GetLastClusteringTime() + m->GetLastBVHBuildTime() +
       m->GetLastUploadTime());
   printNotes(m, v);
+  if (jumpAdds >= 0)
+  {
+    // What this variant's jump coding did (first view, summed): the coding
+    // that makes every addition counts the steps jumped.
+    std::printf("(%s: jump coding %d, jump additions %lld, binade runs %lld)\n", v.name.c_str(),
+      m->GetJumpCodingActive(), jumpAdds, jumpRuns);
+  }
   if (edit.ran)
   {
     printEdit(edit, v, r.times.back());

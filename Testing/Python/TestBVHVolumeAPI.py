@@ -451,8 +451,56 @@ class Api(StentCase):
         # Rays that enter no box take no interval and no sample.
         self.assertTrue(all(s == 0 for i, s in zip(pi, ps) if i == 0))
         self.assertEqual(m.DIAGNOSTIC_INTERVALS, 7)
+        self.assertEqual(m.DIAGNOSTIC_JUMP_RUNS, 9)
         m.SetDiagnosticMode(99)  # clamped to the last mode
-        self.assertEqual(m.GetDiagnosticMode(), m.DIAGNOSTIC_INTERVALS)
+        self.assertEqual(m.GetDiagnosticMode(), m.DIAGNOSTIC_JUMP_RUNS)
+
+    def test_jump_counts(self):
+        # DIAGNOSTIC_JUMP_ADDITIONS and _RUNS: what the jumps cost in each
+        # coding, for the same samples and image. Every addition
+        # (BVHV_JUMP_MODE=0) adds all the steps jumped and takes no run; the
+        # binade runs (3) make few additions and runs; the one-run coding (4)
+        # takes at most one run per jump (so at most the intervals entered
+        # on every pixel) and the rest as additions; a multiply-add
+        # (ExactSamplePositions off) neither.
+        prop = make_property(self.lo, self.hi)
+        ref = render(vtkOpenGLGPUVolumeRayCastMapper(), self.image, prop)
+
+        def counted(m, mode):
+            return pixel_counts(m, self.image, prop, mode)
+
+        adds, runs, samples = {}, {}, {}
+        for mode in ("0", "3", "4"):
+            with probe_env("BVHV_JUMP_MODE", mode):
+                m = bvhvolume.vtkBVHVolumeMapper()
+                m.SetInLoopRequery(1)
+                self.assertEqual(max_diff(render(m, self.image, prop), ref), 0, "mode %s" % mode)
+                self.assertEqual(m.GetJumpCodingActive(), int(mode))
+                adds[mode] = sum(counted(m, m.DIAGNOSTIC_JUMP_ADDITIONS))
+                pr = counted(m, m.DIAGNOSTIC_JUMP_RUNS)
+                runs[mode] = sum(pr)
+                samples[mode] = sum(counted(m, m.DIAGNOSTIC_SAMPLES))
+                if mode == "4":
+                    entered = counted(m, m.DIAGNOSTIC_INTERVALS)
+                    self.assertTrue(all(r <= i for r, i in zip(pr, entered)))
+        m = bvhvolume.vtkBVHVolumeMapper()
+        m.SetExactSamplePositions(False)
+        render(m, self.image, prop)
+        multiply = (sum(counted(m, m.DIAGNOSTIC_JUMP_ADDITIONS)),
+                    sum(counted(m, m.DIAGNOSTIC_JUMP_RUNS)))
+        print("jumps (additions, runs): every addition %s, binade runs %s, one run %s, "
+              "multiply-add %s; samples %d"
+              % ((adds["0"], runs["0"]), (adds["3"], runs["3"]), (adds["4"], runs["4"]),
+                 multiply, samples["0"]))
+        self.assertEqual(samples["3"], samples["0"])
+        self.assertEqual(samples["4"], samples["0"])
+        self.assertGreater(adds["0"], samples["0"])  # stent: more steps jumped than sampled
+        self.assertEqual(runs["0"], 0)
+        self.assertLess(adds["3"] + runs["3"], adds["0"] // 4)
+        self.assertGreater(runs["3"], 0)
+        self.assertGreater(runs["4"], 0)
+        self.assertLess(adds["4"], adds["0"])
+        self.assertEqual(multiply, (0, 0))
 
     def test_toggle_and_auto_off(self):
         prop = make_property(self.lo, self.hi)
