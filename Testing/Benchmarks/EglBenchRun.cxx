@@ -127,11 +127,33 @@ long long Bench::count(
   m->SetDiagnosticCounts(false);
   long long total = 0;
   const Image& px = r.frames.front();
+  auto at = [&](std::size_t i) { return px[i] + 256LL * px[i + 1] + 65536LL * px[i + 2]; };
   for (std::size_t i = 0; i < px.size(); i += 4)
   {
     if (px[i + 3])
     {
-      total += px[i] + 256LL * px[i + 1] + 65536LL * px[i + 2];
+      total += at(i);
+    }
+  }
+  lastTileMax = 0;
+  for (int ty = 0; ty < size; ty += 4)
+  {
+    for (int tx = 0; tx < size; tx += 8)
+    {
+      long long most = 0, lanes = 0;
+      for (int y = ty; y < std::min(ty + 4, size); ++y)
+      {
+        for (int x = tx; x < std::min(tx + 8, size); ++x)
+        {
+          const std::size_t i = 4 * (std::size_t(y) * size + x);
+          if (px[i + 3])
+          {
+            ++lanes;
+            most = std::max(most, at(i));
+          }
+        }
+      }
+      lastTileMax += lanes * most;
     }
   }
   return total;

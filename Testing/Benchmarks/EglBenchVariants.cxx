@@ -152,18 +152,24 @@ Run stockRow(Bench& bench, const Loaded& l, int views, bool counts)
   Run ref = bench.run(stock, l.image, l.prop, views, true);
   stock->ReleaseGraphicsResources(bench.window);
   std::string samples, useful;
+  double stockTiles = 0.0;
   if (counts)
   {
     vtkNew<vtkBVHVolumeMapper> off;
     off->SetEmptySpaceSkipping(false);
-    samples =
-      std::to_string(bench.count(off, l.image, l.prop, vtkBVHVolumeMapper::DIAGNOSTIC_SAMPLES));
+    const long long n = bench.count(off, l.image, l.prop, vtkBVHVolumeMapper::DIAGNOSTIC_SAMPLES);
+    samples = std::to_string(n);
+    stockTiles = n > 0 ? double(bench.lastTileMax) / n : 0.0;
     useful = std::to_string(
       bench.count(off, l.image, l.prop, vtkBVHVolumeMapper::DIAGNOSTIC_USEFUL_SAMPLES));
     off->ReleaseGraphicsResources(bench.window);
   }
   std::printf("| %s | %d | stock | %.1f | %.2f | %.2f | 1.00 | 0 | | | | | %s | | | | | %s |\n",
     l.name.c_str(), bench.size, ref.first, ref.median, ref.min, samples.c_str(), useful.c_str());
+  if (stockTiles > 0.0)
+  {
+    std::printf("(stock: 8x4 tiles at their longest ray take %.3f x the samples)\n", stockTiles);
+  }
   return ref;
 }
 
@@ -468,14 +474,21 @@ double variantRow(Bench& bench, const Loaded& l, const VariantSpec& v, vtkVolume
   const double speed = base.median / r.median;
   std::string samples, visited, needed, intervals;
   long long jumpAdds = -1, jumpRuns = -1;
+  double tiles[3] = { 0.0, 0.0, 0.0 }; // tile max / sum: samples, additions, intervals
+  auto tileRatio = [&](long long n) { return n > 0 ? double(bench.lastTileMax) / n : 0.0; };
   if (counts && v.ess && !v.walk && m->GetSkippingActive())
   {
     jumpAdds = bench.count(m, l.image, prop, vtkBVHVolumeMapper::DIAGNOSTIC_JUMP_ADDITIONS);
+    tiles[1] = tileRatio(jumpAdds);
     jumpRuns = bench.count(m, l.image, prop, vtkBVHVolumeMapper::DIAGNOSTIC_JUMP_RUNS);
-    samples = std::to_string(bench.count(m, l.image, prop, vtkBVHVolumeMapper::DIAGNOSTIC_SAMPLES));
+    const long long n = bench.count(m, l.image, prop, vtkBVHVolumeMapper::DIAGNOSTIC_SAMPLES);
+    tiles[0] = tileRatio(n);
+    samples = std::to_string(n);
     visited = std::to_string(bench.count(m, l.image, prop, vtkBVHVolumeMapper::DIAGNOSTIC_BVH_NODES));
     needed = std::to_string(bench.count(m, l.image, prop, vtkBVHVolumeMapper::DIAGNOSTIC_NEEDED_NODES));
-    intervals = std::to_string(bench.count(m, l.image, prop, vtkBVHVolumeMapper::DIAGNOSTIC_INTERVALS));
+    const long long k = bench.count(m, l.image, prop, vtkBVHVolumeMapper::DIAGNOSTIC_INTERVALS);
+    tiles[2] = tileRatio(k);
+    intervals = std::to_string(k);
   }
   std::printf("| %s | %d | %s | %.1f | %.2f | %.2f | %.2f | %d | %d | %.1f%% | %lld | %lld | %s | %s | "
               "%s | %s | %.2f | |\n",
@@ -491,8 +504,10 @@ double variantRow(Bench& bench, const Loaded& l, const VariantSpec& v, vtkVolume
   {
     // What this variant's jump coding did (first view, summed): the coding
     // that makes every addition counts the steps jumped.
-    std::printf("(%s: jump coding %d, jump additions %lld, binade runs %lld)\n", v.name.c_str(),
-      m->GetJumpCodingActive(), jumpAdds, jumpRuns);
+    std::printf("(%s: jump coding %d, jump additions %lld, binade runs %lld; 8x4 tiles at "
+                "their longest ray take %.3f x the samples, %.3f x the additions, %.3f x the "
+                "intervals)\n",
+      v.name.c_str(), m->GetJumpCodingActive(), jumpAdds, jumpRuns, tiles[0], tiles[1], tiles[2]);
   }
   if (edit.ran)
   {
