@@ -361,10 +361,12 @@ public:
   vtkGetMacro(NodeLayoutActive, int);
   /// How the last render's exact jumps were coded: 3 (default on software GL
   /// with GL_ARB_shader_bit_encoding) = jumps of 32+ steps in whole-binade
-  /// runs (Module/ExactSteps.h); 0 = one float addition per step skipped
-  /// (default on hardware GL; also when skipping or ExactSamplePositions is
-  /// off); 1, 2
-  /// = benchmark probes (BVHV_JUMP_MODE). Same samples, same image.
+  /// runs (Module/ExactSteps.h); 4 (default on hardware GL with that
+  /// extension, since 2026-12-24) = a jump of 32+ steps takes one such run,
+  /// the steps left one float addition each; 0 = one float addition per
+  /// step skipped (without the extension; also reported when skipping or
+  /// ExactSamplePositions is off); 1, 2 = benchmark probes (BVHV_JUMP_MODE).
+  /// Same samples, same image.
   vtkGetMacro(JumpCodingActive, int);
   ///@}
 

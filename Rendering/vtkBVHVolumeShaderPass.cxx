@@ -27,18 +27,22 @@ vtkStandardNewMacro(vtkBVHVolumeShaderPass);
 namespace
 {
 // How an exact jump is coded, read once per shader build. 3 = jumps of 32+
-// steps in whole-binade runs (Module/ExactSteps.h), shorter ones as 0; it
-// needs GL_ARB_shader_bit_encoding (VTK's #version 150 shaders need it for
-// floatBitsToUint). 0 = one addition per iteration, each position kept alive
-// by a compare. The default is 3 on software GL (llvmpipe, softpipe, SWR),
-// 0 on hardware GL: on an NVIDIA H100 (2026-12-21, issue 7's notes) mode 0
-// rendered the same images (max diff 0 against stock, five volumes) in less
-// time than mode 3, geometric mean of the speedups over stock 2.89x against
-// 2.38x at 2048x2048 and 2.48x against 2.15x at 1024x1024. Benchmark probe
-// BVHV_JUMP_MODE (issue 7): 0-4, where 1 = four additions per iteration,
-// 2 = four per iteration on a `precise` position (GL_ARB_gpu_shader5) and
-// 4 = at most one binade run (O(1): one integer addition per axis while
-// the jump stays inside one binade on all three), the rest by additions.
+// steps in whole-binade runs (Module/ExactSteps.h), shorter ones as 0; 4 =
+// a jump of 32+ steps takes at most one binade run (one integer addition per
+// axis for the steps that stay inside one binade on all three), the rest as
+// 0; 3 and 4 need GL_ARB_shader_bit_encoding (VTK's #version 150 shaders
+// need it for floatBitsToUint). 0 = one addition per iteration, each
+// position kept alive by a compare. The default is 3 on software GL
+// (llvmpipe, softpipe, SWR), 4 on hardware GL, 0 where the extension is
+// missing. On an NVIDIA H100 (2026-12-21, issue 7's notes) mode 0 rendered
+// the same images (max diff 0 against stock, five volumes) in less time
+// than mode 3, geometric mean of the speedups over stock 2.89x against
+// 2.38x at 2048x2048 and 2.48x against 2.15x at 1024x1024; on an NVIDIA H200
+// (2026-12-24) mode 4 was faster than mode 0 on the four sparse volumes in
+// two runs at both windows (geometric mean 1.1-1.3% at 1024x1024,
+// 2.1-2.2% at 2048x2048; lung1 2-7%), the same images. Benchmark probe
+// BVHV_JUMP_MODE (issue 7): 0-4, where 1 = four additions per iteration and
+// 2 = four per iteration on a `precise` position (GL_ARB_gpu_shader5).
 int jumpMode(bool softwareGL)
 {
   if (const char* v = std::getenv("BVHV_JUMP_MODE"))
@@ -47,7 +51,11 @@ int jumpMode(bool softwareGL)
   }
   // glew's flag for the current context (the shader is built while it is
   // current) and the mapper's answer for its renderer.
-  return GLEW_ARB_shader_bit_encoding && softwareGL ? 3 : 0;
+  if (!GLEW_ARB_shader_bit_encoding)
+  {
+    return 0;
+  }
+  return softwareGL ? 3 : 4;
 }
 // Benchmark probe BVHV_QUERY_END (issue 7): 1 (the default) ends a BVH query
 // one step past the ray's exit from the texture box; 0 at
@@ -393,7 +401,7 @@ bool vtkBVHVolumeShaderPass::PostReplaceShaderValues(std::string&, std::string&,
   // GL_ARB_shader_bit_encoding: the binade-run jumps use them, and so does
   // the rectilinear and layout-3 node reads (bounds stored as float bits),
   // whatever the jump coding. (Until 2026-12-21 the directive came only with
-  // the jumps; with additions, the hardware-GL default since then, the
+  // the jumps; with additions, the hardware-GL default from then to 2026-12-24, the
   // rectilinear shader failed to compile on an H100.)
   const bool exactJumps = this->JumpMode >= 2 && this->ExactPositions;
   std::string extensions;

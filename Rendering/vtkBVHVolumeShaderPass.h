@@ -113,7 +113,8 @@ public:
   }
 
   /// The exact-jump coding of the last built skipping shader (BVH_JUMP_MODE:
-  /// 0 additions one by one, 3 whole-binade runs; 1, 2 probes).
+  /// 0 additions one by one, 3 whole-binade runs, 4 at most one run per
+  /// jump and the rest one by one; 1, 2 probes).
   int GetJumpMode() const { return this->JumpMode; }
 
   /// True if the last built shader held every insertion point; false means

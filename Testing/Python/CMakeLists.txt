@@ -33,8 +33,8 @@ set_tests_properties(Python.Scenes PROPERTIES LABELS "python;rendering" TIMEOUT 
 # vtkRectilinearGrid inputs: skipping in the grid's coordinates against every sample taken.
 add_test(NAME Python.Rectilinear COMMAND "${Python3_EXECUTABLE}" "${CMAKE_CURRENT_SOURCE_DIR}/TestBVHVolumeRectilinear.py")
 set_tests_properties(Python.Rectilinear PROPERTIES LABELS "python;rendering" TIMEOUT 900 ENVIRONMENT "${env}")
-# The same with the defaults a GPU gets (BVHV_GL_CLASS=hardware: jumps by
-# additions, in-loop re-collect; the cost model takes no vtkRectilinearGrid), whose shader llvmpipe would not build
+# The same with the defaults a GPU gets (BVHV_GL_CLASS=hardware: one binade
+# run per jump, in-loop re-collect; the cost model takes no vtkRectilinearGrid), whose shader llvmpipe would not build
 # otherwise: on 2026-12-21 that shader failed to compile on an H100 only.
 add_test(NAME Python.Rectilinear.HardwareDefaults
   COMMAND "${Python3_EXECUTABLE}" "${CMAKE_CURRENT_SOURCE_DIR}/TestBVHVolumeRectilinear.py")

@@ -353,10 +353,10 @@ class Api(StentCase):
     def test_jump_coding(self):
         # Exact jumps in whole-binade runs are the default on software GL
         # where the context has GL_ARB_shader_bit_encoding (Mesa's llvmpipe
-        # has it), additions on hardware GL (BVHV_GL_CLASS=hardware here);
-        # BVHV_JUMP_MODE=0 makes every addition; both give the stock image
-        # and the same samples. Fast positions report 0 (no exact jump).
-        default = 0 if os.environ.get("BVHV_GL_CLASS") == "hardware" else 3
+        # has it), one run per jump on hardware GL (BVHV_GL_CLASS=hardware
+        # here); BVHV_JUMP_MODE=0 makes every addition; both give the stock
+        # image and the same samples. Fast positions report 0 (no exact jump).
+        default = 4 if os.environ.get("BVHV_GL_CLASS") == "hardware" else 3
         prop = make_property(self.lo, self.hi)
         ref = render(vtkOpenGLGPUVolumeRayCastMapper(), self.image, prop)
         samples = {}

@@ -27,13 +27,14 @@ add_test(NAME LosslessStepJumps
   COMMAND TestLossless "--gtest_filter=*cthead*:*stent*:*lung1*")
 set_tests_properties(LosslessStepJumps PROPERTIES LABELS rendering TIMEOUT 900
   ENVIRONMENT "BVHV_JUMP_MODE=0;BVHV_LOSSLESS_BOUND=0")
-# The probe BVHV_JUMP_MODE=4 (one binade run per jump, the rest by additions;
-# for a GPU timing, issue 7's notes 2026-12-23), held to max diff 0 as well.
+# BVHV_JUMP_MODE=4 (one binade run per jump, the rest by additions; the
+# hardware-GL default since 2026-12-24, issue 7's notes), held to max diff 0
+# here on software GL too.
 add_test(NAME LosslessOneRunJumps
   COMMAND TestLossless "--gtest_filter=*cthead*:*stent*:*lung1*")
 set_tests_properties(LosslessOneRunJumps PROPERTIES LABELS rendering TIMEOUT 900
   ENVIRONMENT "BVHV_JUMP_MODE=4;BVHV_LOSSLESS_BOUND=0")
-# Every default a GPU gets (BVHV_GL_CLASS=hardware: jumps by additions,
+# Every default a GPU gets (BVHV_GL_CLASS=hardware: one binade run per jump,
 # in-loop re-collect, the region size by the cost model), held to max diff 0, on three volumes.
 add_test(NAME LosslessHardwareDefaults
   COMMAND TestLossless "--gtest_filter=*cthead*:*stent*:*frog*")

@@ -45,8 +45,8 @@ bvhv_pv_test(bvhv_pv_compare_volume 300
   ${BVHV_PVPYTHON} ${_py}/TestCompareVolume.py --plugin ${_plugin} ${_common}
   --out ${_out}/compare)
 
-# The same with the defaults a GPU gets (BVHV_GL_CLASS=hardware: jumps by
-# additions, in-loop re-collect, the cost model; Testing/Rendering's LosslessHardwareDefaults).
+# The same with the defaults a GPU gets (BVHV_GL_CLASS=hardware: one binade
+# run per jump, in-loop re-collect, the cost model; Testing/Rendering's LosslessHardwareDefaults).
 bvhv_pv_test(bvhv_pv_compare_volume_hardware_defaults 300
   ${BVHV_PVPYTHON} ${_py}/TestCompareVolume.py --plugin ${_plugin} ${_common}
   --out ${_out}/compare_hw)
@@ -59,7 +59,7 @@ bvhv_pv_test(bvhv_pv_vector_modes 300
   --out ${_out}/vector)
 
 # The next four, each also with the defaults a GPU gets (suffix
-# _hardware_defaults, BVHV_GL_CLASS=hardware: jumps by additions, in-loop
+# _hardware_defaults, BVHV_GL_CLASS=hardware: one binade run per jump, in-loop
 # re-collect, the region size by the cost model).
 foreach(_hw "" _hardware_defaults)
   # Transfer-function and setting edits from Python.
