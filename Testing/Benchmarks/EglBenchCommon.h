@@ -134,10 +134,11 @@ struct Bench
   /// Sum over pixels of a diagnostic count (exact 24-bit integer in RGB), first view.
   long long count(vtkBVHVolumeMapper* m, vtkDataSet* data, vtkVolumeProperty* prop, int mode);
   /// The last count() as a SIMD group would pay it if each of its lanes ran
-  /// the counted work in one loop: the sum over 8x4-pixel tiles (32 lanes,
-  /// NVIDIA's fragment warp, assumed) of the tile's drawn pixels times its
-  /// largest count. Against the sum, how much the lanes' counts differ.
-  long long lastTileMax = 0;
+  /// the counted work in one loop (the sum over 8x4-pixel tiles, 32 lanes,
+  /// NVIDIA's fragment warp, assumed, of the tile's drawn pixels times its
+  /// largest count), over the count itself: how much the lanes' counts
+  /// differ (1 = not at all; 0 when the count is 0).
+  double lastTileRatio = 0.0;
 };
 
 /// |RGBA byte difference| over every frame: the largest, and how many pixels

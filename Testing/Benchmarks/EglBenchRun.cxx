@@ -135,7 +135,7 @@ long long Bench::count(
       total += at(i);
     }
   }
-  lastTileMax = 0;
+  long long tileMax = 0;
   for (int ty = 0; ty < size; ty += 4)
   {
     for (int tx = 0; tx < size; tx += 8)
@@ -153,9 +153,10 @@ long long Bench::count(
           }
         }
       }
-      lastTileMax += lanes * most;
+      tileMax += lanes * most;
     }
   }
+  lastTileRatio = total > 0 ? double(tileMax) / total : 0.0;
   return total;
 }
 

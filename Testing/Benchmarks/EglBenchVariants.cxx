@@ -159,7 +159,7 @@ Run stockRow(Bench& bench, const Loaded& l, int views, bool counts)
     off->SetEmptySpaceSkipping(false);
     const long long n = bench.count(off, l.image, l.prop, vtkBVHVolumeMapper::DIAGNOSTIC_SAMPLES);
     samples = std::to_string(n);
-    stockTiles = n > 0 ? double(bench.lastTileMax) / n : 0.0;
+    stockTiles = bench.lastTileRatio;
     useful = std::to_string(
       bench.count(off, l.image, l.prop, vtkBVHVolumeMapper::DIAGNOSTIC_USEFUL_SAMPLES));
     off->ReleaseGraphicsResources(bench.window);
@@ -475,19 +475,18 @@ double variantRow(Bench& bench, const Loaded& l, const VariantSpec& v, vtkVolume
   std::string samples, visited, needed, intervals;
   long long jumpAdds = -1, jumpRuns = -1;
   double tiles[3] = { 0.0, 0.0, 0.0 }; // tile max / sum: samples, additions, intervals
-  auto tileRatio = [&](long long n) { return n > 0 ? double(bench.lastTileMax) / n : 0.0; };
   if (counts && v.ess && !v.walk && m->GetSkippingActive())
   {
     jumpAdds = bench.count(m, l.image, prop, vtkBVHVolumeMapper::DIAGNOSTIC_JUMP_ADDITIONS);
-    tiles[1] = tileRatio(jumpAdds);
+    tiles[1] = bench.lastTileRatio;
     jumpRuns = bench.count(m, l.image, prop, vtkBVHVolumeMapper::DIAGNOSTIC_JUMP_RUNS);
     const long long n = bench.count(m, l.image, prop, vtkBVHVolumeMapper::DIAGNOSTIC_SAMPLES);
-    tiles[0] = tileRatio(n);
+    tiles[0] = bench.lastTileRatio;
     samples = std::to_string(n);
     visited = std::to_string(bench.count(m, l.image, prop, vtkBVHVolumeMapper::DIAGNOSTIC_BVH_NODES));
     needed = std::to_string(bench.count(m, l.image, prop, vtkBVHVolumeMapper::DIAGNOSTIC_NEEDED_NODES));
     const long long k = bench.count(m, l.image, prop, vtkBVHVolumeMapper::DIAGNOSTIC_INTERVALS);
-    tiles[2] = tileRatio(k);
+    tiles[2] = bench.lastTileRatio;
     intervals = std::to_string(k);
   }
   std::printf("| %s | %d | %s | %.1f | %.2f | %.2f | %.2f | %d | %d | %.1f%% | %lld | %lld | %s | %s | "
