@@ -278,9 +278,10 @@ public:
   /// steps take the additions in whole-binade runs, one integer addition on
   /// the position's bits per run (Module/ExactSteps.h; needs
   /// GL_ARB_shader_bit_encoding, else every addition is made); on hardware
-  /// GL every addition is made, which an H100 ran faster (issue 7's notes,
-  /// 2026-12-21). Off: one multiply-add per jump, images equal up to float
-  /// rounding of the sample positions.
+  /// GL a jump of 32+ steps takes one such run and the rest by additions
+  /// (since 2026-12-24; every addition before, which an H100 ran faster
+  /// than the runs: issue 7's notes). Off: one multiply-add per jump, images
+  /// equal up to float rounding of the sample positions.
   vtkSetMacro(ExactSamplePositions, bool);
   vtkGetMacro(ExactSamplePositions, bool);
   vtkBooleanMacro(ExactSamplePositions, bool);
