@@ -180,12 +180,20 @@
           <Entry value="1" text="BVH Nodes Visited" />
           <Entry value="2" text="Samples Taken" />
           <Entry value="3" text="Useful Samples" />
+          <Entry value="4" text="Missed Samples (Verification)" />
+          <Entry value="7" text="Intervals Entered" />
         </EnumerationDomain>
         <Documentation>
           Instead of the rendering, show per pixel the BVH nodes visited, the
           samples taken, or the samples that read a positive opacity
           (composite only), black (0) to white (Diagnostic Scale). With
-          skipping off it shows the stock ray caster's samples.
+          skipping off it shows the stock ray caster's samples. Missed
+          Samples verifies the view on this GPU: every sample is taken and
+          the image counts the positive-opacity samples that skipping would
+          have dropped (composite only): all black means the skipping is
+          lossless here (a Diagnostic Scale of 1 shows any one of them
+          white). Intervals Entered: the box intervals each ray entered
+          (each one a jump).
         </Documentation>
       </IntVectorProperty>
       <DoubleVectorProperty name="DiagnosticScale"

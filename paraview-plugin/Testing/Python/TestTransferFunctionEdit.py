@@ -6,7 +6,8 @@ equals 'Volume' with the same edit; an edit that keeps the zero set of the
 opacity (peak 0.8 -> 0.5) and a colour-only edit change the image but
 re-cluster nothing; RegionSize and ClusteringMethod edits show up in the
 statistics and keep the image; IntervalsPerQuery keeps the image;
-DiagnosticMode replaces it and back; EmptySpaceSkipping off keeps it.
+DiagnosticMode replaces it and back (the Missed Samples verification all
+black); EmptySpaceSkipping off keeps it.
 """
 import os
 
@@ -142,6 +143,26 @@ img9, _ = render()
 mx, _, frac = T.diff(img9, ref4)
 c.check(mx > 10, "DiagnosticMode takes effect: the heat map differs from the rendering (max |diff| %d)"
         % mx)
+# The verification image: every sample taken, the positive-opacity ones
+# skipping would drop counted; with scale 1 any one of them is white, on the
+# black background nothing else is drawn. The samples image of the same
+# scale shows that the diagnostic draws at all.
+display.DiagnosticScale = 1.0
+display.DiagnosticMode = "Samples Taken"
+imgS, _ = render()
+display.DiagnosticMode = "Missed Samples (Verification)"
+imgM, _ = render()
+display.DiagnosticMode = "Intervals Entered"
+imgI, _ = render()
+print("diagnostics, scale 1: samples %.1f%%, missed %.4f%%, intervals %.1f%% of pixels non-black"
+      % (100 * T.nonblack(imgS), 100 * T.nonblack(imgM), 100 * T.nonblack(imgI)))
+c.check(T.nonblack(imgS) > 0.05, "Samples Taken draws the rays (%.1f%% non-black)"
+        % (100 * T.nonblack(imgS)))
+c.check(T.nonblack(imgM) == 0.0, "Missed Samples is all black: no positive-opacity sample skipped"
+        " (%.4f%% non-black)" % (100 * T.nonblack(imgM)))
+c.check(T.nonblack(imgI) > 0.05, "Intervals Entered draws the rays that entered an interval"
+        " (%.1f%% non-black)" % (100 * T.nonblack(imgI)))
+display.DiagnosticScale = 64.0
 display.DiagnosticMode = "Off"
 img10, _ = render()
 c.image_equal("DiagnosticMode back to Off vs Volume", img10, ref4)
