@@ -48,6 +48,11 @@ bool g_bvhNeedNext = false;
 // the loop that takes the next intervals within VTK's sample loop.
 bool g_bvhEnd = false;
 #define BVH_END_RAY { g_bvhEnd = true; break; }
+// The probe BVH_JUMP_MODE 5: the additions the jump to the current interval
+// still owes; while positive, each pass of VTK's sample loop makes one
+// binade run of them (one addition when the run is empty) and takes no
+// sample (vtkBVHVolumeShaderPass.cxx).
+int g_bvhJumpLeft = 0;
 #else
 #define BVH_END_RAY break
 #endif
@@ -70,6 +75,14 @@ float bvhStepsToExit(vec3 pos)
   vec3 face = mix(in_texMin[0], in_texMax[0], greaterThan(g_dirStep, vec3(0.0)));
   vec3 t = mix(vec3(3.0e38), (face - pos) / mix(vec3(1.0), g_dirStep, moving), moving);
   return max(0.0, min(t.x, min(t.y, t.z)));
+}
+
+// The stock loop stops when the position leaves the texture box in the
+// ray's direction of travel.
+bool bvhPastBox(vec3 pos)
+{
+  return any(greaterThan(max(g_dirStep, vec3(0.0)) * (pos - in_texMax[0]), vec3(0.0))) ||
+    any(greaterThan(min(g_dirStep, vec3(0.0)) * (pos - in_texMin[0]), vec3(0.0)));
 }
 
 // Collects the intervals ahead of the sample at step `t0` (position `pos`),

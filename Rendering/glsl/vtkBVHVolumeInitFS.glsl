@@ -7,6 +7,7 @@
   g_bvhMore = false;
 #if BVH_NEXT_IN_LOOP
   g_bvhEnd = false;
+  g_bvhJumpLeft = 0;
 #endif
 #if BVH_DIAGNOSTIC == 6
   g_bvhStartPos = g_dataPos;

@@ -61,6 +61,32 @@
             ++g_bvhJumpRuns;
 #endif
           }
+#elif BVH_JUMP_MODE == 5
+          // The probe (with BVH_NEXT_IN_LOOP only): one run now, whatever the
+          // jump's length (one addition when the run is empty); what is left
+          // takes one run or addition per pass of VTK's loop, in passes that
+          // take no sample (vtkBVHVolumeShaderPass.cxx), so no lane makes
+          // its group wait for a long run of additions.
+          {
+            // An interval with no sample in it (ceil(start) > floor(end))
+            // brings the loop here again before the last jump is done: the
+            // new jump adds to what that one still owes.
+            bvhSteps += g_bvhJumpLeft;
+            int bvhLeft = bvhAdvanceOneRun(g_dataPos, g_dirStep, bvhSteps);
+#if BVH_DIAGNOSTIC == 9
+            ++g_bvhJumpRuns;
+#endif
+            if (bvhLeft == bvhSteps)
+            {
+              g_dataPos += g_dirStep;
+              --bvhLeft;
+#if BVH_DIAGNOSTIC == 8
+              ++g_bvhJumpAdditions;
+#endif
+            }
+            g_bvhJumpLeft = bvhLeft;
+            bvhSteps = 0;
+          }
 #endif
 #if BVH_DIAGNOSTIC == 8
           g_bvhJumpAdditions += bvhSteps; // the additions below
@@ -110,7 +136,10 @@
           g_bvhJumped = true;
 #endif
           // The stock loop stops after the sample at T when T >= g_terminatePointMax,
-          // and when the position leaves the texture box in the ray's direction.
+          // and when the position leaves the texture box in the ray's direction
+          // (with a part of the jump still owed, BVH_JUMP_MODE 5, a position
+          // past the box means the jump's end is past it too; the shader pass
+          // tests again where the jump is done).
           if (g_currentT - 1.0 >= g_terminatePointMax ||
             any(greaterThan(max(g_dirStep, vec3(0.0)) * (g_dataPos - in_texMax[0]), vec3(0.0))) ||
             any(greaterThan(min(g_dirStep, vec3(0.0)) * (g_dataPos - in_texMin[0]), vec3(0.0))))

@@ -445,7 +445,7 @@ int bvhMergeLeaves(float gap)
   return n + 1;
 }
 
-#if (BVH_JUMP_MODE == 3 || BVH_JUMP_MODE == 4) && BVH_EXACT_POSITIONS
+#if (BVH_JUMP_MODE >= 3 && BVH_JUMP_MODE <= 5) && BVH_EXACT_POSITIONS
 // n additions p += d in O(binades crossed), bit for bit (GL_ARB_shader_bit_encoding):
 // Module/ExactSteps.cxx binadeRun and advanceExact, the same rules, here
 // branch-free over the three components (see the comment there). While p stays inside one binade every addition adds the

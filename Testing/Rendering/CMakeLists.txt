@@ -34,6 +34,13 @@ add_test(NAME LosslessOneRunJumps
   COMMAND TestLossless "--gtest_filter=*cthead*:*stent*:*lung1*")
 set_tests_properties(LosslessOneRunJumps PROPERTIES LABELS rendering TIMEOUT 900
   ENVIRONMENT "BVHV_JUMP_MODE=4;BVHV_LOSSLESS_BOUND=0")
+# The probes BVHV_NEXT_IN_LOOP=1 (the jump to the next interval inside VTK's
+# sample loop) with BVHV_JUMP_MODE=5 (that jump spread over the loop's
+# passes, one binade run each), held to max diff 0 on three volumes.
+add_test(NAME LosslessSpreadJumps
+  COMMAND TestLossless "--gtest_filter=*cthead*:*stent*:*lung1*")
+set_tests_properties(LosslessSpreadJumps PROPERTIES LABELS rendering TIMEOUT 900
+  ENVIRONMENT "BVHV_NEXT_IN_LOOP=1;BVHV_JUMP_MODE=5;BVHV_LOSSLESS_BOUND=0")
 # Every default a GPU gets (BVHV_GL_CLASS=hardware: one binade run per jump,
 # in-loop re-collect, the region size by the cost model), held to max diff 0, on three volumes.
 add_test(NAME LosslessHardwareDefaults
