@@ -10,7 +10,9 @@
 // sample), empty (an all-transparent TF; its speedup is against the stock
 // mapper on the same TF: the fixed cost of a frame), jN (BVHV_JUMP_MODE=N:
 // how exact jumps are coded, see vtkBVHVolumeShaderPass.cxx; j4, since
-// 2026-12-23: one binade run at most per jump, the rest by additions), nN
+// 2026-12-23: one binade run at most per jump, the rest by additions, the
+// hardware default since 2026-12-24; j5 with il: one run per pass of VTK's
+// loop, the passes that owe a part of the jump taking no sample), nN
 // (BVHV_NODE_LAYOUT=N: 1 = one-texel nodes, 2 = one-texel nodes and the
 // successor prefetch, 3 = two texels of bounds widened on the CPU, see
 // vtkBVHVolumeQueryFS.glsl), vo (BVHV_VIEW_ORDER=1:
