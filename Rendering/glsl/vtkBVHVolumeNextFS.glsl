@@ -20,6 +20,13 @@
 #if BVH_INLOOP_REQUERY
       if (g_bvhNext >= g_bvhIntervals && g_bvhMore)
       {
+#if BVH_JUMP_MODE == 5 && BVH_EXACT_POSITIONS
+        // The walk starts from the position of step g_currentT: a jump that
+        // still owes additions (an interval with no sample in it brought the
+        // loop back here) makes them now.
+        bvhAdvanceExact(g_dataPos, g_dirStep, g_bvhJumpLeft);
+        g_bvhJumpLeft = 0;
+#endif
         bvhCollect(g_dataPos, g_currentT);
       }
 #endif

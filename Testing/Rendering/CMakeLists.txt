@@ -41,6 +41,13 @@ add_test(NAME LosslessSpreadJumps
   COMMAND TestLossless "--gtest_filter=*cthead*:*stent*:*lung1*")
 set_tests_properties(LosslessSpreadJumps PROPERTIES LABELS rendering TIMEOUT 900
   ENVIRONMENT "BVHV_NEXT_IN_LOOP=1;BVHV_JUMP_MODE=5;BVHV_LOSSLESS_BOUND=0")
+# The same with the in-loop re-collect and two intervals per walk: a walk
+# that starts while a jump still owes additions (it failed on all three
+# before the owed additions were made first, vtkBVHVolumeNextFS.glsl).
+add_test(NAME LosslessSpreadJumpsRequery
+  COMMAND TestLossless "--gtest_filter=*cthead*:*stent*:*lung1*")
+set_tests_properties(LosslessSpreadJumpsRequery PROPERTIES LABELS rendering TIMEOUT 900
+  ENVIRONMENT "BVHV_NEXT_IN_LOOP=1;BVHV_JUMP_MODE=5;BVHV_LOSSLESS_BOUND=0;BVHV_TEST_REQUERY=1;BVHV_TEST_INTERVALS=2")
 # Every default a GPU gets (BVHV_GL_CLASS=hardware: one binade run per jump,
 # in-loop re-collect, the region size by the cost model), held to max diff 0, on three volumes.
 add_test(NAME LosslessHardwareDefaults
