@@ -483,15 +483,34 @@ class Api(StentCase):
                 if mode == "4":
                     entered = counted(m, m.DIAGNOSTIC_INTERVALS)
                     self.assertTrue(all(r <= i for r, i in zip(pr, entered)))
+        # The probe j5 (with the next interval inside VTK's loop): one run
+        # per pass, the same samples and image, fewer additions than j4 for
+        # more runs; without BVHV_NEXT_IN_LOOP it is j4.
+        with probe_env("BVHV_JUMP_MODE", "5"):
+            m = bvhvolume.vtkBVHVolumeMapper()
+            m.SetInLoopRequery(1)
+            render(m, self.image, prop)
+            self.assertEqual(m.GetJumpCodingActive(), 4)
+            with probe_env("BVHV_NEXT_IN_LOOP", "1"):
+                m = bvhvolume.vtkBVHVolumeMapper()
+                m.SetInLoopRequery(1)
+                self.assertEqual(max_diff(render(m, self.image, prop), ref), 0, "mode 5")
+                self.assertEqual(m.GetJumpCodingActive(), 5)
+                adds["5"] = sum(counted(m, m.DIAGNOSTIC_JUMP_ADDITIONS))
+                runs["5"] = sum(counted(m, m.DIAGNOSTIC_JUMP_RUNS))
+                samples["5"] = sum(counted(m, m.DIAGNOSTIC_SAMPLES))
+        self.assertEqual(samples["5"], samples["0"])
+        self.assertLess(adds["5"], adds["4"])
+        self.assertGreater(runs["5"], runs["4"])
         m = bvhvolume.vtkBVHVolumeMapper()
         m.SetExactSamplePositions(False)
         render(m, self.image, prop)
         multiply = (sum(counted(m, m.DIAGNOSTIC_JUMP_ADDITIONS)),
                     sum(counted(m, m.DIAGNOSTIC_JUMP_RUNS)))
         print("jumps (additions, runs): every addition %s, binade runs %s, one run %s, "
-              "multiply-add %s; samples %d"
+              "spread (in the loop) %s, multiply-add %s; samples %d"
               % ((adds["0"], runs["0"]), (adds["3"], runs["3"]), (adds["4"], runs["4"]),
-                 multiply, samples["0"]))
+                 (adds["5"], runs["5"]), multiply, samples["0"]))
         self.assertEqual(samples["3"], samples["0"])
         self.assertEqual(samples["4"], samples["0"])
         self.assertGreater(adds["0"], samples["0"])  # stent: more steps jumped than sampled
