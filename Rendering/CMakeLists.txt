@@ -34,6 +34,7 @@ set(shader_files
   glsl/vtkBVHVolumeInitFS.glsl
   glsl/vtkBVHVolumeStepFS.glsl
   glsl/vtkBVHVolumeNextFS.glsl
+  glsl/vtkBVHVolumeOwedFS.glsl
   glsl/vtkBVHVolumeExitFS.glsl
   glsl/vtkBVHVolumeLatticeFS.glsl
   glsl/vtkBVHVolumeRectilinearFS.glsl)

@@ -16,6 +16,7 @@
 #include "vtkBVHVolumeRectilinearFS.h"
 #include "vtkBVHVolumeNextFS.h"
 #include "vtkBVHVolumeQueryFS.h"
+#include "vtkBVHVolumeOwedFS.h"
 #include "vtkBVHVolumeStepFS.h"
 
 #include <algorithm>
@@ -41,7 +42,7 @@ namespace
 // (2026-12-24) mode 4 was faster than mode 0 on the four sparse volumes in
 // two runs at both windows (geometric mean 1.1-1.3% at 1024x1024,
 // 2.1-2.2% at 2048x2048; lung1 2-7%), the same images. Benchmark probe
-// BVHV_JUMP_MODE (issue 7): 0-4, where 1 = four additions per iteration and
+// BVHV_JUMP_MODE (issue 7): 0-5, where 1 = four additions per iteration and
 // 2 = four per iteration on a `precise` position (GL_ARB_gpu_shader5), and
 // 5 (with BVHV_NEXT_IN_LOOP=1; mode 4 without it) = one run per pass of VTK's
 // sample loop, the passes that still owe a part of the jump taking no sample.
@@ -363,24 +364,12 @@ bool vtkBVHVolumeShaderPass::PreReplaceShaderValues(std::string&, std::string&,
         // takes an interval or ends the skipping, whose BVH_END_RAY leaves
         // it with g_bvhEnd set, as in the outer loop). The `if` keeps a
         // sample inside its interval at one comparison.
-        // With BVH_JUMP_MODE 5, a jump that still owes additions makes one
-        // run of them (one addition if the run is empty) per pass, and the
-        // pass ends there (`continue`: no sample, and none of VTK's advance
-        // and termination code, which the jump has done); the pass that
-        // completes it tests the box exit the jump deferred, then samples.
-        ? std::string("#if BVH_JUMP_MODE == 5 && BVH_EXACT_POSITIONS\n"
-                      "    if (g_bvhJumpLeft > 0)\n    {\n"
-                      "      int bvhLeft = bvhAdvanceOneRun(g_dataPos, g_dirStep, g_bvhJumpLeft);\n"
-                      "#if BVH_DIAGNOSTIC == 9\n      ++g_bvhJumpRuns;\n#endif\n"
-                      "      if (bvhLeft == g_bvhJumpLeft)\n      {\n"
-                      "        g_dataPos += g_dirStep;\n        --bvhLeft;\n"
-                      "#if BVH_DIAGNOSTIC == 8\n        ++g_bvhJumpAdditions;\n#endif\n"
-                      "      }\n      g_bvhJumpLeft = bvhLeft;\n"
-                      "      if (bvhLeft > 0)\n      {\n        continue;\n      }\n"
-                      "      if (bvhPastBox(g_dataPos))\n      {\n        g_bvhEnd = true;\n        break;\n      }\n"
-                      "    }\n#endif\n"
-                      "    if (g_currentT > g_bvhLastT)\n    {\n"
-                      "      while (g_currentT > g_bvhLastT)\n      {\n") +
+        // With BVH_JUMP_MODE 5, the passes that still owe a part of a jump
+        // make it first (vtkBVHVolumeOwedFS), and a pass that starts one
+        // ends after it.
+        ? std::string(vtkBVHVolumeOwedFS) +
+            "\n    if (g_currentT > g_bvhLastT)\n    {\n"
+            "      while (g_currentT > g_bvhLastT)\n      {\n" +
             vtkBVHVolumeNextFS + "\n      }\n      if (g_bvhEnd)\n      {\n        break;\n      }\n" +
             "#if BVH_JUMP_MODE == 5 && BVH_EXACT_POSITIONS\n      if (g_bvhJumpLeft > 0)\n      {\n        continue;\n      }\n#endif\n" +
             "    }\n" + vtkBVHVolumeStepFS
