@@ -78,20 +78,7 @@
             // An interval with no sample in it (ceil(start) > floor(end))
             // brings the loop here again before the last jump is done: the
             // new jump adds to what that one still owes.
-            bvhSteps += g_bvhJumpLeft;
-            int bvhLeft = bvhAdvanceOneRun(g_dataPos, g_dirStep, bvhSteps);
-#if BVH_DIAGNOSTIC == 9
-            ++g_bvhJumpRuns;
-#endif
-            if (bvhLeft == bvhSteps)
-            {
-              g_dataPos += g_dirStep;
-              --bvhLeft;
-#if BVH_DIAGNOSTIC == 8
-              ++g_bvhJumpAdditions;
-#endif
-            }
-            g_bvhJumpLeft = bvhLeft;
+            g_bvhJumpLeft = bvhAdvanceRunOrAdd(g_dataPos, g_dirStep, bvhSteps + g_bvhJumpLeft);
             bvhSteps = 0;
           }
 #endif
@@ -147,9 +134,7 @@
           // (with a part of the jump still owed, BVH_JUMP_MODE 5, a position
           // past the box means the jump's end is past it too; the shader pass
           // tests again where the jump is done).
-          if (g_currentT - 1.0 >= g_terminatePointMax ||
-            any(greaterThan(max(g_dirStep, vec3(0.0)) * (g_dataPos - in_texMax[0]), vec3(0.0))) ||
-            any(greaterThan(min(g_dirStep, vec3(0.0)) * (g_dataPos - in_texMin[0]), vec3(0.0))))
+          if (g_currentT - 1.0 >= g_terminatePointMax || bvhPastBox(g_dataPos))
           {
             BVH_END_RAY;
           }

@@ -7,20 +7,8 @@
 #if BVH_JUMP_MODE == 5 && BVH_EXACT_POSITIONS
     if (g_bvhJumpLeft > 0)
     {
-      int bvhLeft = bvhAdvanceOneRun(g_dataPos, g_dirStep, g_bvhJumpLeft);
-#if BVH_DIAGNOSTIC == 9
-      ++g_bvhJumpRuns;
-#endif
-      if (bvhLeft == g_bvhJumpLeft)
-      {
-        g_dataPos += g_dirStep;
-        --bvhLeft;
-#if BVH_DIAGNOSTIC == 8
-        ++g_bvhJumpAdditions;
-#endif
-      }
-      g_bvhJumpLeft = bvhLeft;
-      if (bvhLeft > 0)
+      g_bvhJumpLeft = bvhAdvanceRunOrAdd(g_dataPos, g_dirStep, g_bvhJumpLeft);
+      if (g_bvhJumpLeft > 0)
       {
         continue;
       }

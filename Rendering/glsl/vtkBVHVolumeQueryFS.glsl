@@ -519,24 +519,31 @@ int bvhAdvanceOneRun(inout vec3 p, vec3 d, int n)
   return n - int(k);
 }
 
+// One run, or one ordinary addition where the run is empty (n > 0): the
+// additions left, fewer than n. bvhAdvanceExact repeats it to the end;
+// the probe BVH_JUMP_MODE 5 takes one per pass of VTK's loop.
+int bvhAdvanceRunOrAdd(inout vec3 p, vec3 d, int n)
+{
+  int left = bvhAdvanceOneRun(p, d, n);
+#if BVH_DIAGNOSTIC == 9
+  ++g_bvhJumpRuns;
+#endif
+  if (left == n)
+  {
+    p += d;
+    --left;
+#if BVH_DIAGNOSTIC == 8
+    ++g_bvhJumpAdditions;
+#endif
+  }
+  return left;
+}
+
 void bvhAdvanceExact(inout vec3 p, vec3 d, int n)
 {
   while (n > 0)
   {
-    // An empty run: one ordinary addition.
-    int left = bvhAdvanceOneRun(p, d, n);
-#if BVH_DIAGNOSTIC == 9
-    ++g_bvhJumpRuns;
-#endif
-    if (left == n)
-    {
-      p += d;
-      --left;
-#if BVH_DIAGNOSTIC == 8
-      ++g_bvhJumpAdditions;
-#endif
-    }
-    n = left;
+    n = bvhAdvanceRunOrAdd(p, d, n);
   }
 }
 #endif
