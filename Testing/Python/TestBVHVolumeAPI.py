@@ -470,12 +470,18 @@ class Api(StentCase):
             return pixel_counts(m, self.image, prop, mode)
 
         adds, runs, samples = {}, {}, {}
-        for mode in ("0", "3", "4"):
-            with probe_env("BVHV_JUMP_MODE", mode):
+        # j5 (the probe) needs the next interval inside VTK's loop; without
+        # BVHV_NEXT_IN_LOOP it is j4 (the last pass).
+        for mode, in_loop, active in (("0", None, 0), ("3", None, 3), ("4", None, 4),
+                                      ("5", "1", 5), ("5", None, 4)):
+            with probe_env("BVHV_JUMP_MODE", mode), probe_env("BVHV_NEXT_IN_LOOP", in_loop):
                 m = bvhvolume.vtkBVHVolumeMapper()
                 m.SetInLoopRequery(1)
-                self.assertEqual(max_diff(render(m, self.image, prop), ref), 0, "mode %s" % mode)
-                self.assertEqual(m.GetJumpCodingActive(), int(mode))
+                image = render(m, self.image, prop)
+                self.assertEqual(m.GetJumpCodingActive(), active)
+                if mode in adds:
+                    continue
+                self.assertEqual(max_diff(image, ref), 0, "mode %s" % mode)
                 adds[mode] = sum(counted(m, m.DIAGNOSTIC_JUMP_ADDITIONS))
                 pr = counted(m, m.DIAGNOSTIC_JUMP_RUNS)
                 runs[mode] = sum(pr)
@@ -483,22 +489,6 @@ class Api(StentCase):
                 if mode == "4":
                     entered = counted(m, m.DIAGNOSTIC_INTERVALS)
                     self.assertTrue(all(r <= i for r, i in zip(pr, entered)))
-        # The probe j5 (with the next interval inside VTK's loop): one run
-        # per pass, the same samples and image, fewer additions than j4 for
-        # more runs; without BVHV_NEXT_IN_LOOP it is j4.
-        with probe_env("BVHV_JUMP_MODE", "5"):
-            m = bvhvolume.vtkBVHVolumeMapper()
-            m.SetInLoopRequery(1)
-            render(m, self.image, prop)
-            self.assertEqual(m.GetJumpCodingActive(), 4)
-            with probe_env("BVHV_NEXT_IN_LOOP", "1"):
-                m = bvhvolume.vtkBVHVolumeMapper()
-                m.SetInLoopRequery(1)
-                self.assertEqual(max_diff(render(m, self.image, prop), ref), 0, "mode 5")
-                self.assertEqual(m.GetJumpCodingActive(), 5)
-                adds["5"] = sum(counted(m, m.DIAGNOSTIC_JUMP_ADDITIONS))
-                runs["5"] = sum(counted(m, m.DIAGNOSTIC_JUMP_RUNS))
-                samples["5"] = sum(counted(m, m.DIAGNOSTIC_SAMPLES))
         self.assertEqual(samples["5"], samples["0"])
         self.assertLess(adds["5"], adds["4"])
         self.assertGreater(runs["5"], runs["4"])
