@@ -11,49 +11,45 @@ target_link_libraries(TestLossless PRIVATE
 vtk_module_autoinit(TARGETS TestLossless MODULES
   VTK::RenderingOpenGL2 VTK::RenderingVolumeOpenGL2 VTK::InteractionStyle)
 gtest_discover_tests(TestLossless DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900 LABELS rendering)
+# TestLossless again under a probe's or a GL class's environment:
+# bvhv_lossless_test(NAME FILTER ENV), FILTER a gtest filter ("" = every
+# scene), ENV the environment list.
+function(bvhv_lossless_test name filter env)
+  if(filter)
+    add_test(NAME ${name} COMMAND TestLossless "--gtest_filter=${filter}")
+  else()
+    add_test(NAME ${name} COMMAND TestLossless)
+  endif()
+  set_tests_properties(${name} PROPERTIES LABELS rendering TIMEOUT 900 ENVIRONMENT "${env}")
+endfunction()
+set(_three "*cthead*:*stent*:*lung1*")
 # The in-loop re-collect path that hardware GL uses, forced here with two
 # intervals per walk, on three volumes.
-add_test(NAME LosslessInLoopRequery
-  COMMAND TestLossless "--gtest_filter=*cthead*:*stent*:*frog*")
-set_tests_properties(LosslessInLoopRequery PROPERTIES LABELS rendering TIMEOUT 900
-  ENVIRONMENT "BVHV_TEST_REQUERY=1;BVHV_TEST_INTERVALS=2")
+bvhv_lossless_test(LosslessInLoopRequery "*cthead*:*stent*:*frog*"
+  "BVHV_TEST_REQUERY=1;BVHV_TEST_INTERVALS=2")
 # Exact positions, held to max diff 0 on every scene: the default jumps
 # (whole-binade runs, Module/ExactSteps.h) and, on three volumes, the
 # addition-by-addition jumps (BVHV_JUMP_MODE=0, where the extension is missing).
-add_test(NAME LosslessBitExact COMMAND TestLossless)
-set_tests_properties(LosslessBitExact PROPERTIES LABELS rendering TIMEOUT 900
-  ENVIRONMENT "BVHV_LOSSLESS_BOUND=0")
-add_test(NAME LosslessStepJumps
-  COMMAND TestLossless "--gtest_filter=*cthead*:*stent*:*lung1*")
-set_tests_properties(LosslessStepJumps PROPERTIES LABELS rendering TIMEOUT 900
-  ENVIRONMENT "BVHV_JUMP_MODE=0;BVHV_LOSSLESS_BOUND=0")
+bvhv_lossless_test(LosslessBitExact "" "BVHV_LOSSLESS_BOUND=0")
+bvhv_lossless_test(LosslessStepJumps "${_three}" "BVHV_JUMP_MODE=0;BVHV_LOSSLESS_BOUND=0")
 # BVHV_JUMP_MODE=4 (one binade run per jump, the rest by additions; the
 # hardware-GL default since 2026-12-24, issue 7's notes), held to max diff 0
 # here on software GL too.
-add_test(NAME LosslessOneRunJumps
-  COMMAND TestLossless "--gtest_filter=*cthead*:*stent*:*lung1*")
-set_tests_properties(LosslessOneRunJumps PROPERTIES LABELS rendering TIMEOUT 900
-  ENVIRONMENT "BVHV_JUMP_MODE=4;BVHV_LOSSLESS_BOUND=0")
+bvhv_lossless_test(LosslessOneRunJumps "${_three}" "BVHV_JUMP_MODE=4;BVHV_LOSSLESS_BOUND=0")
 # The probes BVHV_NEXT_IN_LOOP=1 (the jump to the next interval inside VTK's
 # sample loop) with BVHV_JUMP_MODE=5 (that jump spread over the loop's
-# passes, one binade run each), held to max diff 0 on three volumes.
-add_test(NAME LosslessSpreadJumps
-  COMMAND TestLossless "--gtest_filter=*cthead*:*stent*:*lung1*")
-set_tests_properties(LosslessSpreadJumps PROPERTIES LABELS rendering TIMEOUT 900
-  ENVIRONMENT "BVHV_NEXT_IN_LOOP=1;BVHV_JUMP_MODE=5;BVHV_LOSSLESS_BOUND=0")
-# The same with the in-loop re-collect and two intervals per walk: a walk
+# passes, one binade run each), held to max diff 0 on three volumes; then
+# the same with the in-loop re-collect and two intervals per walk: a walk
 # that starts while a jump still owes additions (it failed on all three
 # before the owed additions were made first, vtkBVHVolumeNextFS.glsl).
-add_test(NAME LosslessSpreadJumpsRequery
-  COMMAND TestLossless "--gtest_filter=*cthead*:*stent*:*lung1*")
-set_tests_properties(LosslessSpreadJumpsRequery PROPERTIES LABELS rendering TIMEOUT 900
-  ENVIRONMENT "BVHV_NEXT_IN_LOOP=1;BVHV_JUMP_MODE=5;BVHV_LOSSLESS_BOUND=0;BVHV_TEST_REQUERY=1;BVHV_TEST_INTERVALS=2")
+set(_spread "BVHV_NEXT_IN_LOOP=1;BVHV_JUMP_MODE=5;BVHV_LOSSLESS_BOUND=0")
+bvhv_lossless_test(LosslessSpreadJumps "${_three}" "${_spread}")
+bvhv_lossless_test(LosslessSpreadJumpsRequery "${_three}"
+  "${_spread};BVHV_TEST_REQUERY=1;BVHV_TEST_INTERVALS=2")
 # Every default a GPU gets (BVHV_GL_CLASS=hardware: one binade run per jump,
 # in-loop re-collect, the region size by the cost model), held to max diff 0, on three volumes.
-add_test(NAME LosslessHardwareDefaults
-  COMMAND TestLossless "--gtest_filter=*cthead*:*stent*:*frog*")
-set_tests_properties(LosslessHardwareDefaults PROPERTIES LABELS rendering TIMEOUT 900
-  ENVIRONMENT "BVHV_GL_CLASS=hardware;BVHV_LOSSLESS_BOUND=0")
+bvhv_lossless_test(LosslessHardwareDefaults "*cthead*:*stent*:*frog*"
+  "BVHV_GL_CLASS=hardware;BVHV_LOSSLESS_BOUND=0")
 
 # Stiff and extreme cases, bad input and lifecycle (issue 6): ESS on = ESS off
 # = stock on each, clear errors on bad input; the Threading setting's loop.
