@@ -532,6 +532,55 @@ class Api(StentCase):
         self.assertFalse(m.GetSkippingActive())
         self.assertIn("regions are active", m.GetSkippingStatus())
 
+    def test_auto_adjust_sample_distances(self):
+        """The interactive path (ParaView turns AutoAdjustSampleDistances on
+        while the camera moves): VTK's reduction factor sets the sample
+        distance every frame; the skipping follows it frame by frame, keeps
+        the stock mapper's image and drops no positive-opacity sample.
+        Minimum = maximum image sample distance pins the factor (VTK clamps
+        it to 1 / that distance once a frame has been timed), so both
+        mappers take the same sequence: 1, 0.5, 0.2, 0.5, 1."""
+        prop = make_property(self.lo, self.hi)
+        clamps = (1, 1, 2, 5, 2, 1)  # the first frame is untimed: factor 1
+
+        def frames(mapper, diagnostic=None):
+            scene = Scene(mapper, self.image, prop)
+            mapper.SetAutoAdjustSampleDistances(1)
+            out = []
+            for c in clamps:
+                mapper.SetMinimumImageSampleDistance(c)
+                mapper.SetMaximumImageSampleDistance(c)
+                scene.camera.Azimuth(7)
+                out.append(diagnostic(scene) if diagnostic else scene.render())
+            return out
+
+        stock = frames(vtkOpenGLGPUVolumeRayCastMapper())
+        m = bvhvolume.vtkBVHVolumeMapper()
+        ours = frames(m)
+        self.assertTrue(m.GetSkippingActive(), m.GetSkippingStatus())
+        diffs = [max_diff(a, b) for a, b in zip(ours, stock)]
+        print("auto-adjusted sample distances %s: max diff against stock %s" % (clamps, diffs))
+        for d in diffs:
+            self.assertLessEqual(d, 2)
+        self.assertTrue(all(sum(f[3::4]) > 0 for f in ours))
+
+        m = bvhvolume.vtkBVHVolumeMapper()
+        samples = [sum(c) for c in frames(m, lambda s: drawn_counts(s.mapper, s.mapper.DIAGNOSTIC_SAMPLES, s.render))]
+        m = bvhvolume.vtkBVHVolumeMapper()
+        missed = [sum(c) for c in frames(m, lambda s: drawn_counts(s.mapper, s.mapper.DIAGNOSTIC_MISSED_SAMPLES, s.render))]
+        m = bvhvolume.vtkBVHVolumeMapper()
+        m.SetEmptySpaceSkipping(False)
+        every = [sum(c) for c in frames(m, lambda s: drawn_counts(s.mapper, s.mapper.DIAGNOSTIC_SAMPLES, s.render))]
+        print("samples taken %s, without skipping %s, missed %s" % (samples, every, missed))
+        self.assertEqual(missed, [0] * len(clamps))
+        # The factor reached the sampling: coarser for 0.5 and 0.2, back after.
+        self.assertLess(samples[2], samples[1] * 0.75)
+        self.assertLess(samples[3], samples[2] * 0.75)
+        self.assertLess(samples[3], samples[4])
+        self.assertLess(samples[4], samples[5])
+        for s, e in zip(samples, every):
+            self.assertLess(s, e // 2)
+
     def test_partitions_fall_back(self):
         prop = make_property(self.lo, self.hi)
         stock = vtkOpenGLGPUVolumeRayCastMapper()
