@@ -33,7 +33,7 @@ find_package(OpenGL COMPONENTS EGL)
 if(OpenGL_EGL_FOUND)
   add_executable(bvhv_egl_bench EglBench.cxx EglBenchContext.cxx EglBenchVolumes.cxx
     EglBenchRun.cxx EglBenchTables.cxx EglBenchVariants.cxx EglBenchCsv.cxx EglBenchRectilinear.cxx
-    EglBenchCommon.h)
+    EglBenchInteractive.cxx EglBenchCommon.h)
   target_link_libraries(bvhv_egl_bench PRIVATE
     BVHVolume::Rendering BVHVolumeTestData OpenGL::EGL
     VTK::CommonCore VTK::CommonDataModel VTK::IOImage VTK::ImagingCore VTK::RenderingCore VTK::RenderingOpenGL2

@@ -20,7 +20,7 @@
 //   bvhv_egl_bench [--size 1024,2048] [--views 12] [--volumes cthead,stent,...|ch2better@2048]
 //                  [--data DIR] [--platform device|default|surfaceless]
 //                  [--egl-device N] [--intervals K] [--no-dense] [--no-counts]
-//                  [--dump DIR]
+//                  [--dump DIR] [--interactive 10,30]
 //
 // EglBenchCommon.h says which file holds what.
 #include "EglBenchCommon.h"
@@ -88,10 +88,13 @@ void usage()
               "               [--platform device|default|surfaceless] [--egl-device N]\n"
               "               [--intervals K] [--no-dense] [--no-counts] [--dump DIR] [--rectilinear]\n"
               "               [--variants base,r4,k8,g4,e25,sat,fast,noreq,walk,empty,off,r4+g4,...]\n"
+              "               [--interactive 10,30]\n"
               "               [--csv FILE [--csv-only] [--csv-sd 1,0.5,0.25] [--csv-regions 8,16,32,64,128]\n"
               "                [--ref-factor 8]]\n"
               "--dump DIR writes the first view of the stock and the ESS-on image as PNG.\n"
               "--rectilinear runs each volume as a vtkRectilinearGrid (growing spacing) instead.\n"
+              "--interactive RATES: stock and ours with AutoAdjustSampleDistances on at each\n"
+              "frames/s asked (the window's DesiredUpdateRate, as during a camera drag).\n"
               "--csv FILE also runs bvhv_bench.py's sweep and writes its CSV schema (plus FILE's\n"
               "folder/meta.json); --csv-only leaves out the Markdown tables.\n");
 }
@@ -174,6 +177,19 @@ int parseArgs(int argc, char* argv[], Options& o)
           return 2;
         }
         o.variants.push_back(v);
+      }
+    }
+    else if (a == "--interactive")
+    {
+      for (const auto& x : split(next()))
+      {
+        const double rate = std::atof(x.c_str());
+        if (!(rate > 0.0))
+        {
+          std::fprintf(stderr, "--interactive: frames per second must be positive, got %s\n", x.c_str());
+          return 2;
+        }
+        o.interactiveRates.push_back(rate);
       }
     }
     else if (a == "--csv-only")
@@ -268,6 +284,11 @@ int main(int argc, char* argv[])
   if (o.rectilinear)
   {
     runRectilinear(o, window, renderer, volumes);
+    return finish(0);
+  }
+  if (!o.interactiveRates.empty())
+  {
+    runInteractive(o, window, renderer, volumes);
     return finish(0);
   }
   if (!o.variants.empty())

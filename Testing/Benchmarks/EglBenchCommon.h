@@ -9,7 +9,8 @@
 /// the EGL context and the window on it; EglBenchVolumes.cxx: the volumes;
 /// EglBenchRun.cxx: the timed orbit and image differences;
 /// EglBenchTables.cxx: the default Markdown tables; EglBenchVariants.cxx:
-/// --variants; EglBenchCsv.cxx: --csv; EglBenchRectilinear.cxx: --rectilinear.
+/// --variants; EglBenchCsv.cxx: --csv; EglBenchRectilinear.cxx: --rectilinear;
+/// EglBenchInteractive.cxx: --interactive.
 #pragma once
 
 #include <vtkSmartPointer.h>
@@ -113,6 +114,16 @@ struct Bench
   /// Called after the last frame of run(), before the volume leaves the
   /// renderer (which releases the mapper's GPU resources).
   std::function<void()> beforeRemove = {};
+  /// Frames per second the window asks for (vtkRenderWindow::
+  /// SetDesiredUpdateRate) with the mapper's AutoAdjustSampleDistances on,
+  /// as an interactor does while the camera moves; 0: auto-adjust off (the
+  /// fixed sample distance above).
+  double desiredRate = 0.0;
+  /// Frames rendered at the first view after the first frame and before
+  /// the orbit, untimed (the reduction factor settling).
+  int warmup = 0;
+  /// Called after each orbit frame is timed.
+  std::function<void()> afterFrame = {};
 
   Image pixels();
 
@@ -230,6 +241,7 @@ struct Options
   bool rectilinear = false;
   CsvSweep sweep;
   std::vector<VariantSpec> variants;
+  std::vector<double> interactiveRates; // --interactive: frames per second asked
 };
 
 // ----------------------------------------------------- the three runs ----
@@ -252,6 +264,14 @@ void runVariants(const Options& o, vtkGenericOpenGLRenderWindow* window, vtkRend
 /// taken (the same shader: the lookup alone) and ESS on; times and image
 /// differences.
 void runRectilinear(const Options& o, vtkGenericOpenGLRenderWindow* window,
+  vtkRenderer* renderer, const std::vector<Loaded>& volumes);
+
+/// --interactive RATES (EglBenchInteractive.cxx): per window size, rate and
+/// volume, the stock mapper and ours with AutoAdjustSampleDistances on and
+/// the window's DesiredUpdateRate at the rate (what a camera drag gets):
+/// frame times, VTK's reduction factor per frame, and the image difference
+/// over the frames where both mappers took the same factor.
+void runInteractive(const Options& o, vtkGenericOpenGLRenderWindow* window,
   vtkRenderer* renderer, const std::vector<Loaded>& volumes);
 
 /// --csv (EglBenchCsv.cxx): the sweep into o.csvPath and meta.json beside it;

@@ -58,7 +58,7 @@ Run Bench::run(vtkVolumeMapper* mapper, vtkDataSet* data, vtkVolumeProperty* pro
   mapper->SetInputData(data);
   if (auto* gpu = vtkGPUVolumeRayCastMapper::SafeDownCast(mapper))
   {
-    gpu->SetAutoAdjustSampleDistances(0);
+    gpu->SetAutoAdjustSampleDistances(desiredRate > 0.0 ? 1 : 0);
     double spacing[3] = { 1.0, 1.0, 1.0 };
     if (auto* image = vtkImageData::SafeDownCast(data))
     {
@@ -86,19 +86,33 @@ Run Bench::run(vtkVolumeMapper* mapper, vtkDataSet* data, vtkVolumeProperty* pro
   cam->Elevation(20);
   cam->OrthogonalizeViewUp();
   renderer->ResetCameraClippingRange();
+  const double stillRate = window->GetDesiredUpdateRate();
+  if (desiredRate > 0.0)
+  {
+    window->SetDesiredUpdateRate(desiredRate); // the renderer's allocated time: 1 / rate
+  }
   r.first = renderTimed();
   r.frames.push_back(pixels());
+  for (int w = 0; w < warmup; ++w)
+  {
+    renderTimed();
+  }
   std::vector<double> times;
   for (int v = 0; v < views; ++v)
   {
     cam->Azimuth(360.0 / views);
     renderer->ResetCameraClippingRange();
     times.push_back(renderTimed());
+    if (afterFrame)
+    {
+      afterFrame();
+    }
     if (keepFrames)
     {
       r.frames.push_back(pixels());
     }
   }
+  window->SetDesiredUpdateRate(stillRate);
   if (beforeRemove)
   {
     beforeRemove();

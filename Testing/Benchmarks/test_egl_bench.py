@@ -3,7 +3,7 @@
 the images equal stock's, the TF-edit frame is timed in the orbit's own
 pipeline and leaves the row's statistics those of the orbit's TF, the empty
 rows carry the window's own frame, and the fragment-exit probe draws the
-background only.
+background only; --interactive's auto-adjusted frames.
 
   python3 test_egl_bench.py BVHV_EGL_BENCH DATA_DIR
 """
@@ -53,6 +53,28 @@ class EglBench(unittest.TestCase):
         self.assertIsNotNone(m, out)
         self.assertGreater(float(m.group(1)), 0.0)
         self.assertIn("| stent | 48 | no volume (the window's own frame) |", out)
+
+    def test_interactive(self):
+        # 0.5 frames/s: 2 s a frame allowed, every frame at factor 1 (the
+        # smallest spacing); 1000 frames/s: none can be met, the factor drops.
+        rc, out = bench("--views", "3", "--interactive", "0.5,1000")
+        self.assertEqual(rc, 0, out)
+        got = {}
+        for line in out.splitlines():
+            cells = [c.strip() for c in line.strip().strip("|").split("|")]
+            if len(cells) == 11 and cells[0] == "stent" and cells[1] == "48":
+                got[(cells[2], cells[3])] = cells
+        self.assertEqual(len(got), 4, out)
+        for who in ("stock", "ours, skipping"):
+            slow = got[("0.5", who)]
+            self.assertEqual(slow[7], "1: 3", out)
+            self.assertEqual(slow[9], "1.0", out)
+            fast = got[("1000", who)]
+            factors = [float(f.split(":")[0]) for f in fast[7].split(", ")]
+            self.assertTrue(factors and max(factors) < 1.0, out)
+        # the same factor, the same samples: the same image
+        self.assertEqual(got[("0.5", "ours, skipping")][10], "0 (3 frames)", out)
+        self.assertRegex(got[("1000", "ours, skipping")][10], r"^(0 \(\d frames\)|no frame)$", out)
 
     def test_csv_edit(self):
         with tempfile.TemporaryDirectory() as d:
