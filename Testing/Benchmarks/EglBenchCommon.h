@@ -233,6 +233,7 @@ struct Options
   std::string platform = "device";
   int eglDevice = 0;
   int intervals = 16;
+  double sampleDistance = 0.5; // --sample-distance: voxels (x min spacing), fixed-step runs
   bool dense = true;
   bool counts = true;
   std::string dumpDir;

@@ -63,6 +63,7 @@ void runRectilinear(const Options& o, vtkGenericOpenGLRenderWindow* window,
   {
     window->SetSize(size, size);
     Bench bench{ window, renderer, size };
+    bench.sampleDistance = o.sampleDistance;
     std::printf("\n### vtkRectilinearGrid (spacing 0.5x to 1.5x), %d^2, %d views, median ms\n\n"
                 "| volume | stock | ours, every sample | ours, ESS on | stock / ESS on | every / ESS on "
                 "| max diff ESS vs every | max diff ESS vs stock (pixels > 0) | missed samples (view 1) | pixels drawn ESS / stock | status |\n"

@@ -35,11 +35,11 @@ const Variant kVariants[] = { { "BVH, ESS off", false, -1 },
   { "BVH, ESS on (exact positions)", true, -1 },
   { "BVH, ESS on, fast positions", true, 0 } };
 
-void printHeader(int size, int views)
+void printHeader(int size, int views, double sampleDistance)
 {
-  std::printf("\n### window %d^2, %d views, sample distance 0.5 x min spacing, times in ms "
+  std::printf("\n### window %d^2, %d views, sample distance %g x min spacing, times in ms "
               "(first frame; median and min over the orbit, each frame up to glFinish)\n\n",
-    size, views);
+    size, views, sampleDistance);
   const char* header[] = { "volume", "size", "renderer", "first", "median", "min", "speedup",
     "maxdiff", "px diff >0 / >2 / covered", "skipping", "region", "active", "clusters", "nodes", "samples", "stock samples",
     "useful", "T_act+clu+bvh+up ms", "ESS host+GPU KiB" };
@@ -174,7 +174,8 @@ void runTables(const Options& o, vtkGenericOpenGLRenderWindow* window, vtkRender
   {
     window->SetSize(size, size);
     Bench bench{ window, renderer, size };
-    printHeader(size, o.views);
+    bench.sampleDistance = o.sampleDistance;
+    printHeader(size, o.views, o.sampleDistance);
 
     std::vector<std::pair<const Loaded*, bool>> cases;
     for (const auto& l : volumes)
