@@ -200,15 +200,28 @@ int workerDelayMs()
   return v ? std::max(0, std::min(10000, std::atoi(v))) : 0;
 }
 
-/// The choice's inputs other than the opacity, as a key.
-std::string settingsKey(const VolumeView& view, const RegionChoiceConfig& config, double sampleDistance)
+/// The choice's inputs other than the opacity and the step, as a key.
+std::string settingsKey(const VolumeView& view, const RegionChoiceConfig& config)
 {
   std::ostringstream k;
   k.precision(17);
   k << "|d" << view.dims.x << "," << view.dims.y << "," << view.dims.z << "|a" << config.apron
     << "|c" << int(config.clustering.method) << "|e" << config.clustering.maxEmptyFraction << "|t"
     << config.tightBoxes << "|w" << config.nodeWeight << "|k" << config.loop.k << "|g"
-    << config.loop.mergeGap << "|r" << config.loop.inLoopRequery << "|s" << sampleDistance;
+    << config.loop.mergeGap << "|r" << config.loop.inLoopRequery;
+  return k.str();
+}
+
+/// The sample distance as a key. Like the opacity it changes neither the
+/// candidates' grids nor their activity (only the rays' samples and the
+/// shown opacity), so a new step is chosen for as a TF edit is: in the
+/// background, and not on every frame of a drag (VTK's auto-adjusted step
+/// changes with the reduction factor while the camera moves).
+std::string stepKey(double sampleDistance)
+{
+  std::ostringstream k;
+  k.precision(17);
+  k << "|s" << sampleDistance;
   return k.str();
 }
 
@@ -221,6 +234,7 @@ void RegionSizeCost::clear()
   this->Reading = nullptr;
   this->Chooser.reset();
   this->Key.clear();
+  this->StepKey.clear();
   this->RestKey.clear();
   this->PendingKey.clear();
   this->Data = nullptr;
@@ -245,14 +259,16 @@ void RegionSizeCost::Take()
   this->Reading = nullptr; // the worker is done with the voxels
   Result r = this->Pending.get(); // rethrows what the worker threw
   this->Bytes = r.bytes;
-  this->Apply(r.choice, r.key, r.rest, r.perRay, r.ms, r.done);
+  this->Apply(r.choice, r.key, r.step, r.rest, r.perRay, r.ms, r.done);
 }
 
 void RegionSizeCost::Apply(const RegionChoice& choice, const std::string& full,
-  const std::string& rest, double perRay, double ms, std::chrono::steady_clock::time_point done)
+  const std::string& step, const std::string& rest, double perRay, double ms,
+  std::chrono::steady_clock::time_point done)
 {
   this->Chosen = choice.size;
   this->Key = full;
+  this->StepKey = step;
   this->RestKey = rest;
   this->Last = Stats();
   for (const auto& c : choice.candidates)
@@ -303,7 +319,7 @@ const EmptySpaceSkipper* RegionSizeCost::chosenState(
   // changing) the candidates for an opacity this->Key does not name yet.
   const bool current = !this->Pending.valid() && this->Chosen > 0 && scalars &&
     this->Data == scalars && this->DataTime == scalars->GetMTime() &&
-    this->Key == key + this->RestKey;
+    this->Key == key + this->StepKey + this->RestKey;
   return current ? this->Chooser.skipper(gridSize, apron) : nullptr;
 }
 
@@ -314,10 +330,11 @@ int RegionSizeCost::choose(vtkBVHVolumeMapper* mapper, vtkRenderer* ren, vtkVolu
 {
   vtkVolumeProperty* prop = vol->GetProperty();
   const RegionChoiceConfig config = choiceConfig(mapper, prop, view, frame, softwareGL);
-  // What the choice depends on besides the opacity (`key`): a change in it
-  // chooses at once, even during a drag.
-  const std::string rest = settingsKey(view, config, sampleDistance);
-  const std::string full = key + rest;
+  // What the choice depends on besides the opacity (`key`) and the step: a
+  // change in it chooses at once, even during a drag.
+  const std::string rest = settingsKey(view, config);
+  const std::string step = stepKey(sampleDistance);
+  const std::string full = key + step + rest;
   const bool sameData = this->Data == scalars && this->DataTime == scalars->GetMTime();
   if (this->Pending.valid())
   {
@@ -407,7 +424,7 @@ int RegionSizeCost::choose(vtkBVHVolumeMapper* mapper, vtkRenderer* ren, vtkVolu
     const int delayMs = workerDelayMs();
     this->Pending = std::async(std::launch::async,
       [this, run, params = std::move(params), rays = std::move(rays), shown = std::move(shown),
-        full, rest, perRay, setup, delayMs]() mutable {
+        full, step, rest, perRay, setup, delayMs]() mutable {
         const auto w0 = std::chrono::steady_clock::now();
         if (delayMs > 0)
         {
@@ -416,6 +433,7 @@ int RegionSizeCost::choose(vtkBVHVolumeMapper* mapper, vtkRenderer* ren, vtkVolu
         Result r;
         r.choice = run(params, rays, shown);
         r.key = full;
+        r.step = step;
         r.rest = rest;
         r.perRay = perRay;
         r.bytes = this->Chooser.memoryBytes();
@@ -428,8 +446,8 @@ int RegionSizeCost::choose(vtkBVHVolumeMapper* mapper, vtkRenderer* ren, vtkVolu
   ++this->Choices;
   const RegionChoice choice = run(params, rays, shown);
   const auto done = std::chrono::steady_clock::now();
-  this->Apply(
-    choice, full, rest, perRay, std::chrono::duration<double, std::milli>(done - t0).count(), done);
+  this->Apply(choice, full, step, rest, perRay,
+    std::chrono::duration<double, std::milli>(done - t0).count(), done);
   return this->Chosen;
 }
 

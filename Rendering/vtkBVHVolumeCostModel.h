@@ -142,7 +142,7 @@ private:
   struct Result
   {
     RegionChoice choice;
-    std::string key, rest;
+    std::string key, step, rest;
     double perRay = 1.0;
     double ms = 0.0; // set-up on the frame plus the worker's time
     std::size_t bytes = 0;
@@ -155,13 +155,14 @@ private:
   /// Waits for the background choice and takes its size, key and stats.
   void Take();
   /// The last choice's size, keys and stats from the chooser's `choice`.
-  void Apply(const RegionChoice& choice, const std::string& full, const std::string& rest,
-    double perRay, double ms, std::chrono::steady_clock::time_point done);
+  void Apply(const RegionChoice& choice, const std::string& full, const std::string& step,
+    const std::string& rest, double perRay, double ms, std::chrono::steady_clock::time_point done);
 
   RegionSizeChooser Chooser;
   ParallelFor Parallel;
   std::string Key;
-  std::string RestKey;    ///< Key without the opacity part
+  std::string StepKey;    ///< Key's sample-distance part
+  std::string RestKey;    ///< Key without the opacity and step parts
   std::string PendingKey; ///< the last frame's key, when it kept the choice
   std::chrono::steady_clock::time_point ChoiceClock;
   long long Deferred = 0;

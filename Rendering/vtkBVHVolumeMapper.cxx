@@ -16,6 +16,7 @@
 
 #include "vtkDataArray.h"
 #include "vtkImageData.h"
+#include "vtkMatrix4x4.h"
 #include "vtkNew.h"
 #include "vtkObjectFactory.h"
 #include "vtkOpenGLRenderWindow.h"
@@ -32,6 +33,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <sstream>
 #include <string>
 
@@ -246,7 +248,13 @@ int vtkBVHVolumeMapper::ChooseRegionSize(vtkRenderer* ren, vtkVolume* vol, vtkIm
   }
   double spacing[3];
   input->GetSpacing(spacing);
-  const double sampleDistance = this->LockSampleDistanceToInputSpacing
+  // The step VTK's ray caster takes (vtkOpenGLGPUVolumeRayCastMapper's
+  // UpdateSamplingDistance): with AutoAdjustSampleDistances (ParaView while
+  // the camera moves) the smallest world spacing over the reduction factor,
+  // SampleDistance ignored; the factor is the last frame's.
+  const double sampleDistance = this->AutoAdjustSampleDistances
+    ? this->AutoAdjustedSampleDistance(vol, spacing)
+    : this->LockSampleDistanceToInputSpacing
     ? this->SpacingAdjustedSampleDistance(spacing, input->GetExtent())
     : this->SampleDistance;
   const int size =
@@ -257,6 +265,24 @@ int vtkBVHVolumeMapper::ChooseRegionSize(vtkRenderer* ren, vtkVolume* vol, vtkIm
   this->EstimatedSamples = stats.samples;
   this->EstimatedNodeVisits = stats.nodes;
   return size > 0 ? size : automatic;
+}
+
+//------------------------------------------------------------------------------
+double vtkBVHVolumeMapper::AutoAdjustedSampleDistance(vtkVolume* vol, const double spacing[3]) const
+{
+  vtkMatrix4x4* m = vol->GetMatrix();
+  double smallest = VTK_DOUBLE_MAX;
+  for (int i = 0; i < 3; ++i)
+  {
+    double norm2 = 0.0;
+    for (int r = 0; r < 3; ++r)
+    {
+      norm2 += m->GetElement(r, i) * m->GetElement(r, i);
+    }
+    smallest = std::min(smallest, std::fabs(spacing[i] * std::sqrt(norm2)));
+  }
+  const double factor = this->ReductionFactor;
+  return factor < 1.0 && factor > 0.0 ? smallest / factor : smallest;
 }
 
 //------------------------------------------------------------------------------

@@ -449,6 +449,10 @@ private:
   int ChooseRegionSize(vtkRenderer* ren, vtkVolume* vol, vtkImageData* input,
     const bvhv::VolumeView& view, vtkDataArray* scalars, const bvhv::ActivityParams* params,
     const std::string& key);
+  /// The step VTK takes with AutoAdjustSampleDistances on: the smallest
+  /// spacing in world units (through the volume's matrix) over the last
+  /// frame's ReductionFactor (VTK ignores SampleDistance then).
+  double AutoAdjustedSampleDistance(vtkVolume* vol, const double spacing[3]) const;
   /// Per volume: rebuilds the region min/max grid when the data or the
   /// region edge `size` changed. Returns whether tight boxes apply.
   bool UpdateRegionGrid(

@@ -581,6 +581,43 @@ class Api(StentCase):
         for s, e in zip(samples, every):
             self.assertLess(s, e // 2)
 
+    def test_cost_model_takes_the_auto_adjusted_step(self):
+        """With AutoAdjustSampleDistances on VTK ignores SampleDistance and
+        steps the smallest spacing over the reduction factor; the cost model
+        estimates (and chooses the region size) for that step: the same
+        estimate as a fixed SampleDistance of that step, not the one of the
+        SampleDistance it ignores (before 2026-12-24 it took SampleDistance:
+        ten times too many samples against its node visits at factor 0.2;
+        stent here: 4^3 regions instead of 32^3)."""
+        prop = make_property(self.lo, self.hi)
+        smallest = min(self.image.GetSpacing())
+
+        def estimate(setup):
+            m = bvhvolume.vtkBVHVolumeMapper()
+            m.SetRegionSizeByCost(1)
+            m.CostModelInBackgroundOff()
+            m.SetCostModelEditInterval(0)
+            scene = Scene(m, self.image, prop)
+            m.SetSampleDistance(0.5 * smallest)
+            setup(m)
+            for _ in range(5):  # the factor is pinned from the second frame, read a frame later
+                scene.render()
+            self.assertTrue(m.GetSkippingActive(), m.GetSkippingStatus())
+            return m.GetEstimatedSamples(), m.GetEffectiveRegionSize()[0]
+
+        def pinned(m):
+            m.SetAutoAdjustSampleDistances(1)
+            m.SetMinimumImageSampleDistance(5)
+            m.SetMaximumImageSampleDistance(5)
+
+        still = estimate(lambda m: None)  # SampleDistance half the smallest spacing
+        fixed = estimate(lambda m: m.SetSampleDistance(5 * smallest))
+        auto = estimate(pinned)  # SampleDistance as `still`'s, ignored
+        print("cost model estimate (samples, region): SampleDistance 0.5 voxel %s, 5 voxels %s, "
+              "auto-adjusted at factor 0.2 %s" % (still, fixed, auto))
+        self.assertEqual(auto, fixed)
+        self.assertNotEqual(auto, still)
+
     def test_partitions_fall_back(self):
         prop = make_property(self.lo, self.hi)
         stock = vtkOpenGLGPUVolumeRayCastMapper()
