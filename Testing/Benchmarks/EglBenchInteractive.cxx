@@ -23,6 +23,7 @@
 #include <cstdio>
 #include <map>
 #include <string>
+#include <type_traits>
 
 namespace bvhv::eglbench
 {
@@ -55,6 +56,7 @@ struct Drag
 {
   Run run;
   std::vector<double> factors;
+  std::vector<double> regions; // ours: the region edge per frame (0: skipping off)
 };
 
 template <typename Mapper>
@@ -62,6 +64,15 @@ Drag drag(Bench& bench, Mapper* m, const Loaded& l, int views)
 {
   Drag d;
   bench.afterFrame = [&]() { d.factors.push_back(m->Factor()); };
+  if constexpr (std::is_base_of_v<vtkBVHVolumeMapper, Mapper>)
+  {
+    // The region size each frame drew with (the cost model's choice for
+    // the step of the factor before, taken when its worker is done).
+    bench.afterFrame = [&]() {
+      d.factors.push_back(m->Factor());
+      d.regions.push_back(m->GetSkippingActive() ? m->GetEffectiveRegionSize()[0] : 0);
+    };
+  }
   d.run = bench.run(m, l.image, l.prop, views, true);
   bench.afterFrame = nullptr;
   m->ReleaseGraphicsResources(bench.window);
@@ -96,14 +107,15 @@ double median(std::vector<double> v)
 void printRow(const Loaded& l, int size, double rate, const char* who, const Drag& d,
   const std::string& diff)
 {
+  const std::string regions = d.regions.empty() ? std::string() : factorText(d.regions);
   double spacing[3];
   l.image->GetSpacing(spacing);
   const double minSpacing = std::min({ spacing[0], spacing[1], spacing[2] });
   const double f = median(d.factors);
-  std::printf("| %s | %d | %g | %s | %.2f | %.2f | %.2f | %s | %.3g | %.1f | %s |\n", l.name.c_str(),
-    size, rate, who, d.run.median, d.run.min,
+  std::printf("| %s | %d | %g | %s | %.2f | %.2f | %.2f | %s | %.3g | %.1f | %s | %s |\n",
+    l.name.c_str(), size, rate, who, d.run.median, d.run.min,
     *std::max_element(d.run.times.begin(), d.run.times.end()), factorText(d.factors).c_str(),
-    f > 0.0 ? minSpacing / f : 0.0, f > 0.0 ? 1.0 / f : 0.0, diff.c_str());
+    f > 0.0 ? minSpacing / f : 0.0, f > 0.0 ? 1.0 / f : 0.0, diff.c_str(), regions.c_str());
 }
 
 } // namespace
@@ -122,8 +134,9 @@ void runInteractive(const Options& o, vtkGenericOpenGLRenderWindow* window,
                 "over the frames where both mappers took the same factor)\n\n",
       size, o.views);
     std::printf("| volume | size | frames/s asked | mapper | median ms | min | max | factors "
-                "(frames) | sample distance | voxels per sample | max diff (same factor) |\n");
-    std::printf("|---|---|---|---|---|---|---|---|---|---|---|\n");
+                "(frames) | sample distance | voxels per sample | max diff (same factor) | region edge "
+                "(frames) |\n");
+    std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|\n");
     std::fflush(stdout);
     for (double rate : o.interactiveRates)
     {

@@ -62,7 +62,7 @@ class EglBench(unittest.TestCase):
         got = {}
         for line in out.splitlines():
             cells = [c.strip() for c in line.strip().strip("|").split("|")]
-            if len(cells) == 11 and cells[0] == "stent" and cells[1] == "48":
+            if len(cells) == 12 and cells[0] == "stent" and cells[1] == "48":
                 got[(cells[2], cells[3])] = cells
         self.assertEqual(len(got), 4, out)
         for who in ("stock", "ours, skipping"):
