@@ -291,6 +291,13 @@ RegionChoice RegionSizeChooser::choose(const VolumeView& view, const ActivityPar
     }
     choice.candidates.push_back(c);
   }
+  for (const CostRay& r : rays)
+  {
+    if (r.end >= 0.0f)
+    {
+      choice.everySample += std::floor(r.end) + 1.0;
+    }
+  }
   return choice;
 }
 

@@ -144,6 +144,9 @@ struct RegionChoice
     double cost;
   };
   std::vector<Candidate> candidates;
+  /// The samples of the same rays with skipping off (every step up to each
+  /// ray's end): what the stock loop takes, for the comparison with `cost`.
+  double everySample = 0.0;
 };
 
 /// The region size by the cost model: keeps a skipper per candidate size

@@ -279,6 +279,7 @@ void RegionSizeCost::Apply(const RegionChoice& choice, const std::string& full,
       this->Last.nodes = c.counts.nodes * perRay;
     }
   }
+  this->Last.everySample = choice.everySample * perRay;
   this->Last.ms = ms;
   this->ChoiceClock = done;
 }

@@ -80,6 +80,7 @@ public:
     double ms = 0.0;      ///< the last choice, all candidates
     double samples = 0.0; ///< the chosen size's counts, scaled to the viewport's pixels
     double nodes = 0.0;
+    double everySample = 0.0; ///< the same rays' samples with skipping off, scaled so
   };
 
   explicit RegionSizeCost(ParallelFor parallel)

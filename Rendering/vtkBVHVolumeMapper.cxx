@@ -86,6 +86,15 @@ void vtkBVHVolumeMapper::WarnOnce(const std::string& reason)
   }
 }
 
+/// Skipping turns itself off when the cost model's samples plus this many
+/// per BVH node visit exceed its samples without skipping. One, not the
+/// size choice's CostModelNodeWeight: on an NVIDIA H200 (2026-12-24, five
+/// volumes at steps of 0.5-10 voxels, gpu-opt-notes-2026-12-22.md, "Skipping
+/// off where the model says it loses") every case above the line took
+/// 1.00-1.20x the time with skipping of the time without, every case at or
+/// below it 0.14-1.03x but one (stent at ten voxels, 1.12-1.29x, missed).
+constexpr double kNodeVisitAgainstSample = 1.0;
+
 //------------------------------------------------------------------------------
 void vtkBVHVolumeMapper::SkippingOff(const std::string& status)
 {
@@ -180,6 +189,20 @@ void vtkBVHVolumeMapper::UpdateSkipping(vtkRenderer* ren, vtkVolume* vol)
     this->SkippingOff(s.str());
     return;
   }
+  if (in.SizeByCost && this->EstimatedSamplesWithoutSkipping > 0.0 &&
+    this->EstimatedSamples + kNodeVisitAgainstSample * this->EstimatedNodeVisits >
+      this->EstimatedSamplesWithoutSkipping)
+  {
+    // The walk costs more than the samples it saves: coarse steps (VTK's
+    // auto-adjusted ones while the camera moves: a few samples a ray) over
+    // a dense volume.
+    std::ostringstream s;
+    s << "off: the cost model estimates " << this->EstimatedSamples << " samples and "
+      << this->EstimatedNodeVisits << " node visits with skipping against "
+      << this->EstimatedSamplesWithoutSkipping << " samples without";
+    this->SkippingOff(s.str());
+    return;
+  }
   if (this->UploadNodes(ren, vol, image))
   {
     this->ConfigurePass(params);
@@ -228,6 +251,7 @@ int vtkBVHVolumeMapper::ChooseRegionSize(vtkRenderer* ren, vtkVolume* vol, vtkIm
   const std::string& key)
 {
   vtkInternals& in = *this->Internals;
+  in.SizeByCost = false;
   // RegionSizeByCost -1: the cost model on hardware GL only.
   const bool byCost =
     this->RegionSizeByCost < 0 ? !in.Software() : this->RegionSizeByCost > 0;
@@ -264,6 +288,8 @@ int vtkBVHVolumeMapper::ChooseRegionSize(vtkRenderer* ren, vtkVolume* vol, vtkIm
   this->LastRegionChoiceTime = stats.ms;
   this->EstimatedSamples = stats.samples;
   this->EstimatedNodeVisits = stats.nodes;
+  this->EstimatedSamplesWithoutSkipping = stats.everySample;
+  in.SizeByCost = size > 0;
   return size > 0 ? size : automatic;
 }
 

@@ -170,9 +170,11 @@ public:
   /// The cost model's counts for the size it chose, scaled from its rays to
   /// the viewport's pixels: samples and BVH node visits of one frame of the
   /// view it was made for (what DIAGNOSTIC_SAMPLES / DIAGNOSTIC_BVH_NODES
-  /// count exactly); 0 before the first choice.
+  /// count exactly); 0 before the first choice. EstimatedSamplesWithoutSkipping:
+  /// the same rays' samples with skipping off (every step to the ray's end).
   vtkGetMacro(EstimatedSamples, double);
   vtkGetMacro(EstimatedNodeVisits, double);
+  vtkGetMacro(EstimatedSamplesWithoutSkipping, double);
   ///@}
 
   ///@{
@@ -395,6 +397,7 @@ protected:
   double LastRegionChoiceTime = 0.0;
   double EstimatedSamples = 0.0;
   double EstimatedNodeVisits = 0.0;
+  double EstimatedSamplesWithoutSkipping = 0.0;
   int ClusteringMethod = GREEDY_BOXES;
   double MaxEmptyFraction = 0.0;
   bool TightBoxes = true;

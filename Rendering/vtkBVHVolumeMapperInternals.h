@@ -63,6 +63,9 @@ public:
   // A vtkRectilinearGrid input's coordinates (this frame's; Rectilinear
   // false for a vtkImageData): node bounds are mapped to them.
   bool Rectilinear = false;
+  /// This frame's region size came from the cost model (its estimates are
+  /// the size's), so its skip-or-not rule applies.
+  bool SizeByCost = false;
   bvhv::rendering::AxisCoordinates Axes;
 
   // The volumes this mapper drew: each keeps its own bits, clusters, BVH and

@@ -26,6 +26,8 @@ void vtkBVHVolumeMapper::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "LastRegionChoiceTime: " << this->LastRegionChoiceTime << " ms\n";
   os << indent << "EstimatedSamples: " << this->EstimatedSamples << "\n";
   os << indent << "EstimatedNodeVisits: " << this->EstimatedNodeVisits << "\n";
+  os << indent << "EstimatedSamplesWithoutSkipping: " << this->EstimatedSamplesWithoutSkipping
+     << "\n";
   os << indent << "ClusteringMethod: "
      << (this->ClusteringMethod == SAT_CUBES ? "SAT_CUBES" : "GREEDY_BOXES") << "\n";
   os << indent << "MaxEmptyFraction: " << this->MaxEmptyFraction << "\n";

@@ -258,10 +258,11 @@ void printNotes(vtkBVHVolumeMapper* m, const VariantSpec& v)
   if (m->GetLastRegionChoiceTime() > 0.0 && m->GetSkippingActive())
   {
     std::printf("(%s: the cost model chose %d^3 in %.1f ms; it estimated %.0f samples and "
-                "%.0f node visits for the first view; the renderer's region grid %.1f ms, "
-                "%lld built)\n",
+                "%.0f node visits for the first view, %.0f samples with skipping off; the "
+                "renderer's region grid %.1f ms, %lld built)\n",
       v.name.c_str(), m->GetEffectiveRegionSize()[0], m->GetLastRegionChoiceTime(),
-      m->GetEstimatedSamples(), m->GetEstimatedNodeVisits(), m->GetLastRegionGridTime(),
+      m->GetEstimatedSamples(), m->GetEstimatedNodeVisits(),
+      m->GetEstimatedSamplesWithoutSkipping(), m->GetLastRegionGridTime(),
       static_cast<long long>(m->GetRegionGridBuilds()));
   }
 }

@@ -618,6 +618,47 @@ class Api(StentCase):
         self.assertEqual(auto, fixed)
         self.assertNotEqual(auto, still)
 
+    def test_cost_model_turns_skipping_off_where_it_loses(self):
+        """Where the cost model's samples + node visits exceed its samples
+        without skipping (coarse steps: a few samples a ray, the walk costs
+        more than they save) skipping turns itself off; at finer steps it
+        stays on. Stent, 128^2: off at ten voxels, on at 0.5, 2 and 5; the
+        stock image either way."""
+        prop = make_property(self.lo, self.hi)
+        smallest = min(self.image.GetSpacing())
+        for voxels, on in ((0.5, True), (2, True), (5, True), (10, False)):
+            m = bvhvolume.vtkBVHVolumeMapper()
+            m.SetRegionSizeByCost(1)
+            m.CostModelInBackgroundOff()
+            scene = Scene(m, self.image, prop)
+            m.SetSampleDistance(voxels * smallest)
+            scene.render()
+            img = scene.render()
+            s, n, every = (m.GetEstimatedSamples(), m.GetEstimatedNodeVisits(),
+                           m.GetEstimatedSamplesWithoutSkipping())
+            print("%g voxels: %d samples + %d node visits against %d without skipping: %s"
+                  % (voxels, s, n, every, m.GetSkippingStatus()))
+            self.assertGreater(every, s)
+            self.assertEqual(s + n <= every, on)
+            self.assertEqual(m.GetSkippingActive(), on, m.GetSkippingStatus())
+            if not on:
+                self.assertTrue(m.GetSkippingStatus().startswith("off: the cost model estimates"),
+                                m.GetSkippingStatus())
+            stock = vtkOpenGLGPUVolumeRayCastMapper()
+            ref = Scene(stock, self.image, prop)
+            stock.SetSampleDistance(voxels * smallest)
+            ref.camera.DeepCopy(scene.camera)
+            ref.posed = True
+            self.assertLessEqual(max_diff(img, ref.render()), 2)
+        # Without the cost model (RegionSizeByCost off) the rule has no
+        # estimates and skipping stays on.
+        m = bvhvolume.vtkBVHVolumeMapper()
+        m.SetRegionSizeByCost(0)
+        scene = Scene(m, self.image, prop)
+        m.SetSampleDistance(10 * smallest)
+        scene.render()
+        self.assertTrue(m.GetSkippingActive(), m.GetSkippingStatus())
+
     def test_partitions_fall_back(self):
         prop = make_property(self.lo, self.hi)
         stock = vtkOpenGLGPUVolumeRayCastMapper()
