@@ -189,7 +189,10 @@ void vtkBVHVolumeMapper::UpdateSkipping(vtkRenderer* ren, vtkVolume* vol)
     this->SkippingOff(s.str());
     return;
   }
-  if (in.SizeByCost && this->EstimatedSamplesWithoutSkipping > 0.0 &&
+  // MaxActiveFraction 1 keeps skipping on wherever it applies (the tests
+  // that exercise the skipping shader in every scene set it).
+  if (this->MaxActiveFraction < 1.0 && in.SizeByCost &&
+    this->EstimatedSamplesWithoutSkipping > 0.0 &&
     this->EstimatedSamples + kNodeVisitAgainstSample * this->EstimatedNodeVisits >
       this->EstimatedSamplesWithoutSkipping)
   {

@@ -16,7 +16,8 @@
  * mapper takes; with no box left the ray ends.
  *
  * Skipping is left out (the shader has no skipping code) when it is off, when
- * it cannot pay (more than MaxActiveFraction of the regions active), and on
+ * it cannot pay (more than MaxActiveFraction of the regions active, or the
+ * cost model's walk costs more than the samples it saves), and on
  * paths it does not cover: partitioned textures, label-map masks, 2D transfer
  * functions, slice blending, scalar types other than 8/16/32-bit ints, float
  * and double, and more than 4 components; on a vtkRectilinearGrid, cell
@@ -209,7 +210,11 @@ public:
 
   ///@{
   /// Skipping turns itself off for a transfer function that leaves more than
-  /// this fraction of the regions active (default 0.9).
+  /// this fraction of the regions active (default 0.9), and, where the cost
+  /// model chose the region size (RegionSizeByCost), where its samples plus
+  /// node visits exceed its samples without skipping (coarse steps over a
+  /// dense volume: VTK's auto-adjusted steps while the camera moves).
+  /// 1 keeps skipping on wherever it applies (neither rule acts).
   vtkSetClampMacro(MaxActiveFraction, double, 0.0, 1.0);
   vtkGetMacro(MaxActiveFraction, double);
   ///@}

@@ -650,6 +650,16 @@ class Api(StentCase):
             ref.camera.DeepCopy(scene.camera)
             ref.posed = True
             self.assertLessEqual(max_diff(img, ref.render()), 2)
+        # MaxActiveFraction 1 keeps skipping on (as for the active-fraction rule).
+        m = bvhvolume.vtkBVHVolumeMapper()
+        m.SetRegionSizeByCost(1)
+        m.CostModelInBackgroundOff()
+        m.SetMaxActiveFraction(1.0)
+        scene = Scene(m, self.image, prop)
+        m.SetSampleDistance(10 * smallest)
+        scene.render()
+        scene.render()
+        self.assertTrue(m.GetSkippingActive(), m.GetSkippingStatus())
         # Without the cost model (RegionSizeByCost off) the rule has no
         # estimates and skipping stays on.
         m = bvhvolume.vtkBVHVolumeMapper()

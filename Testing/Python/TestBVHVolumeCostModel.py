@@ -189,6 +189,10 @@ class CostModel(StentCase):
             m.RegionSizeByCostOn()
             m.SetCostModelNodeWeight(3.48)
             m.SetCostModelEditInterval(0.0)
+            # Skipping stays on for these ramps (the first one's samples with
+            # skipping and node visits come within 1% of those without,
+            # where the cost model would turn it off).
+            m.SetMaxActiveFraction(1.0)
             mappers.append((m, Scene(m, self.image, prop)))
         (m, scene), (ref, ref_scene) = mappers
         # The reference is a stock mapper edited in step (test_edit_interval).

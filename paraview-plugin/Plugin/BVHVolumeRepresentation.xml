@@ -166,7 +166,11 @@
         <Documentation>
           Skipping turns itself off for a transfer function that leaves more
           than this fraction of the regions active (default 0.9): there is
-          too little to skip to pay for the traversal.
+          too little to skip to pay for the traversal. It also turns itself
+          off where the cost model (Region Size 0 on a GPU) estimates that
+          its walk costs more than the samples it saves, as for coarse
+          interactive steps over a dense volume. 1 keeps skipping on
+          wherever it applies.
         </Documentation>
       </DoubleVectorProperty>
       <IntVectorProperty name="DiagnosticMode"
