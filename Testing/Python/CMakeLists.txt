@@ -10,16 +10,20 @@ set_tests_properties(Python.API PROPERTIES LABELS "python;rendering" TIMEOUT 600
 add_test(NAME Python.API.HardwareDefaults COMMAND "${Python3_EXECUTABLE}" "${CMAKE_CURRENT_SOURCE_DIR}/TestBVHVolumeAPI.py")
 set_tests_properties(Python.API.HardwareDefaults PROPERTIES LABELS "python;rendering" TIMEOUT 600
   ENVIRONMENT "${env};BVHV_GL_CLASS=hardware")
-# The region-size cost model (split from Python.API), and with a GPU's defaults (on there).
-foreach(_hw "" ".HardwareDefaults")
-  add_test(NAME Python.CostModel${_hw}
-    COMMAND "${Python3_EXECUTABLE}" "${CMAKE_CURRENT_SOURCE_DIR}/TestBVHVolumeCostModel.py")
-  set(_costenv "${env}")
-  if(_hw)
-    set(_costenv "${env};BVHV_GL_CLASS=hardware")
-  endif()
-  set_tests_properties(Python.CostModel${_hw} PROPERTIES LABELS "python;rendering" TIMEOUT 600
-    ENVIRONMENT "${_costenv}")
+# Split from Python.API, each also with a GPU's defaults (the cost model on
+# there): the region-size cost model; the interactive path (auto-adjusted
+# sample distances, the cost model's step and its skip-or-not rule).
+foreach(_suite CostModel Interactive)
+  foreach(_hw "" ".HardwareDefaults")
+    add_test(NAME Python.${_suite}${_hw}
+      COMMAND "${Python3_EXECUTABLE}" "${CMAKE_CURRENT_SOURCE_DIR}/TestBVHVolume${_suite}.py")
+    set(_suiteenv "${env}")
+    if(_hw)
+      set(_suiteenv "${env};BVHV_GL_CLASS=hardware")
+    endif()
+    set_tests_properties(Python.${_suite}${_hw} PROPERTIES LABELS "python;rendering" TIMEOUT 600
+      ENVIRONMENT "${_suiteenv}")
+  endforeach()
 endforeach()
 # Threading: the CPU passes under vtkSMPTools' Sequential and STDThread backends.
 add_test(NAME Python.Threading COMMAND "${Python3_EXECUTABLE}" "${CMAKE_CURRENT_SOURCE_DIR}/TestBVHVolumeThreading.py")
