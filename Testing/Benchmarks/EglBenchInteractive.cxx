@@ -63,16 +63,15 @@ template <typename Mapper>
 Drag drag(Bench& bench, Mapper* m, const Loaded& l, int views)
 {
   Drag d;
-  bench.afterFrame = [&]() { d.factors.push_back(m->Factor()); };
-  if constexpr (std::is_base_of_v<vtkBVHVolumeMapper, Mapper>)
-  {
-    // The region size each frame drew with (the cost model's choice for
-    // the step of the factor before, taken when its worker is done).
-    bench.afterFrame = [&]() {
-      d.factors.push_back(m->Factor());
+  bench.afterFrame = [&]() {
+    d.factors.push_back(m->Factor());
+    if constexpr (std::is_base_of_v<vtkBVHVolumeMapper, Mapper>)
+    {
+      // The region size each frame drew with (the cost model's choice for
+      // the step of the factor before, taken when its worker is done).
       d.regions.push_back(m->GetSkippingActive() ? m->GetEffectiveRegionSize()[0] : 0);
-    };
-  }
+    }
+  };
   d.run = bench.run(m, l.image, l.prop, views, true);
   bench.afterFrame = nullptr;
   m->ReleaseGraphicsResources(bench.window);
