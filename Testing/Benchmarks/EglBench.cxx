@@ -89,12 +89,15 @@ void usage()
               "               [--intervals K] [--no-dense] [--no-counts] [--dump DIR] [--rectilinear]\n"
               "               [--variants base,r4,k8,g4,e25,sat,fast,noreq,walk,empty,off,r4+g4,...]\n"
               "               [--interactive 10,30] [--sample-distance 0.5]\n"
+              "               [--blend composite|mip|minip|average|iso]\n"
               "               [--csv FILE [--csv-only] [--csv-sd 1,0.5,0.25] [--csv-regions 8,16,32,64,128]\n"
               "                [--ref-factor 8]]\n"
               "--dump DIR writes the first view of the stock and the ESS-on image as PNG.\n"
               "--rectilinear runs each volume as a vtkRectilinearGrid (growing spacing) instead.\n"
               "--sample-distance V: the fixed step of the tables, --variants and --rectilinear,\n"
               "V x the smallest spacing (default 0.5).\n"
+              "--blend MODE: every mapper's blend mode (iso: one contour at the top of each\n"
+              "volume's opacity ramp).\n"
               "--interactive RATES: stock and ours with AutoAdjustSampleDistances on at each\n"
               "frames/s asked (the window's DesiredUpdateRate, as during a camera drag).\n"
               "--csv FILE also runs bvhv_bench.py's sweep and writes its CSV schema (plus FILE's\n"
@@ -187,6 +190,16 @@ int parseArgs(int argc, char* argv[], Options& o)
       if (!(o.sampleDistance > 0.0))
       {
         std::fprintf(stderr, "--sample-distance: voxels must be positive\n");
+        return 2;
+      }
+    }
+    else if (a == "--blend")
+    {
+      const std::string name = next();
+      o.blend = parseBlend(name);
+      if (o.blend < 0)
+      {
+        std::fprintf(stderr, "--blend: composite, mip, minip, average or iso, got %s\n", name.c_str());
         return 2;
       }
     }

@@ -124,6 +124,10 @@ struct Bench
   int warmup = 0;
   /// Called after each orbit frame is timed.
   std::function<void()> afterFrame = {};
+  /// vtkVolumeMapper::BlendModes value set on every mapper run() draws
+  /// (--blend); with ISOSURFACE_BLEND the property's contour value is set
+  /// to isoValue(prop) for the run and removed after it.
+  int blend = 0;
 
   Image pixels();
 
@@ -204,6 +208,15 @@ struct VariantSpec
   bool vtkSmp = false; // Threading THREADING_VTK_SMP (the default is AUTO)
 };
 
+/// --blend NAME: composite, mip, minip, average, iso (the vtkVolumeMapper
+/// blend mode), -1 for an unknown name.
+int parseBlend(const std::string& name);
+/// The blend mode's name as --blend takes it.
+const char* blendName(int blend);
+/// --blend iso's contour value: the lowest scalar at which the property's
+/// scalar opacity reaches its largest value (bench_mapper.py's ramp top).
+double isoValue(vtkVolumeProperty* prop);
+
 /// false for an unknown setting.
 bool parseVariant(const std::string& text, VariantSpec& v);
 
@@ -234,6 +247,7 @@ struct Options
   int eglDevice = 0;
   int intervals = 16;
   double sampleDistance = 0.5; // --sample-distance: voxels (x min spacing), fixed-step runs
+  int blend = 0; // --blend: vtkVolumeMapper::BlendModes (0: composite)
   bool dense = true;
   bool counts = true;
   std::string dumpDir;

@@ -127,11 +127,12 @@ void runInteractive(const Options& o, vtkGenericOpenGLRenderWindow* window,
     window->SetSize(size, size);
     Bench bench{ window, renderer, size };
     bench.warmup = 4;
-    std::printf("\n### interactive: window %d^2, %d views, AutoAdjustSampleDistances on, the "
+    bench.blend = o.blend;
+    std::printf("\n### interactive: window %d^2, %d views, %s blend, AutoAdjustSampleDistances on, the "
                 "window's DesiredUpdateRate as given (ms up to glFinish; VTK's reduction factor "
                 "per frame; sample distance = smallest spacing / the median factor; max diff "
                 "over the frames where both mappers took the same factor)\n\n",
-      size, o.views);
+      size, o.views, blendName(o.blend));
     std::printf("| volume | size | frames/s asked | mapper | median ms | min | max | factors "
                 "(frames) | sample distance | voxels per sample | max diff (same factor) | region edge "
                 "(frames) |\n");

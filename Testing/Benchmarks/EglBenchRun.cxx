@@ -7,10 +7,12 @@
 #include "vtkBVHVolumeMapper.h"
 
 #include <vtkCamera.h>
+#include <vtkContourValues.h>
 #include <vtkGPUVolumeRayCastMapper.h>
 #include <vtkGenericOpenGLRenderWindow.h>
 #include <vtkImageData.h>
 #include <vtkNew.h>
+#include <vtkPiecewiseFunction.h>
 #include <vtkPNGWriter.h>
 #include <vtkRectilinearGrid.h>
 #include <vtkRenderer.h>
@@ -22,9 +24,56 @@
 #include <cctype>
 #include <cstdlib>
 #include <cstring>
+#include <map>
 
 namespace bvhv::eglbench
 {
+
+int parseBlend(const std::string& name)
+{
+  static const std::map<std::string, int> modes = {
+    { "composite", vtkVolumeMapper::COMPOSITE_BLEND },
+    { "mip", vtkVolumeMapper::MAXIMUM_INTENSITY_BLEND },
+    { "minip", vtkVolumeMapper::MINIMUM_INTENSITY_BLEND },
+    { "average", vtkVolumeMapper::AVERAGE_INTENSITY_BLEND },
+    { "iso", vtkVolumeMapper::ISOSURFACE_BLEND },
+  };
+  const auto it = modes.find(name);
+  return it == modes.end() ? -1 : it->second;
+}
+
+const char* blendName(int blend)
+{
+  switch (blend)
+  {
+    case vtkVolumeMapper::MAXIMUM_INTENSITY_BLEND:
+      return "mip";
+    case vtkVolumeMapper::MINIMUM_INTENSITY_BLEND:
+      return "minip";
+    case vtkVolumeMapper::AVERAGE_INTENSITY_BLEND:
+      return "average";
+    case vtkVolumeMapper::ISOSURFACE_BLEND:
+      return "iso";
+    default:
+      return "composite";
+  }
+}
+
+double isoValue(vtkVolumeProperty* prop)
+{
+  vtkPiecewiseFunction* f = prop->GetScalarOpacity();
+  double best = -1.0, at = 0.0, node[4];
+  for (int i = 0; i < f->GetSize(); ++i)
+  {
+    f->GetNodeValue(i, node);
+    if (node[1] > best)
+    {
+      best = node[1];
+      at = node[0];
+    }
+  }
+  return at;
+}
 
 Image Bench::pixels()
 {
@@ -56,6 +105,13 @@ Run Bench::run(vtkVolumeMapper* mapper, vtkDataSet* data, vtkVolumeProperty* pro
   Run r;
   renderer->RemoveAllViewProps();
   mapper->SetInputData(data);
+  mapper->SetBlendMode(blend);
+  const bool iso = blend == vtkVolumeMapper::ISOSURFACE_BLEND;
+  if (iso)
+  {
+    prop->GetIsoSurfaceValues()->SetNumberOfContours(1);
+    prop->GetIsoSurfaceValues()->SetValue(0, isoValue(prop));
+  }
   if (auto* gpu = vtkGPUVolumeRayCastMapper::SafeDownCast(mapper))
   {
     gpu->SetAutoAdjustSampleDistances(desiredRate > 0.0 ? 1 : 0);
@@ -118,6 +174,10 @@ Run Bench::run(vtkVolumeMapper* mapper, vtkDataSet* data, vtkVolumeProperty* pro
     beforeRemove();
   }
   renderer->RemoveAllViewProps();
+  if (iso)
+  {
+    prop->GetIsoSurfaceValues()->SetNumberOfContours(0);
+  }
   if (times.empty())
   {
     times.push_back(r.first);

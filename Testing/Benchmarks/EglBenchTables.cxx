@@ -35,11 +35,11 @@ const Variant kVariants[] = { { "BVH, ESS off", false, -1 },
   { "BVH, ESS on (exact positions)", true, -1 },
   { "BVH, ESS on, fast positions", true, 0 } };
 
-void printHeader(int size, int views, double sampleDistance)
+void printHeader(int size, int views, double sampleDistance, int blend)
 {
-  std::printf("\n### window %d^2, %d views, sample distance %g x min spacing, times in ms "
+  std::printf("\n### window %d^2, %d views, sample distance %g x min spacing, %s blend, times in ms "
               "(first frame; median and min over the orbit, each frame up to glFinish)\n\n",
-    size, views, sampleDistance);
+    size, views, sampleDistance, blendName(blend));
   const char* header[] = { "volume", "size", "renderer", "first", "median", "min", "speedup",
     "maxdiff", "px diff >0 / >2 / covered", "skipping", "region", "active", "clusters", "nodes", "samples", "stock samples",
     "useful", "T_act+clu+bvh+up ms", "ESS host+GPU KiB" };
@@ -175,7 +175,8 @@ void runTables(const Options& o, vtkGenericOpenGLRenderWindow* window, vtkRender
     window->SetSize(size, size);
     Bench bench{ window, renderer, size };
     bench.sampleDistance = o.sampleDistance;
-    printHeader(size, o.views, o.sampleDistance);
+    bench.blend = o.blend;
+    printHeader(size, o.views, o.sampleDistance, o.blend);
 
     std::vector<std::pair<const Loaded*, bool>> cases;
     for (const auto& l : volumes)

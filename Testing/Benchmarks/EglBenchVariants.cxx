@@ -534,11 +534,11 @@ void variantSweep(Bench& bench, const std::vector<Loaded>& volumes,
   std::map<std::string, std::vector<double>>& sparseSpeed,
   std::map<std::string, std::vector<double>>& allSpeed)
 {
-  std::printf("\n### variants, window %d^2, %d views, sample distance %g x min spacing (median "
+  std::printf("\n### variants, window %d^2, %d views, sample distance %g x min spacing, %s blend (median "
               "ms; speedup = stock median / "
               "variant median; samples, nodes visited, nodes needed (one walk over only the "
               "marched part of each ray) and intervals entered: first view, summed)\n\n",
-    bench.size, views, bench.sampleDistance);
+    bench.size, views, bench.sampleDistance, blendName(bench.blend));
   std::printf("| volume | size | variant | first | median | min | speedup | maxdiff | region | "
               "active | clusters | nodes | samples | nodes visited | nodes needed | intervals | "
               "rebuild ms | useful |\n");
@@ -581,6 +581,7 @@ void runVariants(const Options& o, vtkGenericOpenGLRenderWindow* window, vtkRend
     window->SetSize(size, size);
     Bench bench{ window, renderer, size };
     bench.sampleDistance = o.sampleDistance;
+    bench.blend = o.blend;
     variantSweep(bench, volumes, o.variants, o.views, o.counts, sparseSpeed, allSpeed);
   }
   std::printf("\n### variants: geometric mean of the speedups over every window\n\n"

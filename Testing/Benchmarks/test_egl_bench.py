@@ -3,7 +3,7 @@
 the images equal stock's, the TF-edit frame is timed in the orbit's own
 pipeline and leaves the row's statistics those of the orbit's TF, the empty
 rows carry the window's own frame, and the fragment-exit probe draws the
-background only; --interactive's auto-adjusted frames.
+background only; --interactive's auto-adjusted frames; --blend.
 
   python3 test_egl_bench.py BVHV_EGL_BENCH DATA_DIR
 """
@@ -53,6 +53,33 @@ class EglBench(unittest.TestCase):
         self.assertIsNotNone(m, out)
         self.assertGreater(float(m.group(1)), 0.0)
         self.assertIn("| stent | 48 | no volume (the window's own frame) |", out)
+
+    def test_blend(self):
+        # --blend sets every mapper's blend mode: the header says which, the
+        # images agree (max diff 0 in the tables' rows, fast positions left
+        # out), and the two modes' stock images differ (the mode reached the
+        # mapper). An unknown name is refused.
+        images = {}
+        for mode in ("mip", "iso"):
+            with tempfile.TemporaryDirectory() as d:
+                rc, out = bench("--views", "1", "--no-dense", "--no-counts", "--blend", mode,
+                                "--dump", d)
+                self.assertEqual(rc, 0, out)
+                self.assertIn("x min spacing, %s blend" % mode, out)
+                seen = 0
+                for line in out.splitlines():
+                    cells = [c.strip() for c in line.strip().strip("|").split("|")]
+                    if len(cells) == 19 and cells[0] == "stent" and cells[2] in (
+                            "BVH, ESS off", "BVH, ESS on (exact positions)"):
+                        self.assertEqual(cells[7], "0", "%s, %s\n%s" % (mode, cells[2], out))
+                        seen += 1
+                self.assertEqual(seen, 2, out)
+                with open(os.path.join(d, "stent_48_stock.png"), "rb") as f:
+                    images[mode] = f.read()
+        self.assertNotEqual(images["mip"], images["iso"])
+        rc, out = bench("--blend", "sum")
+        self.assertEqual(rc, 2, out)
+        self.assertIn("--blend: composite, mip, minip, average or iso, got sum", out)
 
     def test_interactive(self):
         # 0.5 frames/s: 2 s a frame allowed, every frame at factor 1 (the
