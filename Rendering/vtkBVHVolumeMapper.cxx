@@ -86,14 +86,19 @@ void vtkBVHVolumeMapper::WarnOnce(const std::string& reason)
   }
 }
 
-/// Skipping turns itself off when the cost model's samples plus this many
-/// per BVH node visit exceed its samples without skipping. One, not the
-/// size choice's CostModelNodeWeight: on an NVIDIA H200 (2026-12-24, five
-/// volumes at steps of 0.5-10 voxels, gpu-opt-notes-2026-12-22.md, "Skipping
-/// off where the model says it loses") every case above the line took
-/// 1.00-1.20x the time with skipping of the time without, every case at or
-/// below it 0.14-1.03x but one (stent at ten voxels, 1.12-1.29x, missed).
+/// Skipping turns itself off when the cost model's samples plus
+/// kNodeVisitAgainstSample per BVH node visit exceed kSkipMustSave times its
+/// samples without skipping. One per visit, not the size choice's
+/// CostModelNodeWeight: on an NVIDIA H200 (2026-12-24, five volumes at steps
+/// of 0.5-10 voxels, gpu-opt-notes-2026-12-22.md, "Skipping off where the
+/// model says it loses") every case above a ratio of 1 took 1.00-1.20x the
+/// time with skipping of the time without. The margin of 0.9: the one case
+/// between 0.9 and 1 that lost, stent at ten voxels (ratio 0.95, 1.08-1.29x
+/// in three runs on two H200s), and frog there (0.93, 0.97-1.09x, even); no
+/// case below 0.9 lost (composite, MIP and isosurface frames, "The skip rule
+/// outside composite").
 constexpr double kNodeVisitAgainstSample = 1.0;
+constexpr double kSkipMustSave = 0.9;
 
 //------------------------------------------------------------------------------
 void vtkBVHVolumeMapper::SkippingOff(const std::string& status)
@@ -194,7 +199,7 @@ void vtkBVHVolumeMapper::UpdateSkipping(vtkRenderer* ren, vtkVolume* vol)
   if (this->MaxActiveFraction < 1.0 && in.SizeByCost &&
     this->EstimatedSamplesWithoutSkipping > 0.0 &&
     this->EstimatedSamples + kNodeVisitAgainstSample * this->EstimatedNodeVisits >
-      this->EstimatedSamplesWithoutSkipping)
+      kSkipMustSave * this->EstimatedSamplesWithoutSkipping)
   {
     // The walk costs more than the samples it saves: coarse steps (VTK's
     // auto-adjusted ones while the camera moves: a few samples a ray) over

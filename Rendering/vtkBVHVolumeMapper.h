@@ -212,8 +212,8 @@ public:
   /// Skipping turns itself off for a transfer function that leaves more than
   /// this fraction of the regions active (default 0.9), and, where the cost
   /// model chose the region size (RegionSizeByCost), where its samples plus
-  /// node visits exceed its samples without skipping (coarse steps over a
-  /// dense volume: VTK's auto-adjusted steps while the camera moves).
+  /// node visits exceed 0.9 of its samples without skipping (coarse steps
+  /// over a dense volume: VTK's auto-adjusted steps while the camera moves).
   /// 1 keeps skipping on wherever it applies (neither rule acts).
   vtkSetClampMacro(MaxActiveFraction, double, 0.0, 1.0);
   vtkGetMacro(MaxActiveFraction, double);

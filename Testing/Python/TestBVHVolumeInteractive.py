@@ -116,8 +116,8 @@ class Interactive(StentCase):
         self.assertNotEqual(auto, still)
 
     def test_cost_model_turns_skipping_off_where_it_loses(self):
-        """Where the cost model's samples + node visits exceed its samples
-        without skipping (coarse steps: a few samples a ray, the walk costs
+        """Where the cost model's samples + node visits exceed 0.9 of its
+        samples without skipping (coarse steps: a few samples a ray, the walk costs
         more than they save) skipping turns itself off; at finer steps it
         stays on. Stent, 128^2: off at ten voxels, on at 0.5, 2 and 5; the
         stock image either way."""
@@ -132,7 +132,7 @@ class Interactive(StentCase):
             print("%g voxels: %d samples + %d node visits against %d without skipping: %s"
                   % (voxels, s, n, every, m.GetSkippingStatus()))
             self.assertGreater(every, s)
-            self.assertEqual(s + n <= every, on)
+            self.assertEqual(s + n <= 0.9 * every, on)
             self.assertEqual(m.GetSkippingActive(), on, m.GetSkippingStatus())
             if not on:
                 self.assertTrue(m.GetSkippingStatus().startswith("off: the cost model estimates"),
