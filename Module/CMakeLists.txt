@@ -12,6 +12,7 @@ set(classes
   Parallel
   RayTraversal
   RegionGrid
+  ScreenCoverage
   SkipCost
   SummedAreaTable
   VolumeView)

@@ -11,6 +11,7 @@ set(private_classes
 set(private_sources
   vtkBVHVolumeActivity.cxx
   vtkBVHVolumeCostModel.cxx
+  vtkBVHVolumeCoverage.cxx
   vtkBVHVolumeLattice.cxx
   vtkBVHVolumeMapperInput.cxx
   vtkBVHVolumeMapperPrint.cxx
@@ -21,6 +22,7 @@ set(private_sources
 set(private_headers
   vtkBVHVolumeActivity.h
   vtkBVHVolumeCostModel.h
+  vtkBVHVolumeCoverage.h
   vtkBVHVolumeLattice.h
   vtkBVHVolumeMapperInternals.h
   vtkBVHVolumeNodeTextures.h

@@ -72,6 +72,7 @@ void vtkBVHVolumeMapper::ReleaseGraphicsResources(vtkWindow* window)
   {
     this->Internals->NodeTexture = nullptr; // it was this frame's
   }
+  this->Internals->Coverage.release(window);
   this->GPUMemoryBytes = this->Internals->Textures.bytes();
   this->Superclass::ReleaseGraphicsResources(window);
 }
@@ -304,6 +305,14 @@ int vtkBVHVolumeMapper::ChooseRegionSize(vtkRenderer* ren, vtkVolume* vol, vtkIm
 //------------------------------------------------------------------------------
 double vtkBVHVolumeMapper::AutoAdjustedSampleDistance(vtkVolume* vol, const double spacing[3]) const
 {
+  const double smallest = this->SmallestWorldSpacing(vol, spacing);
+  const double factor = this->ReductionFactor;
+  return factor < 1.0 && factor > 0.0 ? smallest / factor : smallest;
+}
+
+//------------------------------------------------------------------------------
+double vtkBVHVolumeMapper::SmallestWorldSpacing(vtkVolume* vol, const double spacing[3]) const
+{
   vtkMatrix4x4* m = vol->GetMatrix();
   double smallest = VTK_DOUBLE_MAX;
   for (int i = 0; i < 3; ++i)
@@ -315,8 +324,7 @@ double vtkBVHVolumeMapper::AutoAdjustedSampleDistance(vtkVolume* vol, const doub
     }
     smallest = std::min(smallest, std::fabs(spacing[i] * std::sqrt(norm2)));
   }
-  const double factor = this->ReductionFactor;
-  return factor < 1.0 && factor > 0.0 ? smallest / factor : smallest;
+  return smallest;
 }
 
 //------------------------------------------------------------------------------
@@ -466,6 +474,9 @@ void vtkBVHVolumeMapper::ConfigurePass(const bvhv::ActivityParams& params)
   in.Pass->SetExactPositions(this->ExactSamplePositions);
   in.Pass->SetNodeLayout(this->NodeLayoutActive);
   in.Pass->SetRectilinear(in.Rectilinear);
+  // The screen coverage maps voxel indices through a vtkImageData's index
+  // transform; a vtkRectilinearGrid's rays walk its own coordinates.
+  in.Pass->SetCoverage(!in.Rectilinear && !in.CoverageFailed && bvhv::rendering::coverageProbe());
   in.Pass->Configure(true, params.blend == bvhv::BlendMode::Isosurface, this->DiagnosticMode,
     this->DiagnosticCounts, loop.inLoopRequery, loop.k);
   this->SkippingActive = true;

@@ -461,6 +461,10 @@ private:
   /// spacing in world units (through the volume's matrix) over the last
   /// frame's ReductionFactor (VTK ignores SampleDistance then).
   double AutoAdjustedSampleDistance(vtkVolume* vol, const double spacing[3]) const;
+  /// The smallest spacing in world units (through the volume's matrix).
+  double SmallestWorldSpacing(vtkVolume* vol, const double spacing[3]) const;
+  /// The leaves' screen coverage for this frame (vtkBVHVolumeCoverage.h).
+  void UpdateCoverage(vtkRenderer* ren, vtkVolume* vol);
   /// Per volume: rebuilds the region min/max grid when the data or the
   /// region edge `size` changed. Returns whether tight boxes apply.
   bool UpdateRegionGrid(

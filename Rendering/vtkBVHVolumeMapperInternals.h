@@ -10,6 +10,7 @@
 #include "vtkBVHVolumeMapper.h"
 
 #include "vtkBVHVolumeCostModel.h"
+#include "vtkBVHVolumeCoverage.h"
 #include "vtkBVHVolumeLattice.h"
 #include "vtkBVHVolumeNodeTextures.h"
 #include "vtkBVHVolumeRectilinear.h"
@@ -95,6 +96,10 @@ public:
   // windows); NodeTexture is this frame's.
   bvhv::rendering::NodeTextures Textures;
   vtkTextureObject* NodeTexture = nullptr;
+  // The leaves' screen coverage (this frame's camera and viewport) and
+  // whether this frame's shader reads it.
+  bvhv::rendering::Coverage Coverage;
+  bool CoverageFailed = false; // the texture could not be made: left out from then on
 
   // GL_MAX_3D_TEXTURE_SIZE of the window it was queried in.
   vtkWindow* LimitWindow = nullptr;

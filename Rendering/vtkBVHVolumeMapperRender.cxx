@@ -54,6 +54,48 @@ void vtkBVHVolumeMapper::SetShaderParameters(vtkShaderProgram* program)
   program->SetUniformf("in_bvhNever", -3.4e38f);
   program->SetUniformf("in_bvhMergeGap", in.MergeGap);
   program->SetUniformf("in_bvhDiagnosticScale", static_cast<float>(this->DiagnosticScale));
+  if (in.Pass->GetCoverage())
+  {
+    vtkTextureObject* coverage = in.Coverage.texture();
+    coverage->Activate();
+    program->SetUniformi("in_bvhCoverage", coverage->GetTextureUnit());
+    const int cells[2] = { in.Coverage.cellsX(), in.Coverage.cellsY() };
+    program->SetUniform2i("in_bvhCoverageCells", cells);
+  }
+}
+
+//------------------------------------------------------------------------------
+void vtkBVHVolumeMapper::UpdateCoverage(vtkRenderer* ren, vtkVolume* vol)
+{
+  vtkInternals& in = *this->Internals;
+  if (!this->SkippingActive || !in.Pass->GetCoverage())
+  {
+    return;
+  }
+  vtkImageData* input = vtkImageData::SafeDownCast(this->GetInput());
+  double spacing[3] = { 1.0, 1.0, 1.0 };
+  if (input)
+  {
+    input->GetSpacing(spacing);
+  }
+  // The longest step along any index axis: the step VTK takes (as the cost
+  // model takes it) over the smallest world spacing.
+  const double step = this->AutoAdjustSampleDistances
+    ? this->AutoAdjustedSampleDistance(vol, spacing)
+    : this->LockSampleDistanceToInputSpacing && input
+    ? this->SpacingAdjustedSampleDistance(spacing, input->GetExtent())
+    : this->SampleDistance;
+  const double smallest = this->SmallestWorldSpacing(vol, spacing);
+  const double stepVoxels = smallest > 0.0 && step > 0.0 ? step / smallest : 1.0;
+  std::string error;
+  if (!in.Coverage.update(ren, vol, input, in.Skipper.bvh(), in.GridDims, stepVoxels, error))
+  {
+    // Rebuilt without the coverage read from the next frame; this frame's
+    // rays walk as if every cell were covered.
+    vtkErrorMacro(<< error << "; rays walk the BVH everywhere");
+    in.CoverageFailed = true;
+    in.Pass->SetCoverage(false);
+  }
 }
 
 //------------------------------------------------------------------------------
@@ -119,6 +161,7 @@ void vtkBVHVolumeMapper::GPURender(vtkRenderer* ren, vtkVolume* vol)
 {
   this->UpdateLattice();
   this->UpdateSkipping(ren, vol);
+  this->UpdateCoverage(ren, vol);
   // A locked sample distance is derived from the input's extent (VTK's
   // SpacingAdjustedSampleDistance); a piece takes the whole volume's.
   // Set without Modified() for this render only (a modified mapper rebuilds
@@ -166,6 +209,10 @@ void vtkBVHVolumeMapper::GPURender(vtkRenderer* ren, vtkVolume* vol)
   if (this->Internals->NodeTexture)
   {
     this->Internals->NodeTexture->Deactivate();
+  }
+  if (this->Internals->Coverage.texture())
+  {
+    this->Internals->Coverage.texture()->Deactivate();
   }
   if (this->SkippingActive && !this->Internals->Pass->GetLastInjectionOk())
   {

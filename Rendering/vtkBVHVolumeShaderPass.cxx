@@ -331,6 +331,7 @@ bool vtkBVHVolumeShaderPass::PreReplaceShaderValues(std::string&, std::string&,
       "\n#define BVH_JUMP_MODE " + std::to_string(this->JumpMode) +
       "\n#define BVH_NODE_LAYOUT " + std::to_string(this->NodeLayout) +
       "\n#define BVH_RECTILINEAR " + (this->Rectilinear ? "1" : "0") +
+      "\n#define BVH_COVERAGE " + (this->Coverage ? "1" : "0") +
       "\n#define BVH_QUERY_END " + std::to_string(queryEnd()) +
       "\n#define BVH_WALK_LEAN " + std::to_string(walkLean()) +
       "\n#define BVH_SLAB_FMA " + (slabFma() ? "1" : "0") +

@@ -112,6 +112,19 @@ public:
     }
   }
 
+  /// Rays first read the screen coverage of the BVH's leaves
+  /// (Module/ScreenCoverage.h; BVH_COVERAGE): a ray in a cell no leaf covers
+  /// walks nothing.
+  void SetCoverage(bool coverage)
+  {
+    if (coverage != this->Coverage)
+    {
+      this->Coverage = coverage;
+      this->ShaderStage.Modified();
+    }
+  }
+  bool GetCoverage() const { return this->Coverage; }
+
   /// The exact-jump coding of the last built skipping shader (BVH_JUMP_MODE:
   /// 0 additions one by one, 3 whole-binade runs, 4 at most one run per
   /// jump and the rest one by one; 1, 2 probes).
@@ -163,6 +176,7 @@ private:
   bool NextInLoop = false; // probe BVHV_NEXT_IN_LOOP (vtkBVHVolumeShaderPass.cxx)
   int NodeLayout = 0;
   bool Rectilinear = false;
+  bool Coverage = false;
   bool SoftwareGL = false;
   unsigned long SkippingBuilds = 0;
   unsigned long ParameterCalls = 0;

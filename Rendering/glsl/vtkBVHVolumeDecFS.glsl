@@ -27,6 +27,20 @@ vec3 bvhRayDir(vec3 dir)
 }
 // 0 takes every sample (e.g. a partitioned texture this frame).
 uniform int in_bvhActive;
+
+#if BVH_COVERAGE
+// The leaves' screen coverage (Module/ScreenCoverage.h): cells over the
+// viewport, bottom row first, 0 where no leaf's screen rectangle reaches.
+// The viewport is the one VTK's own depth lookup maps gl_FragCoord into.
+uniform sampler2D in_bvhCoverage;
+uniform ivec2 in_bvhCoverageCells;
+bool bvhCovered()
+{
+  vec2 uv = (gl_FragCoord.xy - in_windowLowerLeftCorner) * in_inverseWindowSize;
+  ivec2 cell = clamp(ivec2(floor(uv * vec2(in_bvhCoverageCells))), ivec2(0), in_bvhCoverageCells - 1);
+  return texelFetch(in_bvhCoverage, cell, 0).r > 0.0;
+}
+#endif
 // Steps kept on each side of an interval (0, or the isovalue count for the
 // isosurface blend mode, whose crossing test looks one sample back).
 uniform float in_bvhPadSteps;

@@ -15,5 +15,14 @@
 #endif
   if (in_bvhActive != 0)
   {
-    bvhCollect(g_dataPos, g_currentT);
+#if BVH_COVERAGE
+    // No leaf's screen rectangle covers this pixel's cell
+    // (Module/ScreenCoverage.h): the walk would find nothing, so it is left
+    // out; with no interval and no more to collect the ray ends at its first
+    // pass, as after an empty walk.
+    if (bvhCovered())
+#endif
+    {
+      bvhCollect(g_dataPos, g_currentT);
+    }
   }

@@ -154,7 +154,23 @@ struct Bench
   /// largest count), over the count itself: how much the lanes' counts
   /// differ (1 = not at all; 0 when the count is 0).
   double lastTileRatio = 0.0;
+  /// The last count()'s frame (RGBA, a 24-bit count in RGB where alpha > 0).
+  Image lastCounts = {};
 };
+
+/// Where the node visits of rays that enter no interval go, from a
+/// DIAGNOSTIC_BVH_NODES and a DIAGNOSTIC_INTERVALS frame of the same view:
+/// the drawn pixels with no interval, their share of the visits, and the
+/// share in 8x4-pixel tiles (NVIDIA's 32-lane fragment group, assumed) where
+/// no drawn pixel enters one: what a pass that knew those pixels beforehand
+/// (a raster of the boxes) could leave out whole.
+struct EmptyRays
+{
+  double pixels = 0.0; // fraction of the drawn pixels
+  double visits = 0.0; // fraction of the visits
+  double tileVisits = 0.0;
+};
+EmptyRays emptyRays(const Image& nodes, const Image& intervals, int size);
 
 /// |RGBA byte difference| over every frame: the largest, and how many pixels
 /// differ at all, by more than 2, and are covered (alpha > 0) in `b`.
@@ -199,6 +215,7 @@ struct VariantSpec
   int layout = -1; // BVHV_NODE_LAYOUT for this variant (-1: unset)
   int queryEnd = -1; // BVHV_QUERY_END for this variant (-1: unset)
   bool viewOrder = false; // BVHV_VIEW_ORDER=1
+  int coverage = -1; // BVHV_COVERAGE (-1: unset, the screen coverage on)
   int lean = -1; // BVHV_WALK_LEAN (-1: unset, the lean walk)
   int fma = -1;  // BVHV_SLAB_FMA (-1: unset, the reference planes)
   int fsExit = -1; // BVHV_FS_EXIT (-1: unset, the whole shader)

@@ -75,6 +75,58 @@ double isoValue(vtkVolumeProperty* prop)
   return at;
 }
 
+EmptyRays emptyRays(const Image& nodes, const Image& intervals, int size)
+{
+  auto at = [](const Image& px, std::size_t i) {
+    return px[i] + 256LL * px[i + 1] + 65536LL * px[i + 2];
+  };
+  long long drawn = 0, empty = 0, visits = 0, emptyVisits = 0, tileVisits = 0;
+  for (int ty = 0; ty < size; ty += 4)
+  {
+    for (int tx = 0; tx < size; tx += 8)
+    {
+      long long tileSum = 0;
+      bool anyInterval = false;
+      for (int y = ty; y < std::min(ty + 4, size); ++y)
+      {
+        for (int x = tx; x < std::min(tx + 8, size); ++x)
+        {
+          const std::size_t i = 4 * (std::size_t(y) * size + x);
+          if (!nodes[i + 3])
+          {
+            continue;
+          }
+          const long long n = at(nodes, i);
+          ++drawn;
+          visits += n;
+          tileSum += n;
+          if (intervals[i + 3] && at(intervals, i) > 0)
+          {
+            anyInterval = true;
+          }
+          else
+          {
+            ++empty;
+            emptyVisits += n;
+          }
+        }
+      }
+      if (!anyInterval)
+      {
+        tileVisits += tileSum;
+      }
+    }
+  }
+  EmptyRays e;
+  if (drawn > 0 && visits > 0)
+  {
+    e.pixels = double(empty) / drawn;
+    e.visits = double(emptyVisits) / visits;
+    e.tileVisits = double(tileVisits) / visits;
+  }
+  return e;
+}
+
 Image Bench::pixels()
 {
   vtkNew<vtkUnsignedCharArray> a;
@@ -200,7 +252,8 @@ long long Bench::count(
   m->SetDiagnosticMode(vtkBVHVolumeMapper::DIAGNOSTIC_OFF);
   m->SetDiagnosticCounts(false);
   long long total = 0;
-  const Image& px = r.frames.front();
+  lastCounts = r.frames.front();
+  const Image& px = lastCounts;
   auto at = [&](std::size_t i) { return px[i] + 256LL * px[i + 1] + 65536LL * px[i + 2]; };
   for (std::size_t i = 0; i < px.size(); i += 4)
   {

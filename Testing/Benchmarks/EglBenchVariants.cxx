@@ -16,7 +16,9 @@
 // (BVHV_NODE_LAYOUT=N: 1 = one-texel nodes, 2 = one-texel nodes and the
 // successor prefetch, 3 = two texels of bounds widened on the CPU, see
 // vtkBVHVolumeQueryFS.glsl), vo (BVHV_VIEW_ORDER=1:
-// the node array re-laid near child first for each view), lean
+// the node array re-laid near child first for each view), nocov
+// (BVHV_COVERAGE=0: every ray walks the BVH, no screen coverage of the
+// leaves first; the default before 2026-12-24 evening), lean
 // (BVHV_WALK_LEAN=1: the default since 2026-12-22, the one-texel walk
 // without the flat-axis terms, the K-th entry in a register; see
 // vtkBVHVolumeQueryFS.glsl), nolean (BVHV_WALK_LEAN=0: the walk before),
@@ -88,6 +90,7 @@ bool parseVariant(const std::string& text, VariantSpec& v)
     else if (t == "noreq") { v.requery = 0; }
     else if (t == "req") { v.requery = 1; }
     else if (t == "vo") { v.viewOrder = true; }
+    else if (t == "nocov") { v.coverage = 0; }
     else if (t == "lean") { v.lean = 1; }
     else if (t == "nolean") { v.lean = 0; }
     else if (t == "lean2") { v.lean = 2; }
@@ -206,6 +209,7 @@ void configure(vtkBVHVolumeMapper* m, const VariantSpec& v)
   setProbe("BVHV_FS_EXIT", v.fsExit);
   setProbe("BVHV_NEXT_IN_LOOP", v.nextInLoop);
   setProbe("BVHV_QUERY_END", v.queryEnd);
+  setProbe("BVHV_COVERAGE", v.coverage);
   m->SetEmptySpaceSkipping(v.ess);
   m->SetRegionSize(v.region);
   m->SetIntervalsPerQuery(v.k);
@@ -478,6 +482,7 @@ double variantRow(Bench& bench, const Loaded& l, const VariantSpec& v, vtkVolume
   std::string samples, visited, needed, intervals;
   long long jumpAdds = -1, jumpRuns = -1;
   double tiles[3] = { 0.0, 0.0, 0.0 }; // tile max / sum: samples, additions, intervals
+  EmptyRays empty;
   if (counts && v.ess && !v.walk && m->GetSkippingActive())
   {
     jumpAdds = bench.count(m, l.image, prop, vtkBVHVolumeMapper::DIAGNOSTIC_JUMP_ADDITIONS);
@@ -487,10 +492,12 @@ double variantRow(Bench& bench, const Loaded& l, const VariantSpec& v, vtkVolume
     tiles[0] = bench.lastTileRatio;
     samples = std::to_string(n);
     visited = std::to_string(bench.count(m, l.image, prop, vtkBVHVolumeMapper::DIAGNOSTIC_BVH_NODES));
+    const Image nodeFrame = bench.lastCounts;
     needed = std::to_string(bench.count(m, l.image, prop, vtkBVHVolumeMapper::DIAGNOSTIC_NEEDED_NODES));
     const long long k = bench.count(m, l.image, prop, vtkBVHVolumeMapper::DIAGNOSTIC_INTERVALS);
     tiles[2] = bench.lastTileRatio;
     intervals = std::to_string(k);
+    empty = emptyRays(nodeFrame, bench.lastCounts, bench.size);
   }
   std::printf("| %s | %d | %s | %.1f | %.2f | %.2f | %.2f | %d | %d | %.1f%% | %lld | %lld | %s | %s | "
               "%s | %s | %.2f | |\n",
@@ -511,6 +518,12 @@ double variantRow(Bench& bench, const Loaded& l, const VariantSpec& v, vtkVolume
                 "intervals)\n",
       v.name.c_str(), m->GetJumpCodingActive(), jumpAdds, jumpRuns, tiles[0], tiles[1], tiles[2]);
   }
+  if (jumpAdds >= 0)
+  {
+    std::printf("(%s: rays that enter no interval: %.1f%% of the drawn pixels, %.1f%% of the node "
+                "visits; 8x4 tiles where no ray enters one: %.1f%% of the visits)\n",
+      v.name.c_str(), 100.0 * empty.pixels, 100.0 * empty.visits, 100.0 * empty.tileVisits);
+  }
   if (edit.ran)
   {
     printEdit(edit, v, r.times.back());
@@ -521,7 +534,7 @@ double variantRow(Bench& bench, const Loaded& l, const VariantSpec& v, vtkVolume
   }
   std::fflush(stdout);
   m->ReleaseGraphicsResources(bench.window);
-  for (const char* probe : { "BVHV_JUMP_MODE", "BVHV_VIEW_ORDER", "BVHV_NODE_LAYOUT", "BVHV_QUERY_END",
+  for (const char* probe : { "BVHV_JUMP_MODE", "BVHV_VIEW_ORDER", "BVHV_NODE_LAYOUT", "BVHV_QUERY_END", "BVHV_COVERAGE",
          "BVHV_WALK_LEAN", "BVHV_SLAB_FMA", "BVHV_FS_EXIT" })
   {
     unsetenv(probe);

@@ -13,6 +13,7 @@ set(tests
   TestExactSteps
   TestSkipCost
   TestTightBoxes
+  TestScreenCoverage
   TestRealVolumes)
 foreach(t IN LISTS tests)
   add_executable(${t} ${t}.cxx TestHelpers.h FloatAdditions.h)
