@@ -11,6 +11,8 @@
 #include "vtkVolume.h"
 #include "vtk_glew.h"
 
+#include <glm/gtc/matrix_transform.hpp>
+
 #include <cstdlib>
 #include <cstring>
 
@@ -57,8 +59,13 @@ bool Coverage::update(vtkRenderer* ren, vtkVolume* vol, vtkImageData* input, con
   cam->GetKeyMatrices(ren, wcvc, norms, vcdc, wcdc);
   vtkNew<vtkMatrix4x4> worldToClip;
   vtkMatrix4x4::Transpose(wcdc, worldToClip);
-  const glm::dmat4 toClip =
-    toGlm(worldToClip) * toGlm(vol->GetMatrix()) * toGlm(input->GetIndexToPhysicalMatrix());
+  // Voxel index 0 is the extent's first voxel (an extent need not start at 0).
+  int extent[6];
+  input->GetExtent(extent);
+  const glm::dmat4 fromExtent =
+    glm::translate(glm::dmat4(1.0), glm::dvec3(extent[0], extent[2], extent[4]));
+  const glm::dmat4 toClip = toGlm(worldToClip) * toGlm(vol->GetMatrix()) *
+    toGlm(input->GetIndexToPhysicalMatrix()) * fromExtent;
 
   const double edge = 2.0 + 2.0 * std::max(0.0, stepVoxels);
   this->Lo.clear();

@@ -475,8 +475,17 @@ void vtkBVHVolumeMapper::ConfigurePass(const bvhv::ActivityParams& params)
   in.Pass->SetNodeLayout(this->NodeLayoutActive);
   in.Pass->SetRectilinear(in.Rectilinear);
   // The screen coverage maps voxel indices through a vtkImageData's index
-  // transform; a vtkRectilinearGrid's rays walk its own coordinates.
-  in.Pass->SetCoverage(!in.Rectilinear && !in.CoverageFailed && bvhv::rendering::coverageProbe());
+  // transform (not with a negative spacing: VTK's texture runs the other
+  // way there); a vtkRectilinearGrid's rays walk its own coordinates.
+  vtkImageData* image = vtkImageData::SafeDownCast(this->GetInput());
+  double spacing[3] = { 0.0, 0.0, 0.0 };
+  if (image)
+  {
+    image->GetSpacing(spacing);
+  }
+  const bool positive = spacing[0] > 0.0 && spacing[1] > 0.0 && spacing[2] > 0.0;
+  in.Pass->SetCoverage(image && positive && !in.Rectilinear && !in.CoverageFailed &&
+    bvhv::rendering::coverageProbe());
   in.Pass->Configure(true, params.blend == bvhv::BlendMode::Isosurface, this->DiagnosticMode,
     this->DiagnosticCounts, loop.inLoopRequery, loop.k);
   this->SkippingActive = true;

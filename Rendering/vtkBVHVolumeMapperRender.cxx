@@ -30,6 +30,17 @@ void vtkBVHVolumeMapper::SetShaderParameters(vtkShaderProgram* program)
   {
     return;
   }
+  if (in.Pass->GetCoverage() && in.Coverage.texture())
+  {
+    // Bound whenever the shader declares it, read or not (in_bvhActive 0):
+    // an unbound sampler2D would share unit 0 with the node texture's
+    // usampler2D, and GL refuses to draw then.
+    vtkTextureObject* coverage = in.Coverage.texture();
+    coverage->Activate();
+    program->SetUniformi("in_bvhCoverage", coverage->GetTextureUnit());
+    const int cells[2] = { in.Coverage.cellsX(), in.Coverage.cellsY() };
+    program->SetUniform2i("in_bvhCoverageCells", cells);
+  }
   if (in.TakeAllSamples)
   {
     program->SetUniformi("in_bvhActive", 0);
@@ -54,21 +65,13 @@ void vtkBVHVolumeMapper::SetShaderParameters(vtkShaderProgram* program)
   program->SetUniformf("in_bvhNever", -3.4e38f);
   program->SetUniformf("in_bvhMergeGap", in.MergeGap);
   program->SetUniformf("in_bvhDiagnosticScale", static_cast<float>(this->DiagnosticScale));
-  if (in.Pass->GetCoverage())
-  {
-    vtkTextureObject* coverage = in.Coverage.texture();
-    coverage->Activate();
-    program->SetUniformi("in_bvhCoverage", coverage->GetTextureUnit());
-    const int cells[2] = { in.Coverage.cellsX(), in.Coverage.cellsY() };
-    program->SetUniform2i("in_bvhCoverageCells", cells);
-  }
 }
 
 //------------------------------------------------------------------------------
 void vtkBVHVolumeMapper::UpdateCoverage(vtkRenderer* ren, vtkVolume* vol)
 {
   vtkInternals& in = *this->Internals;
-  if (!this->SkippingActive || !in.Pass->GetCoverage())
+  if (!in.Pass->GetSkipping() || !in.Pass->GetCoverage())
   {
     return;
   }
