@@ -80,19 +80,20 @@ ScreenCoverage screenCoverage(const std::vector<glm::dvec3>& boxLo,
   else
   {
     // 2D prefix sums: each cell's count of rectangles over it.
-    std::vector<int> row(std::size_t(nx) + 1, 0);
+    std::vector<int> row(std::size_t(nx), 0);
+    int* r = row.data();
     for (int y = 0; y < ny; ++y)
     {
+      const int* d = diff.data() + std::size_t(y) * (nx + 1);
+      std::uint8_t* c = out.cells.data() + std::size_t(y) * nx;
       int run = 0;
       for (int x = 0; x < nx; ++x)
       {
-        run += diff[std::size_t(y) * (nx + 1) + x];
-        row[x] += run;
-        if (row[x] > 0)
-        {
-          out.cells[std::size_t(y) * nx + x] = 255;
-          ++marked;
-        }
+        run += d[x];
+        r[x] += run;
+        const std::uint8_t on = r[x] > 0 ? 255 : 0;
+        c[x] = on;
+        marked += on & 1;
       }
     }
   }

@@ -22,7 +22,7 @@ namespace bvhv::rendering
 bool coverageProbe()
 {
   const char* v = std::getenv("BVHV_COVERAGE");
-  return !(v && std::strcmp(v, "0") == 0);
+  return v && std::strcmp(v, "1") == 0;
 }
 
 namespace
@@ -92,6 +92,7 @@ bool Coverage::update(vtkRenderer* ren, vtkVolume* vol, vtkImageData* input, con
   int width = 0, height = 0, x = 0, y = 0;
   ren->GetTiledSizeAndOrigin(&width, &height, &x, &y);
   ScreenCoverageConfig config;
+  config.cellWidth = config.cellHeight = 8;
   config.width = std::max(1, width);
   config.height = std::max(1, height);
   this->Grid = screenCoverage(this->Lo, this->Hi, toClip, config);

@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// vtkBVHVolumeMapper's screen coverage (internal): per frame, the cells of
+// vtkBVHVolumeMapper's screen coverage (internal; the probe BVHV_COVERAGE=1,
+// off by default): per frame, the cells of
 // the renderer's viewport that some BVH leaf's screen rectangle reaches
 // (Module/ScreenCoverage.h), as a texture the ray start reads
 // (vtkBVHVolumeDecFS.glsl bvhCovered): a ray in a cell no leaf reaches
@@ -25,7 +26,9 @@ class vtkWindow;
 namespace bvhv::rendering
 {
 
-/// BVHV_COVERAGE=0 turns the coverage off (a probe for timing it).
+/// BVHV_COVERAGE=1 turns the coverage on: a probe, off by default since its
+/// first timing (an NVIDIA H200, 2026-12-24: 2-8% slower frames, the CPU pass
+/// about all of it; gpu-opt-notes-2026-12-22.md, "Twenty-seventh session").
 bool coverageProbe();
 
 class Coverage

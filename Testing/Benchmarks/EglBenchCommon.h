@@ -215,7 +215,7 @@ struct VariantSpec
   int layout = -1; // BVHV_NODE_LAYOUT for this variant (-1: unset)
   int queryEnd = -1; // BVHV_QUERY_END for this variant (-1: unset)
   bool viewOrder = false; // BVHV_VIEW_ORDER=1
-  int coverage = -1; // BVHV_COVERAGE (-1: unset, the screen coverage on)
+  int coverage = -1; // BVHV_COVERAGE (-1: unset, the default: off)
   int lean = -1; // BVHV_WALK_LEAN (-1: unset, the lean walk)
   int fma = -1;  // BVHV_SLAB_FMA (-1: unset, the reference planes)
   int fsExit = -1; // BVHV_FS_EXIT (-1: unset, the whole shader)

@@ -16,9 +16,10 @@
 // (BVHV_NODE_LAYOUT=N: 1 = one-texel nodes, 2 = one-texel nodes and the
 // successor prefetch, 3 = two texels of bounds widened on the CPU, see
 // vtkBVHVolumeQueryFS.glsl), vo (BVHV_VIEW_ORDER=1:
-// the node array re-laid near child first for each view), nocov
-// (BVHV_COVERAGE=0: every ray walks the BVH, no screen coverage of the
-// leaves first; the default before 2026-12-24 evening), lean
+// the node array re-laid near child first for each view), cov
+// (BVHV_COVERAGE=1: the ray start reads the leaves' screen coverage and
+// skips its walk where no leaf can lie, Module/ScreenCoverage.h; nocov sets
+// it to 0, the default), lean
 // (BVHV_WALK_LEAN=1: the default since 2026-12-22, the one-texel walk
 // without the flat-axis terms, the K-th entry in a register; see
 // vtkBVHVolumeQueryFS.glsl), nolean (BVHV_WALK_LEAN=0: the walk before),
@@ -91,6 +92,7 @@ bool parseVariant(const std::string& text, VariantSpec& v)
     else if (t == "req") { v.requery = 1; }
     else if (t == "vo") { v.viewOrder = true; }
     else if (t == "nocov") { v.coverage = 0; }
+    else if (t == "cov") { v.coverage = 1; }
     else if (t == "lean") { v.lean = 1; }
     else if (t == "nolean") { v.lean = 0; }
     else if (t == "lean2") { v.lean = 2; }

@@ -46,6 +46,10 @@ set(_spread "BVHV_NEXT_IN_LOOP=1;BVHV_JUMP_MODE=5;BVHV_LOSSLESS_BOUND=0")
 bvhv_lossless_test(LosslessSpreadJumps "${_three}" "${_spread}")
 bvhv_lossless_test(LosslessSpreadJumpsRequery "${_three}"
   "${_spread};BVHV_TEST_REQUERY=1;BVHV_TEST_INTERVALS=2")
+# The probe BVHV_COVERAGE=1 (the ray start skips its walk where no leaf's
+# screen rectangle reaches, Module/ScreenCoverage.h), held to max diff 0 on
+# every scene, and the stiff cases under it (below).
+bvhv_lossless_test(LosslessScreenCoverage "" "BVHV_COVERAGE=1;BVHV_LOSSLESS_BOUND=0")
 # Every default a GPU gets (BVHV_GL_CLASS=hardware: one binade run per jump,
 # in-loop re-collect, the region size by the cost model), held to max diff 0, on three volumes.
 bvhv_lossless_test(LosslessHardwareDefaults "*cthead*:*stent*:*frog*"
@@ -65,6 +69,9 @@ target_link_libraries(TestStiffCases PRIVATE
 vtk_module_autoinit(TARGETS TestStiffCases MODULES
   VTK::RenderingOpenGL2 VTK::RenderingVolumeOpenGL2 VTK::InteractionStyle)
 gtest_discover_tests(TestStiffCases DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900 LABELS rendering)
+add_test(NAME StiffScreenCoverage COMMAND TestStiffCases "--gtest_filter=Stiff.*:Lifecycle.MultiBlock*")
+set_tests_properties(StiffScreenCoverage PROPERTIES LABELS rendering TIMEOUT 900
+  ENVIRONMENT "BVHV_COVERAGE=1;BVHV_GL_CLASS=hardware")
 
 # VTK regression-image tests (vtkRegressionTestImage) against committed
 # baselines rendered by the stock mapper: see TestRegressionImages.cxx.
