@@ -57,9 +57,18 @@ c.check(s2["NumberOfActiveRegions"] / s2["NumberOfRegions"]
            s2["NumberOfActiveRegions"], s2["NumberOfRegions"]))
 c.check(s2["NumberOfClusters"] != s1["NumberOfClusters"],
         "clusters %d -> %d" % (s1["NumberOfClusters"], s2["NumberOfClusters"]))
-c.check(s2["ActivityPasses"] > s1["ActivityPasses"] and s2["ClusteringPasses"] > s1["ClusteringPasses"],
-        "a new activity pass and a new clustering (%s/%s -> %s/%s)"
-        % (s1["ActivityPasses"], s1["ClusteringPasses"], s2["ActivityPasses"], s2["ClusteringPasses"]))
+# A new per-TF state: computed (an activity pass and a clustering), or, where
+# the cost model chose the size on this frame (the edit came more than
+# CostModelEditInterval after the last choice, which a loaded machine's slow
+# frames make happen), copied from the chosen candidate (ClustersFromCostModel).
+computed = (s2["ActivityPasses"] > s1["ActivityPasses"]
+            and s2["ClusteringPasses"] > s1["ClusteringPasses"])
+copied = s2["ClustersFromCostModel"] > s1["ClustersFromCostModel"]
+c.check(computed or copied,
+        "a new activity pass and clustering, or a state copied from the cost model "
+        "(activity/clustering %s/%s -> %s/%s, copied %s -> %s)"
+        % (s1["ActivityPasses"], s1["ClusteringPasses"], s2["ActivityPasses"], s2["ClusteringPasses"],
+           s1["ClustersFromCostModel"], s2["ClustersFromCostModel"]))
 ref2, _ = render("Volume")
 c.image_equal("TF2: BVH Volume vs Volume", img2, ref2)
 
