@@ -139,9 +139,4 @@ void Coverage::release(vtkWindow* window)
   }
 }
 
-vtkIdType Coverage::bytes() const
-{
-  return this->Texture ? vtkIdType(this->Grid.cells.size()) : 0;
-}
-
 } // namespace bvhv::rendering

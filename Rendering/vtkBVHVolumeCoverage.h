@@ -44,11 +44,8 @@ public:
   vtkTextureObject* texture() const;
   int cellsX() const { return this->Grid.cellsX; }
   int cellsY() const { return this->Grid.cellsY; }
-  /// Fraction of the cells marked in the last update.
-  double covered() const { return this->Grid.covered; }
   /// Frees the texture if it lives in `window` (or whatever window with null).
   void release(vtkWindow* window);
-  vtkIdType bytes() const;
 
 private:
   vtkSmartPointer<vtkTextureObject> Texture;

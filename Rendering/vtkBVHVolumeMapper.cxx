@@ -279,17 +279,7 @@ int vtkBVHVolumeMapper::ChooseRegionSize(vtkRenderer* ren, vtkVolume* vol, vtkIm
   {
     return automatic; // the per-TF step reports the problem
   }
-  double spacing[3];
-  input->GetSpacing(spacing);
-  // The step VTK's ray caster takes (vtkOpenGLGPUVolumeRayCastMapper's
-  // UpdateSamplingDistance): with AutoAdjustSampleDistances (ParaView while
-  // the camera moves) the smallest world spacing over the reduction factor,
-  // SampleDistance ignored; the factor is the last frame's.
-  const double sampleDistance = this->AutoAdjustSampleDistances
-    ? this->AutoAdjustedSampleDistance(vol, spacing)
-    : this->LockSampleDistanceToInputSpacing
-    ? this->SpacingAdjustedSampleDistance(spacing, input->GetExtent())
-    : this->SampleDistance;
+  const double sampleDistance = this->StepDistance(vol, input);
   const int size =
     in.Cost.choose(this, ren, vol, input, view, scalars, *params, key, sampleDistance, in.Software(),
       this->CostModelEditInterval, this->CostModelInBackground);
@@ -303,11 +293,19 @@ int vtkBVHVolumeMapper::ChooseRegionSize(vtkRenderer* ren, vtkVolume* vol, vtkIm
 }
 
 //------------------------------------------------------------------------------
-double vtkBVHVolumeMapper::AutoAdjustedSampleDistance(vtkVolume* vol, const double spacing[3]) const
+double vtkBVHVolumeMapper::StepDistance(vtkVolume* vol, vtkImageData* input)
 {
-  const double smallest = this->SmallestWorldSpacing(vol, spacing);
-  const double factor = this->ReductionFactor;
-  return factor < 1.0 && factor > 0.0 ? smallest / factor : smallest;
+  double spacing[3];
+  input->GetSpacing(spacing);
+  if (this->AutoAdjustSampleDistances)
+  {
+    const double smallest = this->SmallestWorldSpacing(vol, spacing);
+    const double factor = this->ReductionFactor;
+    return factor < 1.0 && factor > 0.0 ? smallest / factor : smallest;
+  }
+  return this->LockSampleDistanceToInputSpacing
+    ? this->SpacingAdjustedSampleDistance(spacing, input->GetExtent())
+    : this->SampleDistance;
 }
 
 //------------------------------------------------------------------------------

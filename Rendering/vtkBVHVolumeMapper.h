@@ -457,10 +457,12 @@ private:
   int ChooseRegionSize(vtkRenderer* ren, vtkVolume* vol, vtkImageData* input,
     const bvhv::VolumeView& view, vtkDataArray* scalars, const bvhv::ActivityParams* params,
     const std::string& key);
-  /// The step VTK takes with AutoAdjustSampleDistances on: the smallest
-  /// spacing in world units (through the volume's matrix) over the last
-  /// frame's ReductionFactor (VTK ignores SampleDistance then).
-  double AutoAdjustedSampleDistance(vtkVolume* vol, const double spacing[3]) const;
+  /// The step VTK's ray caster takes (vtkOpenGLGPUVolumeRayCastMapper's
+  /// UpdateSamplingDistance), in world units: with AutoAdjustSampleDistances
+  /// (ParaView while the camera moves) the smallest world spacing over the
+  /// last frame's ReductionFactor, SampleDistance ignored; else the locked
+  /// spacing-adjusted distance or SampleDistance.
+  double StepDistance(vtkVolume* vol, vtkImageData* input);
   /// The smallest spacing in world units (through the volume's matrix).
   double SmallestWorldSpacing(vtkVolume* vol, const double spacing[3]) const;
   /// The leaves' screen coverage for this frame (vtkBVHVolumeCoverage.h).

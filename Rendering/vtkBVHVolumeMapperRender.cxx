@@ -75,26 +75,24 @@ void vtkBVHVolumeMapper::UpdateCoverage(vtkRenderer* ren, vtkVolume* vol)
   {
     return;
   }
+  // ConfigurePass turns the coverage on for a vtkImageData input only.
   vtkImageData* input = vtkImageData::SafeDownCast(this->GetInput());
-  double spacing[3] = { 1.0, 1.0, 1.0 };
-  if (input)
+  if (!input)
   {
-    input->GetSpacing(spacing);
+    return;
   }
+  double spacing[3];
+  input->GetSpacing(spacing);
   // The longest step along any index axis: the step VTK takes (as the cost
   // model takes it) over the smallest world spacing.
-  const double step = this->AutoAdjustSampleDistances
-    ? this->AutoAdjustedSampleDistance(vol, spacing)
-    : this->LockSampleDistanceToInputSpacing && input
-    ? this->SpacingAdjustedSampleDistance(spacing, input->GetExtent())
-    : this->SampleDistance;
+  const double step = this->StepDistance(vol, input);
   const double smallest = this->SmallestWorldSpacing(vol, spacing);
   const double stepVoxels = smallest > 0.0 && step > 0.0 ? step / smallest : 1.0;
   std::string error;
   if (!in.Coverage.update(ren, vol, input, in.Skipper.bvh(), in.GridDims, stepVoxels, error))
   {
-    // Rebuilt without the coverage read from the next frame; this frame's
-    // rays walk as if every cell were covered.
+    // The pass's shader stage changes before VTK builds this frame's
+    // shader, so this frame already draws without the coverage read.
     vtkErrorMacro(<< error << "; rays walk the BVH everywhere");
     in.CoverageFailed = true;
     in.Pass->SetCoverage(false);
