@@ -32,7 +32,7 @@ endforeach()
 find_package(OpenGL COMPONENTS EGL)
 if(OpenGL_EGL_FOUND)
   add_executable(bvhv_egl_bench EglBench.cxx EglBenchContext.cxx EglBenchVolumes.cxx
-    EglBenchRun.cxx EglBenchTables.cxx EglBenchVariants.cxx EglBenchCsv.cxx EglBenchRectilinear.cxx
+    EglBenchRun.cxx EglBenchTables.cxx EglBenchVariants.cxx EglBenchVariantSpec.cxx EglBenchCsv.cxx EglBenchRectilinear.cxx
     EglBenchInteractive.cxx EglBenchCommon.h)
   target_link_libraries(bvhv_egl_bench PRIVATE
     BVHVolume::Rendering BVHVolumeTestData OpenGL::EGL

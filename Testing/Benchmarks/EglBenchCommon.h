@@ -9,7 +9,7 @@
 /// the EGL context and the window on it; EglBenchVolumes.cxx: the volumes;
 /// EglBenchRun.cxx: the timed orbit and image differences;
 /// EglBenchTables.cxx: the default Markdown tables; EglBenchVariants.cxx:
-/// --variants; EglBenchCsv.cxx: --csv; EglBenchRectilinear.cxx: --rectilinear;
+/// --variants (EglBenchVariantSpec.cxx: what its names mean); EglBenchCsv.cxx: --csv; EglBenchRectilinear.cxx: --rectilinear;
 /// EglBenchInteractive.cxx: --interactive.
 #pragma once
 
@@ -192,7 +192,7 @@ std::string fileLabel(std::string s);
 
 // ----------------------------------------------- EglBenchVariants.cxx ----
 
-/// One --variants entry (see EglBenchVariants.cxx).
+/// One --variants entry (its names: EglBenchVariantSpec.cxx).
 struct VariantSpec
 {
   std::string name;
@@ -234,7 +234,7 @@ const char* blendName(int blend);
 /// scalar opacity reaches its largest value (bench_mapper.py's ramp top).
 double isoValue(vtkVolumeProperty* prop);
 
-/// false for an unknown setting.
+/// false for an unknown setting (EglBenchVariantSpec.cxx).
 bool parseVariant(const std::string& text, VariantSpec& v);
 
 double geomean(const std::vector<double>& v);

@@ -75,11 +75,17 @@ double isoValue(vtkVolumeProperty* prop)
   return at;
 }
 
+namespace
+{
+/// The diagnostic count (a 24-bit integer in RGB) of the pixel at byte `i`.
+long long countAt(const Image& px, std::size_t i)
+{
+  return px[i] + 256LL * px[i + 1] + 65536LL * px[i + 2];
+}
+} // namespace
+
 EmptyRays emptyRays(const Image& nodes, const Image& intervals, int size)
 {
-  auto at = [](const Image& px, std::size_t i) {
-    return px[i] + 256LL * px[i + 1] + 65536LL * px[i + 2];
-  };
   long long drawn = 0, empty = 0, visits = 0, emptyVisits = 0, tileVisits = 0;
   for (int ty = 0; ty < size; ty += 4)
   {
@@ -96,11 +102,11 @@ EmptyRays emptyRays(const Image& nodes, const Image& intervals, int size)
           {
             continue;
           }
-          const long long n = at(nodes, i);
+          const long long n = countAt(nodes, i);
           ++drawn;
           visits += n;
           tileSum += n;
-          if (intervals[i + 3] && at(intervals, i) > 0)
+          if (intervals[i + 3] && countAt(intervals, i) > 0)
           {
             anyInterval = true;
           }
@@ -254,7 +260,7 @@ long long Bench::count(
   long long total = 0;
   lastCounts = r.frames.front();
   const Image& px = lastCounts;
-  auto at = [&](std::size_t i) { return px[i] + 256LL * px[i + 1] + 65536LL * px[i + 2]; };
+  auto at = [&](std::size_t i) { return countAt(px, i); };
   for (std::size_t i = 0; i < px.size(); i += 4)
   {
     if (px[i + 3])
