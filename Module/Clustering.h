@@ -72,6 +72,10 @@ struct ClusteringConfig
   /// vtkRectilinearGrid lookup reads voxel 0 of an axis for samples past
   /// that axis's last coordinate.
   bool wrapLowFaces = false;
+  /// Not the boxes but their tree: the BVH is collapsed for the array-order
+  /// walk at this area ratio (collapseForArrayWalk in LinearBvh.h); 1 or
+  /// more keeps the binary tree.
+  double collapseAreaRatio = 1.0;
 };
 
 /// Clusters the active regions of `mask`.

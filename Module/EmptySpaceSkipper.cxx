@@ -19,7 +19,7 @@ bool sameClustering(const ClusteringConfig& a, const ClusteringConfig& b)
 {
   return a.method == b.method && a.largestCube == b.largestCube &&
     a.maxEmptyFraction == b.maxEmptyFraction && a.blockFactor == b.blockFactor &&
-    a.wrapLowFaces == b.wrapLowFaces;
+    a.wrapLowFaces == b.wrapLowFaces && a.collapseAreaRatio == b.collapseAreaRatio;
 }
 
 } // namespace
@@ -107,7 +107,8 @@ bool EmptySpaceSkipper::update(const ActivityParams& params, const ClusteringCon
   {
     wrapLowFaces(s.VoxelBoxes, dims);
   }
-  s.Linear = linearize(buildBvh(s.VoxelBoxes, this->Parallel));
+  s.Linear = collapseForArrayWalk(
+    linearize(buildBvh(s.VoxelBoxes, this->Parallel)), clustering.collapseAreaRatio);
   this->Timings.bvhMs = msSince(t0);
   this->Counters.bvhBuilds++;
   s.Build = ++this->LastBuild; // unique: the counter never goes back

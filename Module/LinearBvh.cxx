@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "LinearBvh.h"
 
+#include <algorithm>
 #include <cstring>
 
 namespace bvhv
@@ -26,6 +27,20 @@ void setSkipIndices(LinearBvh& bvh)
       bvh.nodes[i + 1].payload = g.link;
       bvh.nodes[g.link].payload = g.payload;
     }
+  }
+}
+/// Skip indices of a depth-first array from each node's parent (-1 for the
+/// root): i + the size of i's subtree. Any arity.
+void setSkipIndicesFromParents(LinearBvh& bvh, const std::vector<std::int64_t>& parent)
+{
+  std::vector<std::uint32_t> size(bvh.nodes.size(), 1u);
+  for (std::size_t i = bvh.nodes.size(); i-- > 1;)
+  {
+    size[static_cast<std::size_t>(parent[i])] += size[i];
+  }
+  for (std::size_t i = 0; i < bvh.nodes.size(); ++i)
+  {
+    bvh.nodes[i].payload = static_cast<std::uint32_t>(i) + size[i];
   }
 }
 } // namespace
@@ -71,37 +86,130 @@ LinearBvh orderForEye(const LinearBvh& bvh, glm::vec3 eye)
     }
     return d2;
   };
-  // Depth first; an entry is (source node, the new parent whose right child
-  // it becomes, or -1).
+  // Depth first over an explicit stack (binary or collapsed trees: the
+  // children through linearChildren); an entry is (source node, its new
+  // parent or -1, whether it is that parent's second child: its `link`).
   struct Entry
   {
     std::uint32_t src;
     std::int64_t parent;
+    bool second;
   };
   std::vector<Entry> stack;
-  stack.reserve(2 * static_cast<std::size_t>(bvh.depth) + 2);
+  std::vector<std::int64_t> parents;
+  parents.reserve(count);
   if (count)
-    stack.push_back({ 0u, -1 });
+    stack.push_back({ 0u, -1, false });
   while (!stack.empty())
   {
     const Entry e = stack.back();
     stack.pop_back();
     const std::uint32_t dst = static_cast<std::uint32_t>(out.nodes.size());
-    if (e.parent >= 0)
+    if (e.second)
       out.nodes[static_cast<std::size_t>(e.parent)].link = dst;
     out.nodes.push_back(bvh.nodes[e.src]);
     out.leafBox.push_back(bvh.leafBox[e.src]);
-    const GpuBvhNode& n = bvh.nodes[e.src];
-    if (n.link == kLeafLink)
+    parents.push_back(e.parent);
+    if (bvh.nodes[e.src].link == kLeafLink)
       continue;
-    std::uint32_t first = e.src + 1, second = n.link;
-    if (dist2(second) < dist2(first))
-      std::swap(first, second);
-    stack.push_back({ second, static_cast<std::int64_t>(dst) }); // after first's subtree
-    stack.push_back({ first, -1 });                              // next: dst + 1
+    std::vector<std::uint32_t> kids = linearChildren(bvh, e.src);
+    // Nearest first; ties keep the old order.
+    std::stable_sort(kids.begin(), kids.end(),
+      [&](std::uint32_t l, std::uint32_t r) { return dist2(l) < dist2(r); });
+    // Pushed last to first: the first is emitted next (dst + 1).
+    for (std::size_t k = kids.size(); k-- > 0;)
+      stack.push_back({ kids[k], static_cast<std::int64_t>(dst), k == 1 });
   }
-  setSkipIndices(out);
+  setSkipIndicesFromParents(out, parents);
   return out;
+}
+
+std::vector<std::uint32_t> linearChildren(const LinearBvh& bvh, std::uint32_t i)
+{
+  std::vector<std::uint32_t> out;
+  const std::uint32_t end = bvh.nodes[i].payload;
+  for (std::uint32_t c = i + 1; c < end; c = bvh.nodes[c].payload)
+  {
+    out.push_back(c);
+  }
+  return out;
+}
+
+namespace
+{
+/// The builder's surface area (Bvh.cxx Bounds::area): one voxel added per
+/// axis so that flat boxes still count.
+double nodeArea(const GpuBvhNode& n)
+{
+  double e[3];
+  for (int a = 0; a < 3; ++a)
+  {
+    e[a] = double(n.hi[a]) - double(n.lo[a]) + 1.0;
+  }
+  return e[0] * e[1] + e[1] * e[2] + e[2] * e[0];
+}
+
+struct Collapser
+{
+  const LinearBvh& in;
+  double ratio;
+  LinearBvh out;
+
+  /// Node `src`'s children after removal, in depth-first order: each child
+  /// whose area passes ratio * area(src) is replaced by its own children.
+  void keptChildren(std::uint32_t src, double limit, std::vector<std::uint32_t>& kids) const
+  {
+    for (std::uint32_t c : linearChildren(this->in, src))
+    {
+      const GpuBvhNode& n = this->in.nodes[c];
+      if (n.link != kLeafLink && nodeArea(n) > limit)
+      {
+        this->keptChildren(c, limit, kids);
+      }
+      else
+      {
+        kids.push_back(c);
+      }
+    }
+  }
+
+  /// Emits `src`'s subtree at the end of `out`; returns its depth in nodes.
+  int emit(std::uint32_t src)
+  {
+    const std::uint32_t dst = static_cast<std::uint32_t>(this->out.nodes.size());
+    this->out.nodes.push_back(this->in.nodes[src]);
+    this->out.leafBox.push_back(this->in.leafBox[src]);
+    int depth = 1;
+    if (this->in.nodes[src].link != kLeafLink)
+    {
+      std::vector<std::uint32_t> kids;
+      this->keptChildren(src, this->ratio * nodeArea(this->in.nodes[src]), kids);
+      for (std::size_t k = 0; k < kids.size(); ++k)
+      {
+        if (k == 1)
+        {
+          this->out.nodes[dst].link = static_cast<std::uint32_t>(this->out.nodes.size());
+        }
+        depth = std::max(depth, 1 + this->emit(kids[k]));
+      }
+    }
+    this->out.nodes[dst].payload = static_cast<std::uint32_t>(this->out.nodes.size());
+    return depth;
+  }
+};
+} // namespace
+
+LinearBvh collapseForArrayWalk(const LinearBvh& bvh, double minAreaRatio)
+{
+  if (bvh.nodes.empty() || !(minAreaRatio < 1.0))
+  {
+    return bvh;
+  }
+  Collapser c{ bvh, minAreaRatio, {} };
+  c.out.nodes.reserve(bvh.nodes.size());
+  c.out.leafBox.reserve(bvh.nodes.size());
+  c.out.depth = c.emit(0);
+  return c.out;
 }
 
 bool compactRepresentable(const std::vector<GpuBvhNode>& nodes)
@@ -172,9 +280,9 @@ std::string validateLinearBvh(const LinearBvh& bvh, const std::vector<VoxelBox>&
     return "leafBox has " + std::to_string(bvh.leafBox.size()) + " entries for " +
       std::to_string(count) + " nodes";
   }
-  if (count != 2 * boxes.size() - 1)
+  if (count > 2 * boxes.size() - 1)
   {
-    return "node count " + std::to_string(count) + " != 2 * boxes - 1";
+    return "node count " + std::to_string(count) + " > 2 * boxes - 1";
   }
   if (bvh.depth > kMaxBvhDepth)
   {
@@ -225,17 +333,29 @@ std::string validateLinearBvh(const LinearBvh& bvh, const std::vector<VoxelBox>&
     }
     if (n.link <= i + 1 || n.link >= n.payload)
     {
-      return at + ": right child " + std::to_string(n.link) + " outside its subtree";
+      return at + ": second child " + std::to_string(n.link) + " outside its subtree";
     }
-    const GpuBvhNode& left = bvh.nodes[i + 1];
-    const GpuBvhNode& right = bvh.nodes[n.link];
-    if (left.payload != n.link || right.payload != n.payload)
+    if (bvh.nodes[i + 1].payload != n.link)
     {
       return at + ": children's skip indices do not chain";
     }
-    if (!inside(left, n) || !inside(right, n))
+    // The children: i + 1, then through the skip indices to exactly n's own.
+    std::size_t c = i + 1;
+    while (c < n.payload)
     {
-      return at + ": does not contain its children";
+      if (!inside(bvh.nodes[c], n))
+      {
+        return at + ": does not contain its children";
+      }
+      if (bvh.nodes[c].payload <= c)
+      {
+        return at + ": a child's skip index goes back";
+      }
+      c = bvh.nodes[c].payload;
+    }
+    if (c != n.payload)
+    {
+      return at + ": children's skip indices do not chain";
     }
   }
   for (std::size_t b = 0; b < seen.size(); ++b)

@@ -67,6 +67,27 @@ LinearBvh linearize(const Bvh& bvh);
 /// the same leaves, only in another array order.
 LinearBvh orderForEye(const LinearBvh& bvh, glm::vec3 eye);
 
+/// The same leaves in a shallower tree for the array-order walk: an interior
+/// node whose surface area is more than `minAreaRatio` of its nearest kept
+/// ancestor's is removed and its children become that ancestor's (top down,
+/// so a promoted child is judged against the ancestor too). A ray that enters
+/// the ancestor enters such a node with a probability near its area ratio
+/// (uniform lines through a convex box); testing its two children in its
+/// place costs one test more when it is missed and saves one when it is
+/// entered, so 0.5 is the break-even. The result is n-ary in the same layout:
+/// an interior node's first child is i + 1, its next children follow through
+/// the skip indices to its own skip index, and `link` is its second child
+/// (the binary right child where nothing was removed). Leaves keep their
+/// depth-first order and boxes, so the array-order walk (firstLeaves, the
+/// shader's bvhFirstLeaves) returns the same leaves; the stack walks
+/// (nextInterval, bvhNextInterval) need the binary tree. `minAreaRatio` >= 1
+/// (or no interior node) returns the tree unchanged.
+LinearBvh collapseForArrayWalk(const LinearBvh& bvh, double minAreaRatio);
+
+/// Children of interior node `i` of a linear tree, binary or collapsed: i + 1,
+/// then each child's skip index up to the node's own.
+std::vector<std::uint32_t> linearChildren(const LinearBvh& bvh, std::uint32_t i);
+
 /// The one-texel node (the shader's BVH_NODE_LAYOUT 1 and 2): 16-bit bounds,
 ///     (lo.x | lo.y << 16, lo.z | hi.x << 16, hi.y | hi.z << 16, skip | leaf << 31);
 /// the right child is not stored (it is the left child's skip index).
@@ -102,12 +123,13 @@ constexpr float kNodeOutside = 1.0e6f;
 std::vector<GpuBvhNode> widenedFloatNodes(
   const std::vector<GpuBvhNode>& nodes, glm::vec3 gridMax, float margin);
 
-/// Checks what the shader's stackless walk relies on, on the array itself;
-/// empty string when it holds, else what is wrong: the root's skip index is
-/// the node count; an interior node's right child lies inside its subtree,
-/// its left child's skip index is the right child and the right child's is
-/// its own; children inside parents; every leaf's bounds equal its box
-/// (leafBox), every box in exactly one leaf; 2 * boxes - 1 nodes.
+/// Checks what the shader's stackless walk relies on, on the array itself
+/// (binary or collapsed); empty string when it holds, else what is wrong: the
+/// root's skip index is the node count; an interior node's children are
+/// i + 1 and the chain of skip indices from it, which ends at the node's own,
+/// at least two of them, the second named by `link`; children inside
+/// parents; every leaf's bounds equal its box (leafBox), every box in exactly
+/// one leaf; at most 2 * boxes - 1 nodes (exactly, for a binary tree).
 std::string validateLinearBvh(const LinearBvh& bvh, const std::vector<VoxelBox>& boxes);
 
 } // namespace bvhv

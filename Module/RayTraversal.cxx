@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <limits>
+#include <vector>
 
 namespace bvhv
 {
@@ -69,16 +70,22 @@ bool nextInterval(const LinearBvh& bvh, const Ray& ray, float t, float tmax, Int
   float best = std::numeric_limits<float>::infinity();
   bool found = false;
   // Entries: node index and its enter time; children are pushed far first.
-  unsigned stack[kMaxBvhDepth + 1];
-  float stackT[kMaxBvhDepth + 1];
-  int top = 0;
-  stack[top] = 0;
-  stackT[top++] = hit.enter;
-  while (top > 0)
+  // A binary tree needs kMaxBvhDepth + 1 entries, a collapsed one more.
+  struct Entry
   {
-    --top;
-    const unsigned index = stack[top];
-    if (stackT[top] >= best)
+    unsigned node;
+    float enter;
+  };
+  std::vector<Entry> stack;
+  stack.reserve(kMaxBvhDepth + 1);
+  stack.push_back({ 0u, hit.enter });
+  std::vector<Entry> kids;
+  while (!stack.empty())
+  {
+    const Entry e = stack.back();
+    stack.pop_back();
+    const unsigned index = e.node;
+    if (e.enter >= best)
     {
       continue; // entered no earlier than the best leaf so far
     }
@@ -97,25 +104,23 @@ bool nextInterval(const LinearBvh& bvh, const Ray& ray, float t, float tmax, Int
       found = true;
       continue;
     }
-    const unsigned child[2] = { index + 1, node.link };
-    Interval ci[2];
-    bool ch[2];
-    for (int c = 0; c < 2; ++c)
+    // The children (two in a binary tree; collapseForArrayWalk's have more),
+    // the entered ones pushed farther first so the nearest is popped next,
+    // ties in array order (the GLSL bvhNextInterval's rule for two).
+    kids.clear();
+    for (unsigned c = index + 1; c < node.payload; c = bvh.nodes[c].payload)
     {
-      nodeBounds(bvh.nodes[child[c]], lo, hi);
-      ch[c] = intersectBox(ray, lo, hi, t, tmax, ci[c]) && ci[c].enter < best;
-    }
-    // Push the farther child first so the nearer one is popped next.
-    const int nearFirst = (ch[0] && ch[1] && ci[1].enter < ci[0].enter) ? 1 : 0;
-    for (int k = 1; k >= 0; --k)
-    {
-      const int c = k == 0 ? nearFirst : 1 - nearFirst;
-      if (ch[c])
+      Interval ci;
+      nodeBounds(bvh.nodes[c], lo, hi);
+      if (intersectBox(ray, lo, hi, t, tmax, ci) && ci.enter < best)
       {
-        stack[top] = child[c];
-        stackT[top++] = ci[c].enter;
+        kids.push_back({ c, ci.enter });
       }
     }
+    std::sort(kids.begin(), kids.end(), [](const Entry& a, const Entry& b) {
+      return a.enter > b.enter || (a.enter == b.enter && a.node > b.node);
+    });
+    stack.insert(stack.end(), kids.begin(), kids.end());
   }
   return found;
 }

@@ -47,7 +47,9 @@ struct TraversalCounters
 };
 
 /// Among leaves whose clipped interval over [t, tmax] is non-empty, the one
-/// entered first; false when there is none. Uses a stack of kMaxBvhDepth.
+/// entered first; false when there is none. Binary or collapsed trees
+/// (collapseForArrayWalk); the GLSL bvhNextInterval, a test fixture's, reads
+/// binary trees only.
 bool nextInterval(const LinearBvh& bvh, const Ray& ray, float t, float tmax, Interval& out,
   TraversalCounters* counters = nullptr);
 

@@ -173,7 +173,9 @@ bool bvhIntersect(vec3 o, vec3 d, vec3 invD, bvec3 flatAxis, vec3 lo, vec3 hi, f
 }
 
 // The leaf entered first among those whose clipped interval over [t, tmax]
-// is non-empty (Module/RayTraversal.cxx nextInterval, step for step).
+// is non-empty (Module/RayTraversal.cxx nextInterval, step for step). A
+// binary tree only (link is the right child): the tests' query, not the
+// renderer's, whose tree may be collapsed (collapseForArrayWalk).
 bool bvhNextInterval(vec3 o, vec3 d, float t, float tmax, out vec2 outIv)
 {
   outIv = vec2(0.0);

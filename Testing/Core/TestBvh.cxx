@@ -395,3 +395,197 @@ TEST(Bvh, WrapLowFacesCopiesFaceBoxesToTheLastLayer)
   const Bvh bvh = buildBvh(boxes);
   EXPECT_EQ(validateBvh(bvh, boxes), "");
 }
+
+namespace
+{
+
+/// The builder's area (one voxel added per axis), as collapseForArrayWalk reads it.
+double areaOf(const GpuBvhNode& n)
+{
+  double e[3];
+  for (int a = 0; a < 3; ++a)
+    e[a] = double(n.hi[a]) - double(n.lo[a]) + 1.0;
+  return e[0] * e[1] + e[1] * e[2] + e[2] * e[0];
+}
+
+/// The leaves' boxes in array order.
+std::vector<int> leafOrder(const LinearBvh& bvh)
+{
+  std::vector<int> out;
+  for (std::size_t i = 0; i < bvh.nodes.size(); ++i)
+    if (bvh.nodes[i].link == kLeafLink)
+      out.push_back(bvh.leafBox[i]);
+  return out;
+}
+
+/// Longest root-to-leaf path in nodes, through linearChildren.
+int treeDepth(const LinearBvh& bvh, std::uint32_t i)
+{
+  if (bvh.nodes[i].link == kLeafLink)
+    return 1;
+  int d = 0;
+  for (std::uint32_t c : linearChildren(bvh, i))
+    d = std::max(d, treeDepth(bvh, c));
+  return 1 + d;
+}
+
+} // namespace
+
+TEST(Bvh, CollapsedTreeKeepsTheLeavesAndTheirIntervals)
+{
+  std::mt19937 rng(31);
+  std::uniform_real_distribution<float> u(0.0f, 1.0f);
+  std::size_t binaryNodes = 0, collapsedNodes = 0, wide = 0;
+  unsigned long long visitsBinary = 0, visitsCollapsed = 0;
+  for (int trial = 0; trial < 12; ++trial)
+  {
+    std::uniform_int_distribution<int> d(2, 24);
+    const glm::ivec3 regions(d(rng), d(rng), d(rng));
+    const glm::ivec3 size(4, 6, 3);
+    const glm::ivec3 dims = regions * size + 1;
+    const auto boxes = randomBoxes(rng, regions, size, dims);
+    if (boxes.size() < 2)
+      continue;
+    const LinearBvh lin = linearize(buildBvh(boxes));
+    for (const double ratio : { 1.0, 0.9, 0.6, 0.5, 0.3, 0.0 })
+    {
+      const LinearBvh c = collapseForArrayWalk(lin, ratio);
+      ASSERT_EQ(validateLinearBvh(c, boxes), "") << "trial " << trial << " ratio " << ratio;
+      EXPECT_EQ(leafOrder(c), leafOrder(lin)) << "trial " << trial << " ratio " << ratio;
+      EXPECT_EQ(c.depth, treeDepth(c, 0));
+      EXPECT_LE(c.depth, lin.depth);
+      ASSERT_LE(c.nodes.size(), lin.nodes.size());
+      if (ratio >= 1.0)
+      {
+        ASSERT_EQ(c.nodes.size(), lin.nodes.size());
+        EXPECT_EQ(std::memcmp(c.nodes.data(), lin.nodes.data(), lin.nodes.size() * sizeof(GpuBvhNode)), 0);
+      }
+      if (ratio == 0.0)
+      {
+        // Every interior node but the root goes: the root holds every leaf.
+        EXPECT_EQ(c.nodes.size(), boxes.size() + 1);
+        EXPECT_EQ(c.depth, 2);
+      }
+      // The rule, on what is kept: an interior node's area is at most
+      // `ratio` of its parent's (the nearest kept ancestor).
+      for (std::uint32_t i = 0; i < c.nodes.size(); ++i)
+      {
+        if (c.nodes[i].link == kLeafLink)
+          continue;
+        const std::vector<std::uint32_t> kids = linearChildren(c, i);
+        wide += kids.size() > 2;
+        for (std::uint32_t k : kids)
+          if (c.nodes[k].link != kLeafLink)
+            EXPECT_LE(areaOf(c.nodes[k]), ratio * areaOf(c.nodes[i]))
+              << "trial " << trial << " ratio " << ratio << " node " << k;
+      }
+      // The same leaves for any ray: the first-K walk bit for bit, and the
+      // stack walk's intervals equal the brute force.
+      for (int r = 0; r < 150; ++r)
+      {
+        Ray ray;
+        ray.origin = glm::vec3(u(rng), u(rng), u(rng)) * glm::vec3(dims) * 3.0f - glm::vec3(dims);
+        ray.direction = glm::normalize(glm::vec3(u(rng), u(rng), u(rng)) * 2.0f - 1.0f + 1e-3f);
+        if (r % 5 == 0)
+          ray.direction = glm::vec3(r % 2 ? 1.0f : -1.0f, 0.0f, 0.0f); // flat axes
+        for (const int k : { 3, 1000 })
+        {
+          std::vector<Interval> a, b;
+          TraversalCounters ca, cb;
+          const bool fullA = firstLeaves(lin, ray, 0.0f, 1e4f, k, a, &ca);
+          const bool fullB = firstLeaves(c, ray, 0.0f, 1e4f, k, b, &cb);
+          EXPECT_EQ(fullA, fullB);
+          ASSERT_EQ(a.size(), b.size()) << "trial " << trial << " ratio " << ratio << " ray " << r;
+          for (std::size_t j = 0; j < a.size(); ++j)
+          {
+            EXPECT_EQ(a[j].enter, b[j].enter);
+            EXPECT_EQ(a[j].exit, b[j].exit);
+          }
+          if (ratio == 0.6 && k == 1000)
+          {
+            visitsBinary += ca.nodesVisited;
+            visitsCollapsed += cb.nodesVisited;
+          }
+        }
+        expectSame(activeIntervals(c, ray, -1e4f, 1e4f), bruteForceIntervals(boxes, ray, -1e4f, 1e4f), ray);
+      }
+      if (ratio == 0.6)
+      {
+        binaryNodes += lin.nodes.size();
+        collapsedNodes += c.nodes.size();
+      }
+    }
+  }
+  std::printf("ratio 0.6: %zu nodes against %zu binary; node visits of the full walk %llu "
+              "against %llu\n",
+    collapsedNodes, binaryNodes, visitsCollapsed, visitsBinary);
+  EXPECT_GT(wide, 0u); // some nodes do get more than two children
+  EXPECT_LT(collapsedNodes, binaryNodes);
+  EXPECT_TRUE(collapseForArrayWalk(LinearBvh{}, 0.5).empty());
+}
+
+TEST(Bvh, CollapsedTreeOrdersForEyeAndCatchesBrokenChains)
+{
+  std::mt19937 rng(37);
+  const glm::ivec3 regions(14, 11, 9), size(4, 4, 4);
+  const auto boxes = randomBoxes(rng, regions, size, regions * size + 1);
+  const LinearBvh lin = linearize(buildBvh(boxes));
+  const LinearBvh c = collapseForArrayWalk(lin, 0.4);
+  ASSERT_EQ(validateLinearBvh(c, boxes), "");
+  // orderForEye on an n-ary tree: valid, nearest child first, same leaves.
+  const glm::vec3 eye(-20.0f, 30.0f, 70.0f);
+  const LinearBvh o = orderForEye(c, eye);
+  ASSERT_EQ(validateLinearBvh(o, boxes), "");
+  EXPECT_EQ(o.nodes.size(), c.nodes.size());
+  auto d2 = [&](const GpuBvhNode& n) {
+    double s2 = 0.0;
+    for (int a = 0; a < 3; ++a)
+    {
+      const double x = 0.5 * (double(n.lo[a]) + double(n.hi[a])) - double(eye[a]);
+      s2 += x * x;
+    }
+    return s2;
+  };
+  std::uint32_t threeOrMore = 0;
+  for (std::uint32_t i = 0; i < o.nodes.size(); ++i)
+  {
+    if (o.nodes[i].link == kLeafLink)
+      continue;
+    const std::vector<std::uint32_t> kids = linearChildren(o, i);
+    for (std::size_t k = 1; k < kids.size(); ++k)
+      EXPECT_LE(d2(o.nodes[kids[k - 1]]), d2(o.nodes[kids[k]])) << "node " << i;
+  }
+  for (std::uint32_t i = 1; i < c.nodes.size() && !threeOrMore; ++i)
+  {
+    if (c.nodes[i].link != kLeafLink && linearChildren(c, i).size() >= 3)
+      threeOrMore = i;
+  }
+  std::uniform_real_distribution<float> v(-1.0f, 1.0f);
+  for (int r = 0; r < 100; ++r)
+  {
+    Ray ray{ eye, glm::normalize(glm::vec3(v(rng), v(rng), v(rng)) + 1e-3f) };
+    std::vector<Interval> a, b;
+    firstLeaves(c, ray, 0.0f, 1e4f, 32, a);
+    firstLeaves(o, ray, 0.0f, 1e4f, 32, b);
+    ASSERT_EQ(a.size(), b.size());
+    for (std::size_t j = 0; j < a.size(); ++j)
+      EXPECT_EQ(a[j].enter, b[j].enter) << "ray " << r << " leaf " << j;
+  }
+  // The validator on n-ary chains: a node of three or more children, broken
+  // one way at a time.
+  ASSERT_GT(threeOrMore, 0u);
+  const std::vector<std::uint32_t> kids = linearChildren(c, threeOrMore);
+  ASSERT_GE(kids.size(), 3u);
+  auto broken = [&](const char* what, auto&& mutate) {
+    LinearBvh b = c;
+    mutate(b);
+    EXPECT_NE(validateLinearBvh(b, boxes), "") << what;
+  };
+  broken("link names the third child", [&](LinearBvh& b) { b.nodes[threeOrMore].link = kids[2]; });
+  broken("second child's skip past the parent",
+    [&](LinearBvh& b) { b.nodes[kids[1]].payload = b.nodes[threeOrMore].payload + 1; });
+  broken("second child's skip backwards", [&](LinearBvh& b) { b.nodes[kids[1]].payload = kids[1]; });
+  broken("third child outside the parent", [&](LinearBvh& b) {
+    b.nodes[kids[2]].hi[0] = b.nodes[threeOrMore].hi[0] + 1;
+  });
+}

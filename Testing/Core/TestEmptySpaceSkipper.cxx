@@ -106,6 +106,23 @@ TEST(EmptySpaceSkipper, RebuildsOnlyWhenBitsChange)
   EXPECT_EQ(validateLinearBvh(ess.bvh(), ess.voxelBoxes()), "");
   EXPECT_FALSE(ess.update(params(60, 0.9), wrapped));
 
+  // A collapsed tree (collapseAreaRatio) on the same bits rebuilds: the
+  // same boxes, the tree collapseForArrayWalk makes of the binary one.
+  const LinearBvh binary = ess.bvh();
+  const std::vector<VoxelBox> boxesBefore = ess.voxelBoxes();
+  ClusteringConfig collapsed = wrapped;
+  collapsed.collapseAreaRatio = 0.5;
+  EXPECT_TRUE(ess.update(params(60, 0.9), collapsed));
+  EXPECT_EQ(ess.voxelBoxes().size(), boxesBefore.size());
+  EXPECT_EQ(validateLinearBvh(ess.bvh(), ess.voxelBoxes()), "");
+  const LinearBvh want = collapseForArrayWalk(binary, 0.5);
+  ASSERT_EQ(ess.bvh().nodes.size(), want.nodes.size());
+  EXPECT_LT(want.nodes.size(), binary.nodes.size());
+  EXPECT_EQ(std::memcmp(ess.bvh().nodes.data(), want.nodes.data(),
+              want.nodes.size() * sizeof(GpuBvhNode)),
+    0);
+  EXPECT_FALSE(ess.update(params(60, 0.9), collapsed));
+
   // A new volume invalidates everything.
   ess.setRegionGrid(blob.grid());
   EXPECT_TRUE(ess.update(params(60, 0.9), sat));

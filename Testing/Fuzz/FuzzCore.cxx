@@ -214,10 +214,18 @@ CaseStats runCase(const std::uint8_t* data, std::size_t size)
     const LinearBvh lin = linearize(bvh);
     checkBvh(bvh, lin, voxelBoxes);
 
+    // The tree collapsed for the array-order walk (BVHV_COLLAPSE), at an
+    // area ratio the scene picks: a valid tree with the same rays' answers.
+    const double ratio = 0.1 * static_cast<double>(1 + voxelBoxes.size() % 9);
+    const LinearBvh collapsed = collapseForArrayWalk(lin, ratio);
+    const std::string cv = validateLinearBvh(collapsed, voxelBoxes);
+    FUZZ_CHECK(cv.empty(), "validateLinearBvh of the tree collapsed at " << ratio << ": " << cv);
+
     const std::vector<RayCase> rays = decodeRays(src, voxelBoxes, s.dims);
     for (const RayCase& r : rays)
     {
       checkRay(lin, voxelBoxes, r);
+      checkRay(collapsed, voxelBoxes, r);
       checkRayEnd(s, lin, r);
     }
     checkSkipper(s, grid, mask, boxes, lin);

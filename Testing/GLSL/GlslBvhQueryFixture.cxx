@@ -63,6 +63,17 @@ std::vector<BvhCase> makeCases()
     test::blobCase("blobs 64x48x40, regions 8", rng, { 64, 48, 40 }, glm::ivec3(8), greedy), 1024));
   cases.push_back(withTexWidth(test::blobCase("blobs 97x80x71, regions 16x8x4, SAT", rng,
     { 97, 80, 71 }, { 16, 8, 4 }, sat), 1000));
+  // The renderer's trees may be collapsed for the array-order walk
+  // (BVHV_COLLAPSE): copies of three cases at three area ratios.
+  for (const auto& [index, ratio] : { std::pair<std::size_t, double>{ 0, 0.6 },
+         std::pair<std::size_t, double>{ 1, 0.3 }, std::pair<std::size_t, double>{ 5, 0.5 } })
+  {
+    BvhCase c = cases[index];
+    c.name += ", collapsed at " + std::to_string(ratio);
+    c.bvh = collapseForArrayWalk(c.bvh, ratio);
+    c.collapsed = true;
+    cases.push_back(c);
+  }
   return cases;
 }
 

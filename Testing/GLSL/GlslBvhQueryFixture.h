@@ -47,6 +47,9 @@ namespace bvhv::glsl
 struct BvhCase : test::Case
 {
   int texWidth = 1024;
+  /// The tree is collapseForArrayWalk's (n-ary): only the array-order walk
+  /// (bvhFirstLeaves) reads it; bvhNextInterval's checks skip it.
+  bool collapsed = false;
 };
 
 /// Random masks (greedy, loose greedy and SAT clusterings; node textures 2 to

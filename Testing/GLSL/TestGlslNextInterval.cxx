@@ -62,6 +62,8 @@ TEST_F(GlslBvhQuery, NextIntervalEqualsCpu)
   Stats all;
   for (const BvhCase& c : Cases)
   {
+    if (c.collapsed)
+      continue; // bvhNextInterval reads binary trees only
     ASSERT_FALSE(c.bvh.empty()) << c.name;
     Runner->setBvh(c.bvh, c.texWidth);
     const std::vector<Leaf> ls = leaves(c.bvh, kNoGridMax, 0.0f);
@@ -189,6 +191,8 @@ TEST_F(GlslBvhQuery, IntervalChainEqualsCpu)
   long intervals = 0;
   for (const BvhCase& c : Cases)
   {
+    if (c.collapsed)
+      continue; // bvhNextInterval reads binary trees only
     Runner->setBvh(c.bvh, c.texWidth);
     std::mt19937 rng(7);
     std::vector<RayCase> rays;
@@ -263,6 +267,8 @@ TEST_F(GlslBvhQuery, WidenedBoundsEqualBruteForce)
   Stats all;
   for (const BvhCase& c : Cases)
   {
+    if (c.collapsed)
+      continue; // bvhNextInterval reads binary trees only
     const glm::vec3 gridMax = glm::vec3(c.dims - 1);
     Runner->setBvh(c.bvh, c.texWidth);
     const std::vector<Leaf> ls = leaves(c.bvh, gridMax, margin);
