@@ -3,6 +3,7 @@
 
 #include "vtkBVHVolumeActivity.h"
 #include "vtkBVHVolumeMapper.h"
+#include "vtkBVHVolumeNodeTextures.h"
 
 #include "vtkCamera.h"
 #include "vtkDataArray.h"
@@ -187,6 +188,7 @@ RegionChoiceConfig choiceConfig(vtkBVHVolumeMapper* m, vtkVolumeProperty* prop,
     ? ClusteringMethod::SatCubes
     : ClusteringMethod::GreedyBoxes;
   config.clustering.maxEmptyFraction = m->GetMaxEmptyFraction();
+  config.clustering.collapseAreaRatio = treeCollapseProbe();
   config.loop = skipLoopConfig(m, params, softwareGL);
   return config;
 }
@@ -206,7 +208,8 @@ std::string settingsKey(const VolumeView& view, const RegionChoiceConfig& config
   std::ostringstream k;
   k.precision(17);
   k << "|d" << view.dims.x << "," << view.dims.y << "," << view.dims.z << "|a" << config.apron
-    << "|c" << int(config.clustering.method) << "|e" << config.clustering.maxEmptyFraction << "|t"
+    << "|c" << int(config.clustering.method) << "|e" << config.clustering.maxEmptyFraction << "|l"
+    << config.clustering.collapseAreaRatio << "|t"
     << config.tightBoxes << "|w" << config.nodeWeight << "|k" << config.loop.k << "|g"
     << config.loop.mergeGap << "|r" << config.loop.inLoopRequery;
   return k.str();

@@ -387,9 +387,11 @@ void vtkBVHVolumeMapper::UpdateClusters(
   clustering.maxEmptyFraction = this->MaxEmptyFraction;
   clustering.blockFactor = tight ? 2 : 1;
   clustering.wrapLowFaces = in.Rectilinear; // see vtkBVHVolumeRectilinear.h
+  clustering.collapseAreaRatio = bvhv::rendering::treeCollapseProbe();
   std::ostringstream k;
   k << key << "|c" << this->ClusteringMethod << "|e" << this->MaxEmptyFraction << "|b"
-    << clustering.blockFactor << "|w" << clustering.wrapLowFaces;
+    << clustering.blockFactor << "|w" << clustering.wrapLowFaces << "|l"
+    << clustering.collapseAreaRatio;
   const std::string clusterKey = k.str();
   in.SelectOwner(vol);
   if (clusterKey != in.Skipper.tag())

@@ -38,6 +38,13 @@ bool viewOrderProbe()
   return v && std::atoi(v) > 0;
 }
 
+double treeCollapseProbe()
+{
+  const char* v = std::getenv("BVHV_COLLAPSE");
+  const double r = v ? std::atof(v) : 1.0;
+  return r > 0.0 && r < 1.0 ? r : 1.0;
+}
+
 glm::vec3 eyeInVoxels(vtkRenderer* ren, vtkVolume* vol, vtkImageData* input)
 {
   vtkCamera* cam = ren->GetActiveCamera();

@@ -102,6 +102,7 @@ struct Run
   double median = 0.0; // ms
   double min = 0.0;    // ms
   std::vector<double> times;  // ms, every orbit view
+  double submitMedian = 0.0;  // ms: Render() alone (before glFinish), orbit views
   std::vector<Image> frames; // first view, then every orbit view
 };
 
@@ -132,6 +133,9 @@ struct Bench
   Image pixels();
 
   double renderTimed();
+  /// The last renderTimed()'s Render() alone, before glFinish (ms): the
+  /// host's part of the frame up to the commands' hand-over.
+  double lastSubmit = 0.0;
 
   /// After a TF edit is put back: the frame with the TF, the frame after it
   /// (the cost model keeps the edit's size on the first, CostModelEditInterval,
@@ -223,6 +227,7 @@ struct VariantSpec
   int costModel = -1; // RegionSizeByCost (-1: the default, on for hardware GL)
   double nodeWeight = -1.0; // CostModelNodeWeight (-1: the default, per GL)
   bool vtkSmp = false; // Threading THREADING_VTK_SMP (the default is AUTO)
+  double collapse = -1.0; // BVHV_COLLAPSE (-1: unset, the binary tree)
 };
 
 /// --blend NAME: composite, mip, minip, average, iso (the vtkVolumeMapper

@@ -145,6 +145,7 @@ double Bench::renderTimed()
 {
   const auto t = Clock::now();
   window->Render();
+  lastSubmit = std::chrono::duration<double, std::milli>(Clock::now() - t).count();
   glFinish();
   return std::chrono::duration<double, std::milli>(Clock::now() - t).count();
 }
@@ -211,12 +212,13 @@ Run Bench::run(vtkVolumeMapper* mapper, vtkDataSet* data, vtkVolumeProperty* pro
   {
     renderTimed();
   }
-  std::vector<double> times;
+  std::vector<double> times, submits;
   for (int v = 0; v < views; ++v)
   {
     cam->Azimuth(360.0 / views);
     renderer->ResetCameraClippingRange();
     times.push_back(renderTimed());
+    submits.push_back(lastSubmit);
     if (afterFrame)
     {
       afterFrame();
@@ -246,6 +248,12 @@ Run Bench::run(vtkVolumeMapper* mapper, vtkDataSet* data, vtkVolumeProperty* pro
   const std::size_t n = sorted.size();
   r.median = n % 2 ? sorted[n / 2] : 0.5 * (sorted[n / 2 - 1] + sorted[n / 2]);
   r.min = sorted.front();
+  if (!submits.empty())
+  {
+    std::sort(submits.begin(), submits.end());
+    const std::size_t m = submits.size();
+    r.submitMedian = m % 2 ? submits[m / 2] : 0.5 * (submits[m / 2 - 1] + submits[m / 2]);
+  }
   return r;
 }
 

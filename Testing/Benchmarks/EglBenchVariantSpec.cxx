@@ -46,7 +46,9 @@
 // also the frame that takes its size), fg (CostModelInBackground off: the choice on the edit's
 // frame, as before 2026-12-23), smp (Threading THREADING_VTK_SMP: the CPU
 // passes on vtkSMPTools whatever its backend; against base, what the own
-// threads buy where it is Sequential).
+// threads buy where it is Sequential), tcN (BVHV_COLLAPSE=N/100: the BVH
+// collapsed for the array-order walk at area ratio N/100, LinearBvh.h
+// collapseForArrayWalk; tc100 or unset: the binary tree).
 #include "EglBenchCommon.h"
 
 #include <cstdlib>
@@ -86,6 +88,7 @@ bool parseVariant(const std::string& text, VariantSpec& v)
     else if (t == "edit") { v.edit = true; }
     else if (t == "drag") { v.drag = true; }
     else if (t == "fg") { v.foreground = true; }
+    else if (t.size() > 2 && t.compare(0, 2, "tc") == 0) { v.collapse = std::atof(t.c_str() + 2) / 100.0; }
     else if (t.size() > 2 && t.compare(0, 2, "ei") == 0) { v.editInterval = std::atof(t.c_str() + 2) / 10.0; }
     else if (t == "walk") { v.walk = true; }
     else if (t == "empty") { v.empty = true; }

@@ -78,6 +78,8 @@ Run stockRow(Bench& bench, const Loaded& l, int views, bool counts)
   }
   std::printf("| %s | %d | stock | %.1f | %.2f | %.2f | 1.00 | 0 | | | | | %s | | | | | %s |\n",
     l.name.c_str(), bench.size, ref.first, ref.median, ref.min, samples.c_str(), useful.c_str());
+  std::printf("(stock: Render() returned after %.2f ms (median), before glFinish)\n",
+    ref.submitMedian);
   if (stockTiles > 0.0)
   {
     std::printf("(stock: 8x4 tiles at their longest ray take %.3f x the samples)\n", stockTiles);
@@ -117,6 +119,14 @@ void configure(vtkBVHVolumeMapper* m, const VariantSpec& v)
   setProbe("BVHV_NEXT_IN_LOOP", v.nextInLoop);
   setProbe("BVHV_QUERY_END", v.queryEnd);
   setProbe("BVHV_COVERAGE", v.coverage);
+  if (v.collapse >= 0.0)
+  {
+    setenv("BVHV_COLLAPSE", std::to_string(v.collapse).c_str(), 1);
+  }
+  else
+  {
+    unsetenv("BVHV_COLLAPSE");
+  }
   m->SetEmptySpaceSkipping(v.ess);
   m->SetRegionSize(v.region);
   m->SetIntervalsPerQuery(v.k);
@@ -416,6 +426,8 @@ double variantRow(Bench& bench, const Loaded& l, const VariantSpec& v, vtkVolume
     m->GetLastActivityTime() + m->GetLastClusteringTime() + m->GetLastBVHBuildTime() +
       m->GetLastUploadTime());
   printNotes(m, v);
+  std::printf("(%s: Render() returned after %.2f ms (median), before glFinish)\n",
+    v.name.c_str(), r.submitMedian);
   if (jumpAdds >= 0)
   {
     // What this variant's jump coding did (first view, summed): the coding
@@ -441,7 +453,7 @@ double variantRow(Bench& bench, const Loaded& l, const VariantSpec& v, vtkVolume
   }
   std::fflush(stdout);
   m->ReleaseGraphicsResources(bench.window);
-  for (const char* probe : { "BVHV_JUMP_MODE", "BVHV_VIEW_ORDER", "BVHV_NODE_LAYOUT", "BVHV_QUERY_END", "BVHV_COVERAGE",
+  for (const char* probe : { "BVHV_JUMP_MODE", "BVHV_VIEW_ORDER", "BVHV_NODE_LAYOUT", "BVHV_QUERY_END", "BVHV_COVERAGE", "BVHV_COLLAPSE",
          "BVHV_WALK_LEAN", "BVHV_SLAB_FMA", "BVHV_FS_EXIT" })
   {
     unsetenv(probe);

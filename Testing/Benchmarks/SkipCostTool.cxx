@@ -9,7 +9,9 @@
 // counts (its samples and nodes columns) to check the estimate; issue 7.
 //
 //   bvhv_skip_cost [--rays N] [--window W] [--sizes 4,8,16] [--requery 0|1]
-//                  [--coef S,N] [volume ...]
+//                  [--coef S,N] [--collapse R1,R2,...] [volume ...]
+// --collapse: also count each size's walk over the tree collapsed at these
+// area ratios (LinearBvh.h collapseForArrayWalk); 1 is the binary tree.
 #include "EmptySpaceSkipper.h"
 #include "OpacityTable.h"
 #include "RegionGrid.h"
@@ -92,6 +94,7 @@ struct Options
   int rays = 96, window = 384;
   bool requery = false;
   std::vector<int> sizes = { 4, 8, 16 };
+  std::vector<double> collapse = { 1.0 };
   double coefS = 11.1, coefN = 13.8; // llvmpipe, 384^2 (gpu-opt-notes-2026-12-18.md)
   std::vector<std::string> names;
 };
@@ -106,6 +109,14 @@ bool parseOptions(int argc, char** argv, Options& o)
     else if (a == "--window" && i + 1 < argc) o.window = std::atoi(argv[++i]);
     else if (a == "--sizes" && i + 1 < argc) o.sizes = parseInts(argv[++i]);
     else if (a == "--requery" && i + 1 < argc) o.requery = std::atoi(argv[++i]) != 0;
+    else if (a == "--collapse" && i + 1 < argc)
+    {
+      o.collapse.clear();
+      std::stringstream ss(argv[++i]);
+      std::string item;
+      while (std::getline(ss, item, ','))
+        o.collapse.push_back(std::atof(item.c_str()));
+    }
     else if (a == "--coef" && i + 1 < argc)
     {
       if (std::sscanf(argv[++i], "%lf,%lf", &o.coefS, &o.coefN) != 2)
@@ -117,7 +128,7 @@ bool parseOptions(int argc, char** argv, Options& o)
     else if (a[0] == '-')
     {
       std::fprintf(stderr, "usage: bvhv_skip_cost [--rays N] [--window W] [--sizes 4,8,16] "
-                           "[--requery 0|1] [--coef S,N] [volume ...]\n");
+                           "[--requery 0|1] [--coef S,N] [--collapse R,...] [volume ...]\n");
       return false;
     }
     else o.names.push_back(a);
@@ -198,17 +209,25 @@ void printSizes(const std::string& name, const test::OwnedVolume& vol,
     skip.update(params, cc);
     SkipLoopConfig loop;
     loop.inLoopRequery = o.requery;
-    SkipCounts total;
-    for (const StepRayEnd& r : cast)
-    {
-      total += walkLikeTheShader(skip.bvh(), r.ray, r.last, r.end, loop);
-    }
-    const double ms =
+    const double buildMs =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-    const double S = total.samples * scale, N = total.nodes * scale;
-    std::printf("| %s | %d | %d | %zu | %.0f | %.0f | %.0f | %.0f | %.1f | %.1f (+%.1f ray ends) |\n",
-      name.c_str(), size, tight ? 1 : 0, skip.boxes().size(), S, N, total.intervals * scale,
-      total.queries * scale, o.coefS * S / 1e6 + o.coefN * N / 1e6, ms, endMs);
+    for (double ratio : o.collapse)
+    {
+      const auto w0 = std::chrono::steady_clock::now();
+      const LinearBvh tree = collapseForArrayWalk(skip.bvh(), ratio);
+      SkipCounts total;
+      for (const StepRayEnd& r : cast)
+      {
+        total += walkLikeTheShader(tree, r.ray, r.last, r.end, loop);
+      }
+      const double ms = buildMs +
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - w0).count();
+      const double S = total.samples * scale, N = total.nodes * scale;
+      std::printf("| %s | %d | %d | %zu | %.2f | %zu/%d | %.0f | %.0f | %.0f | %.0f | %.1f | %.1f (+%.1f ray ends) |\n",
+        name.c_str(), size, tight ? 1 : 0, skip.boxes().size(), ratio, tree.nodes.size(),
+        tree.depth, S, N, total.intervals * scale, total.queries * scale,
+        o.coefS * S / 1e6 + o.coefN * N / 1e6, ms, endMs);
+    }
     std::fflush(stdout);
   }
 }
@@ -225,8 +244,9 @@ int main(int argc, char** argv)
   std::printf("# CPU counts of the skipping loop, first view, %dx%d rays scaled to %d^2; "
               "in-loop requery %d; cost = %.2f ms/M samples + %.2f ms/M nodes\n",
     o.rays, o.rays, o.window, o.requery ? 1 : 0, o.coefS, o.coefN);
-  std::printf("| volume | region | tight | boxes | samples | nodes | intervals | queries | "
-              "model ms | estimate ms (CPU) |\n|---|---|---|---|---|---|---|---|---|---|\n");
+  std::printf("| volume | region | tight | boxes | collapse | tree nodes/depth | samples | nodes | "
+              "intervals | queries | model ms | estimate ms (CPU) |\n"
+              "|---|---|---|---|---|---|---|---|---|---|---|---|\n");
   for (const std::string& name : o.names)
   {
     const auto spec = kSpecs.find(name);
