@@ -83,6 +83,12 @@ LinearBvh orderForEye(const LinearBvh& bvh, glm::vec3 eye);
 /// (nextInterval, bvhNextInterval) need the binary tree. `minAreaRatio` >= 1
 /// (or no interior node) returns the tree unchanged.
 LinearBvh collapseForArrayWalk(const LinearBvh& bvh, double minAreaRatio);
+/// The renderer's ratio (vtkBVHVolumeMapper, both GL classes; the probe
+/// BVHV_COLLAPSE overrides it, 1 for the binary tree): 5-12% fewer node
+/// visits than the binary tree on the bench's real volumes, 1.4-2.7% faster
+/// sparse frames on an NVIDIA H200 (gpu-opt-notes-2026-12-22.md, twenty-
+/// eighth session).
+constexpr double kRendererCollapseAreaRatio = 0.6;
 
 /// Children of interior node `i` of a linear tree, binary or collapsed: i + 1,
 /// then each child's skip index up to the node's own.

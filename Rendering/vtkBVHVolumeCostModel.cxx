@@ -188,7 +188,7 @@ RegionChoiceConfig choiceConfig(vtkBVHVolumeMapper* m, vtkVolumeProperty* prop,
     ? ClusteringMethod::SatCubes
     : ClusteringMethod::GreedyBoxes;
   config.clustering.maxEmptyFraction = m->GetMaxEmptyFraction();
-  config.clustering.collapseAreaRatio = treeCollapseProbe();
+  config.clustering.collapseAreaRatio = treeCollapseRatio();
   config.loop = skipLoopConfig(m, params, softwareGL);
   return config;
 }

@@ -387,7 +387,7 @@ void vtkBVHVolumeMapper::UpdateClusters(
   clustering.maxEmptyFraction = this->MaxEmptyFraction;
   clustering.blockFactor = tight ? 2 : 1;
   clustering.wrapLowFaces = in.Rectilinear; // see vtkBVHVolumeRectilinear.h
-  clustering.collapseAreaRatio = bvhv::rendering::treeCollapseProbe();
+  clustering.collapseAreaRatio = bvhv::rendering::treeCollapseRatio();
   std::ostringstream k;
   k << key << "|c" << this->ClusteringMethod << "|e" << this->MaxEmptyFraction << "|b"
     << clustering.blockFactor << "|w" << clustering.wrapLowFaces << "|l"

@@ -38,11 +38,11 @@ bool viewOrderProbe()
   return v && std::atoi(v) > 0;
 }
 
-double treeCollapseProbe()
+double treeCollapseRatio()
 {
   const char* v = std::getenv("BVHV_COLLAPSE");
-  const double r = v ? std::atof(v) : 1.0;
-  return r > 0.0 && r < 1.0 ? r : 1.0;
+  const double r = v ? std::atof(v) : kRendererCollapseAreaRatio;
+  return r > 0.0 && r <= 1.0 ? r : kRendererCollapseAreaRatio;
 }
 
 glm::vec3 eyeInVoxels(vtkRenderer* ren, vtkVolume* vol, vtkImageData* input)

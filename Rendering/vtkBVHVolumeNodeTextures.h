@@ -54,10 +54,10 @@ namespace rendering
 int nodeLayoutProbe();
 /// BVHV_VIEW_ORDER > 0.
 bool viewOrderProbe();
-/// BVHV_COLLAPSE: the area ratio the BVH is collapsed at for the array-order
-/// walk (ClusteringConfig::collapseAreaRatio), in (0, 1); 1 (binary) when
-/// unset or outside.
-double treeCollapseProbe();
+/// The area ratio the renderer's BVH is collapsed at for the array-order
+/// walk (ClusteringConfig::collapseAreaRatio): kRendererCollapseAreaRatio,
+/// or the probe BVHV_COLLAPSE in (0, 1] (1: the binary tree).
+double treeCollapseRatio();
 /// The camera's eye in the input's voxel index space; for a parallel
 /// projection a point far back along the direction of projection.
 glm::vec3 eyeInVoxels(vtkRenderer* ren, vtkVolume* vol, vtkImageData* input);

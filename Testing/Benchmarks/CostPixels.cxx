@@ -15,6 +15,7 @@
 #include "vtkBVHVolumeActivity.h"
 #include "vtkBVHVolumeCostModel.h"
 #include "vtkBVHVolumeMapper.h"
+#include "vtkBVHVolumeNodeTextures.h"
 
 #include <vtkCamera.h>
 #include <vtkColorTransferFunction.h>
@@ -170,6 +171,7 @@ bool buildCpuSide(Scene& s, int size, CpuSide& cpu)
   ClusteringConfig clustering;
   clustering.maxEmptyFraction = s.m->GetMaxEmptyFraction();
   clustering.blockFactor = tight ? 2 : 1;
+  clustering.collapseAreaRatio = rendering::treeCollapseRatio(); // the mapper's tree
   cpu.skipper.update(params, clustering);
   std::printf("BVH nodes: mapper %lld, here %zu\n", static_cast<long long>(s.m->GetNumberOfBVHNodes()),
     cpu.skipper.bvh().nodes.size());

@@ -227,7 +227,7 @@ struct VariantSpec
   int costModel = -1; // RegionSizeByCost (-1: the default, on for hardware GL)
   double nodeWeight = -1.0; // CostModelNodeWeight (-1: the default, per GL)
   bool vtkSmp = false; // Threading THREADING_VTK_SMP (the default is AUTO)
-  double collapse = -1.0; // BVHV_COLLAPSE (-1: unset, the binary tree)
+  double collapse = -1.0; // BVHV_COLLAPSE (-1: unset, the default 0.6; 1: binary)
 };
 
 /// --blend NAME: composite, mip, minip, average, iso (the vtkVolumeMapper

@@ -48,7 +48,8 @@
 // passes on vtkSMPTools whatever its backend; against base, what the own
 // threads buy where it is Sequential), tcN (BVHV_COLLAPSE=N/100: the BVH
 // collapsed for the array-order walk at area ratio N/100, LinearBvh.h
-// collapseForArrayWalk; tc100 or unset: the binary tree).
+// collapseForArrayWalk; tc60 is the default since 2026-12-24, tc100 the
+// binary tree before it).
 #include "EglBenchCommon.h"
 
 #include <cstdlib>

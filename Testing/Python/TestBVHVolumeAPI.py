@@ -194,7 +194,12 @@ class Api(StentCase):
         self.assertEqual(m.GetNumberOfRegions(), expect)
         self.assertLess(m.GetNumberOfActiveRegions(), m.GetNumberOfRegions())
         self.assertGreater(m.GetNumberOfClusters(), 0)
-        self.assertEqual(m.GetNumberOfBVHNodes(), 2 * m.GetNumberOfClusters() - 1)
+        # The binary tree has 2 * clusters - 1 nodes; the renderer's is
+        # collapsed for its array-order walk (fewer interior nodes, at least
+        # a root over the leaves).
+        clusters = m.GetNumberOfClusters()
+        self.assertLessEqual(m.GetNumberOfBVHNodes(), 2 * clusters - 1)
+        self.assertGreaterEqual(m.GetNumberOfBVHNodes(), clusters + (1 if clusters > 1 else 0))
         self.assertGreater(m.GetGPUMemoryBytes(), 0)
 
     def test_edit_counters(self):

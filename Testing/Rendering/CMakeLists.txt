@@ -50,13 +50,14 @@ bvhv_lossless_test(LosslessSpreadJumpsRequery "${_three}"
 # screen rectangle reaches, Module/ScreenCoverage.h), held to max diff 0 on
 # every scene, and the stiff cases under it (below).
 bvhv_lossless_test(LosslessScreenCoverage "" "BVHV_COVERAGE=1;BVHV_LOSSLESS_BOUND=0")
-# The probe BVHV_COLLAPSE=0.6 (the tree collapsed for the array-order walk,
-# Module/LinearBvh.h collapseForArrayWalk: the same leaves in fewer nodes),
-# held to max diff 0 on every scene, and the hardware defaults under it
-# (the cost model's candidates collapsed too) on three volumes.
-bvhv_lossless_test(LosslessCollapsedTree "" "BVHV_COLLAPSE=0.6;BVHV_LOSSLESS_BOUND=0")
-bvhv_lossless_test(LosslessCollapsedTreeHardware "*cthead*:*stent*:*frog*"
-  "BVHV_COLLAPSE=0.6;BVHV_GL_CLASS=hardware;BVHV_LOSSLESS_BOUND=0")
+# The tree is collapsed for the array-order walk by default since 2026-12-24
+# (area ratio 0.6, Module/LinearBvh.h collapseForArrayWalk: the same leaves
+# in fewer nodes; LosslessBitExact and LosslessHardwareDefaults hold it);
+# the binary tree before it (BVHV_COLLAPSE=1) and the most collapsed one
+# (0.05: nearly every leaf under the root) held to max diff 0 too.
+bvhv_lossless_test(LosslessBinaryTree "*cthead*:*stent*:*frog*" "BVHV_COLLAPSE=1;BVHV_LOSSLESS_BOUND=0")
+bvhv_lossless_test(LosslessFlatTree "*cthead*:*stent*:*frog*"
+  "BVHV_COLLAPSE=0.05;BVHV_GL_CLASS=hardware;BVHV_LOSSLESS_BOUND=0")
 # Every default a GPU gets (BVHV_GL_CLASS=hardware: one binade run per jump,
 # in-loop re-collect, the region size by the cost model), held to max diff 0, on three volumes.
 bvhv_lossless_test(LosslessHardwareDefaults "*cthead*:*stent*:*frog*"
