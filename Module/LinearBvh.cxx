@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cstring>
+#include <stdexcept>
 
 namespace bvhv
 {
@@ -149,67 +150,82 @@ double nodeArea(const GpuBvhNode& n)
   return e[0] * e[1] + e[1] * e[2] + e[2] * e[0];
 }
 
-struct Collapser
-{
-  const LinearBvh& in;
-  double ratio;
-  LinearBvh out;
-
-  /// Node `src`'s children after removal, in depth-first order: each child
-  /// whose area passes ratio * area(src) is replaced by its own children.
-  void keptChildren(std::uint32_t src, double limit, std::vector<std::uint32_t>& kids) const
-  {
-    for (std::uint32_t c : linearChildren(this->in, src))
-    {
-      const GpuBvhNode& n = this->in.nodes[c];
-      if (n.link != kLeafLink && nodeArea(n) > limit)
-      {
-        this->keptChildren(c, limit, kids);
-      }
-      else
-      {
-        kids.push_back(c);
-      }
-    }
-  }
-
-  /// Emits `src`'s subtree at the end of `out`; returns its depth in nodes.
-  int emit(std::uint32_t src)
-  {
-    const std::uint32_t dst = static_cast<std::uint32_t>(this->out.nodes.size());
-    this->out.nodes.push_back(this->in.nodes[src]);
-    this->out.leafBox.push_back(this->in.leafBox[src]);
-    int depth = 1;
-    if (this->in.nodes[src].link != kLeafLink)
-    {
-      std::vector<std::uint32_t> kids;
-      this->keptChildren(src, this->ratio * nodeArea(this->in.nodes[src]), kids);
-      for (std::size_t k = 0; k < kids.size(); ++k)
-      {
-        if (k == 1)
-        {
-          this->out.nodes[dst].link = static_cast<std::uint32_t>(this->out.nodes.size());
-        }
-        depth = std::max(depth, 1 + this->emit(kids[k]));
-      }
-    }
-    this->out.nodes[dst].payload = static_cast<std::uint32_t>(this->out.nodes.size());
-    return depth;
-  }
-};
 } // namespace
 
 LinearBvh collapseForArrayWalk(const LinearBvh& bvh, double minAreaRatio)
 {
-  if (bvh.nodes.empty() || !(minAreaRatio < 1.0))
+  const std::size_t count = bvh.nodes.size();
+  if (count == 0 || !(minAreaRatio < 1.0))
   {
     return bvh;
   }
-  Collapser c{ bvh, minAreaRatio, {} };
-  c.out.nodes.reserve(bvh.nodes.size());
-  c.out.leafBox.reserve(bvh.nodes.size());
-  c.out.depth = c.emit(0);
-  return c.out;
+  if (count >= kLeafLink)
+  {
+    throw std::length_error("collapseForArrayWalk: more nodes than 32-bit indices hold");
+  }
+  // Removing interior nodes keeps the depth-first order of the others (a
+  // removed node's children take its place, in order), so one pass in array
+  // order (parents before children) decides, and the kept nodes' new
+  // indices are their ranks: O(nodes), no allocation per node (a TF edit
+  // at 16.8 M regions rebuilds a tree of about 135 K nodes).
+  struct Seen
+  {
+    std::uint32_t parent = 0; // the nearest kept ancestor
+    std::uint32_t rank = 0;   // kept nodes before this one
+    int depth = 1;            // in the collapsed tree (kept nodes)
+    bool kept = true;
+  };
+  std::vector<Seen> w(count + 1); // one past the end: rank = the kept count
+  for (std::size_t i = 0; i < count; ++i)
+  {
+    const GpuBvhNode& n = bvh.nodes[i];
+    Seen& x = w[i];
+    if (i > 0 && n.link != kLeafLink &&
+      nodeArea(n) > minAreaRatio * nodeArea(bvh.nodes[x.parent]))
+    {
+      x.kept = false;
+    }
+    w[i + 1].rank = x.rank + (x.kept ? 1u : 0u);
+    if (i > 0 && x.kept)
+    {
+      x.depth = w[x.parent].depth + 1;
+    }
+    if (n.link != kLeafLink)
+    {
+      // The children (i + 1, then through the skip indices: any arity);
+      // those of a removed node hang from its kept ancestor.
+      const std::uint32_t up = x.kept ? static_cast<std::uint32_t>(i) : x.parent;
+      for (std::uint32_t c = static_cast<std::uint32_t>(i) + 1; c < n.payload;
+           c = bvh.nodes[c].payload)
+      {
+        w[c].parent = up;
+      }
+    }
+  }
+  LinearBvh out;
+  out.nodes.reserve(w[count].rank);
+  out.leafBox.reserve(w[count].rank);
+  for (std::size_t i = 0; i < count; ++i)
+  {
+    if (!w[i].kept)
+    {
+      continue;
+    }
+    GpuBvhNode n = bvh.nodes[i];
+    n.payload = w[n.payload].rank; // the first kept node after the subtree
+    out.nodes.push_back(n);
+    out.leafBox.push_back(bvh.leafBox[i]);
+    out.depth = std::max(out.depth, w[i].depth);
+  }
+  // An interior node's `link`: its second child, the first child's skip index.
+  for (std::size_t i = 0; i < out.nodes.size(); ++i)
+  {
+    if (out.nodes[i].link != kLeafLink)
+    {
+      out.nodes[i].link = out.nodes[i + 1].payload;
+    }
+  }
+  return out;
 }
 
 bool compactRepresentable(const std::vector<GpuBvhNode>& nodes)

@@ -196,7 +196,8 @@ void printRow(int size, const RegionGrid& grid, double gridMs, const ActivityPar
   const double tBvh = medianMs(repeats, [&] {
     for (std::size_t i = 0; i < ours.size(); ++i)
       boxes[i] = voxelBounds(ours[i], grid.regionSize(), grid.volumeDims());
-    bvh = linearize(buildBvh(boxes, parallel));
+    // The renderer's tree: built, then collapsed for the array-order walk.
+    bvh = collapseForArrayWalk(linearize(buildBvh(boxes, parallel)), kRendererCollapseAreaRatio);
   });
   const std::size_t active = mask.activeCount();
   const double pa = active ? 100.0 / double(active) : 0.0;

@@ -11,8 +11,10 @@
 
 #include <glm/glm.hpp>
 
+#include <algorithm>
 #include <cstring>
 #include <random>
+#include <vector>
 
 using namespace bvhv;
 
@@ -429,6 +431,53 @@ int treeDepth(const LinearBvh& bvh, std::uint32_t i)
   return 1 + d;
 }
 
+/// collapseForArrayWalk written the direct way (recursion over the kept
+/// nodes, each child list built by replacing every child over the limit by
+/// its own children): the module's one-pass version must give this array.
+struct ReferenceCollapse
+{
+  const LinearBvh& in;
+  double ratio;
+  LinearBvh out;
+  void kids(std::uint32_t src, double limit, std::vector<std::uint32_t>& k) const
+  {
+    for (std::uint32_t c : linearChildren(in, src))
+    {
+      if (in.nodes[c].link != kLeafLink && areaOf(in.nodes[c]) > limit)
+        kids(c, limit, k);
+      else
+        k.push_back(c);
+    }
+  }
+  int emit(std::uint32_t src)
+  {
+    const std::uint32_t dst = static_cast<std::uint32_t>(out.nodes.size());
+    out.nodes.push_back(in.nodes[src]);
+    out.leafBox.push_back(in.leafBox[src]);
+    int depth = 1;
+    if (in.nodes[src].link != kLeafLink)
+    {
+      std::vector<std::uint32_t> k;
+      kids(src, ratio * areaOf(in.nodes[src]), k);
+      for (std::size_t j = 0; j < k.size(); ++j)
+      {
+        if (j == 1)
+          out.nodes[dst].link = static_cast<std::uint32_t>(out.nodes.size());
+        depth = std::max(depth, 1 + emit(k[j]));
+      }
+    }
+    out.nodes[dst].payload = static_cast<std::uint32_t>(out.nodes.size());
+    return depth;
+  }
+};
+
+LinearBvh referenceCollapse(const LinearBvh& bvh, double ratio)
+{
+  ReferenceCollapse r{ bvh, ratio, {} };
+  r.out.depth = r.emit(0);
+  return r.out;
+}
+
 } // namespace
 
 TEST(Bvh, CollapsedTreeKeepsTheLeavesAndTheirIntervals)
@@ -451,6 +500,22 @@ TEST(Bvh, CollapsedTreeKeepsTheLeavesAndTheirIntervals)
     {
       const LinearBvh c = collapseForArrayWalk(lin, ratio);
       ASSERT_EQ(validateLinearBvh(c, boxes), "") << "trial " << trial << " ratio " << ratio;
+      if (ratio < 1.0)
+      {
+        const LinearBvh ref = referenceCollapse(lin, ratio);
+        ASSERT_EQ(c.nodes.size(), ref.nodes.size()) << "trial " << trial << " ratio " << ratio;
+        EXPECT_EQ(std::memcmp(c.nodes.data(), ref.nodes.data(), c.nodes.size() * sizeof(GpuBvhNode)), 0)
+          << "trial " << trial << " ratio " << ratio;
+        EXPECT_EQ(c.leafBox, ref.leafBox);
+        EXPECT_EQ(c.depth, ref.depth);
+        // Collapsing a collapsed tree again at the same ratio changes nothing
+        // more than the reference does on it (n-ary input).
+        const LinearBvh again = collapseForArrayWalk(c, ratio);
+        const LinearBvh refAgain = referenceCollapse(c, ratio);
+        ASSERT_EQ(again.nodes.size(), refAgain.nodes.size());
+        EXPECT_EQ(std::memcmp(again.nodes.data(), refAgain.nodes.data(),
+                    again.nodes.size() * sizeof(GpuBvhNode)), 0);
+      }
       EXPECT_EQ(leafOrder(c), leafOrder(lin)) << "trial " << trial << " ratio " << ratio;
       EXPECT_EQ(c.depth, treeDepth(c, 0));
       EXPECT_LE(c.depth, lin.depth);
