@@ -79,11 +79,27 @@ img3, s3 = render()
 print("TF3 (bone, peak 0.4):", T.format_stats(s3))
 mx, _, frac = T.diff(img2, img3)
 c.check(mx > 10, "peak edit changes the image (max |diff| %d)" % mx)
-c.check(s3["NumberOfActiveRegions"] == s2["NumberOfActiveRegions"]
-        and s3["ClusteringPasses"] == s2["ClusteringPasses"] and s3["BVHBuilds"] == s2["BVHBuilds"],
-        "peak edit keeps the active regions (%d) and re-clusters nothing (clustering passes %s -> %s, "
-        "BVH builds %s -> %s)" % (s3["NumberOfActiveRegions"], s2["ClusteringPasses"],
-                                  s3["ClusteringPasses"], s2["BVHBuilds"], s3["BVHBuilds"]))
+# The same grid (region counts: EffectiveRegionSize comes back as the live
+# property, not a copy).
+if s3["NumberOfRegions"] == s2["NumberOfRegions"]:
+    c.check(s3["NumberOfActiveRegions"] == s2["NumberOfActiveRegions"]
+            and s3["ClusteringPasses"] == s2["ClusteringPasses"] and s3["BVHBuilds"] == s2["BVHBuilds"],
+            "peak edit keeps the active regions (%d) and re-clusters nothing (clustering passes %s -> %s, "
+            "BVH builds %s -> %s)" % (s3["NumberOfActiveRegions"], s2["ClusteringPasses"],
+                                      s3["ClusteringPasses"], s2["BVHBuilds"], s3["BVHBuilds"]))
+else:
+    # The cost model (hardware GL's default) prices the rays, which a lower
+    # peak lets go deeper: it may choose another region size for the same
+    # zero set, and then the state is that size's, computed or copied.
+    computed3 = (s3["ActivityPasses"] > s2["ActivityPasses"]
+                 and s3["ClusteringPasses"] > s2["ClusteringPasses"])
+    copied3 = s3["ClustersFromCostModel"] > s2["ClustersFromCostModel"]
+    c.check(computed3 or copied3,
+            "peak edit: the cost model chose another region size (%d -> %d regions), a state of "
+            "that size (activity/clustering %s/%s -> %s/%s, copied %s -> %s)"
+            % (s2["NumberOfRegions"], s3["NumberOfRegions"],
+               s2["ActivityPasses"], s2["ClusteringPasses"], s3["ActivityPasses"],
+               s3["ClusteringPasses"], s2["ClustersFromCostModel"], s3["ClustersFromCostModel"]))
 ref3, _ = render("Volume")
 c.image_equal("TF3: BVH Volume vs Volume", img3, ref3)
 
