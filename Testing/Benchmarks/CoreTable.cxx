@@ -6,6 +6,11 @@
 ///
 ///   bvhv_core_table [--volume NAME|PATH] [--sizes 128,64,32,16,8]
 ///                   [--resample N] [--repeats K] [--threshold F] [--threads N]
+///                   [--collapse R]
+///
+/// The BVH stage is the renderer's: the binary build, then the collapse for
+/// the array-order walk at area ratio R (LinearBvh.h; default the renderer's
+/// kRendererCollapseAreaRatio, 1 = the binary tree alone).
 ///
 /// --resample N resamples the volume trilinearly to N^3 slab by slab (never
 /// holding the whole resampled volume) to reach the paper's largest grids:
@@ -117,6 +122,7 @@ struct Options
   std::vector<int> sizes = { 128, 64, 32, 16, 8 };
   int resample = 0, repeats = 5, threads = 0;
   double threshold = 0.15;
+  double collapse = kRendererCollapseAreaRatio;
 };
 
 /// The command line; returns -1 to go on, else the exit status.
@@ -143,13 +149,15 @@ int parseOptions(int argc, char* argv[], Options& o)
       o.repeats = std::max(1, std::atoi(next().c_str()));
     else if (arg == "--threshold")
       o.threshold = std::atof(next().c_str());
+    else if (arg == "--collapse")
+      o.collapse = std::atof(next().c_str());
     else if (arg == "--threads")
       o.threads = std::max(0, std::atoi(next().c_str()));
     else
     {
       std::fprintf(stderr,
         "usage: %s [--volume NAME|PATH] [--sizes 128,64,32,16,8] [--resample N] [--repeats K] "
-        "[--threshold F] [--threads N]\n",
+        "[--threshold F] [--threads N] [--collapse R]\n",
         argv[0]);
       return arg == "--help" ? 0 : 2;
     }
@@ -180,7 +188,7 @@ RegionGrid buildGrid(
 /// One table row: activity, both clusterings and the BVH at one region
 /// size, each the median of `repeats`.
 void printRow(int size, const RegionGrid& grid, double gridMs, const ActivityParams& params,
-  int repeats, const ParallelFor& parallel)
+  int repeats, double collapse, const ParallelFor& parallel)
 {
   ActivityMask mask;
   const double tAct = medianMs(repeats, [&] { mask = computeActivity(grid, params, parallel); });
@@ -197,7 +205,7 @@ void printRow(int size, const RegionGrid& grid, double gridMs, const ActivityPar
     for (std::size_t i = 0; i < ours.size(); ++i)
       boxes[i] = voxelBounds(ours[i], grid.regionSize(), grid.volumeDims());
     // The renderer's tree: built, then collapsed for the array-order walk.
-    bvh = collapseForArrayWalk(linearize(buildBvh(boxes, parallel)), kRendererCollapseAreaRatio);
+    bvh = collapseForArrayWalk(linearize(buildBvh(boxes, parallel)), collapse);
   });
   const std::size_t active = mask.activeCount();
   const double pa = active ? 100.0 / double(active) : 0.0;
@@ -247,10 +255,10 @@ int main(int argc, char* argv[])
     { 0, samplePiecewiseLinear({ { t0, 0.0 }, { t0 + 0.1 * (hi - lo), 0.8 } }, lo, hi, 1024) });
 
   std::printf("volume %s: %dx%dx%d %s (scalars %.6g..%.6g), %s; TF zero below %.6g; %d threads "
-              "(std::thread), median of %d\n",
+              "(std::thread), median of %d; BVH collapsed at area ratio %g (1: binary)\n",
     o.volume.c_str(), dims.x, dims.y, dims.z, scalarTypeName(vol.view.type), lo, hi,
     o.resample > 0 ? "resampled trilinearly" : "as read", t0,
-    static_cast<int>(nThreads), o.repeats);
+    static_cast<int>(nThreads), o.repeats, o.collapse);
   std::printf("| region | regions | active | T_act ms | SAT clusters | T_SAT ms | ours clusters | "
               "T_ours ms | BVH nodes | T_bvh ms | ours total ms | grid build ms |\n");
   std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|\n");
@@ -265,7 +273,7 @@ int main(int argc, char* argv[])
       std::fprintf(stderr, "error: --resample supports uint8 and int16 volumes\n");
       return 1;
     }
-    printRow(size, grid, ms(g0, Clock::now()), params, o.repeats, parallel);
+    printRow(size, grid, ms(g0, Clock::now()), params, o.repeats, o.collapse, parallel);
   }
   return 0;
 }
