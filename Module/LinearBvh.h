@@ -10,8 +10,11 @@
 ///
 /// - lo, hi: the node's closed bounds in voxel index space (unsigned ints,
 ///   exact); the shader maps them to its texture coordinates;
-/// - link: kLeafLink for a leaf; for an interior node, the index of its right
-///   child (its left child is node i+1: depth-first order);
+/// - link: kLeafLink for a leaf; for an interior node, the index of its
+///   second child (its first child is node i+1: depth-first order). A
+///   binary tree (linearize) has two children, the second the right one;
+///   the renderer's tree is collapsed (collapseForArrayWalk) and an interior
+///   node's children run from i+1 through the skip indices to its own;
 /// - payload: the skip index, the first node after this node's subtree (the
 ///   node count for the last subtree), so a traversal in array order needs
 ///   no stack: visit i+1 when the ray enters interior node i, else jump to

@@ -6,8 +6,11 @@
 // BVH_NODE_LAYOUT 0 (this file's default; the renderer uses 1 where bounds fit
 // 16 bits): two texels per node,
 //   texel 2i = (lo.xyz, link), texel 2i+1 = (hi.xyz, skip);
-// link == 0xFFFFFFFF marks a leaf, otherwise it is the right child (the left
-// child is i+1); skip is the first node after the node's subtree. Bounds
+// link == 0xFFFFFFFF marks a leaf, otherwise it is the second child (the
+// first is i+1; the renderer's tree is collapsed, so a node may have more:
+// they follow through the skip indices); skip is the first node after the
+// node's subtree. The array-order walk (bvhFirstLeaves) reads only the leaf
+// mark and the skip index, so it takes any arity. Bounds
 // are closed voxel-index boxes.
 // BVH_NODE_LAYOUT 1 and 2: one texel per node (packCompactNodes), 16-bit
 // bounds, the leaf flag in the skip index's top bit:
