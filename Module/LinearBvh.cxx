@@ -136,11 +136,7 @@ std::vector<std::uint32_t> linearChildren(const LinearBvh& bvh, std::uint32_t i)
   return out;
 }
 
-namespace
-{
-/// The builder's surface area (Bvh.cxx Bounds::area): one voxel added per
-/// axis so that flat boxes still count.
-double nodeArea(const GpuBvhNode& n)
+double nodeSurfaceArea(const GpuBvhNode& n)
 {
   double e[3];
   for (int a = 0; a < 3; ++a)
@@ -149,8 +145,6 @@ double nodeArea(const GpuBvhNode& n)
   }
   return e[0] * e[1] + e[1] * e[2] + e[2] * e[0];
 }
-
-} // namespace
 
 LinearBvh collapseForArrayWalk(const LinearBvh& bvh, double minAreaRatio)
 {
@@ -181,7 +175,7 @@ LinearBvh collapseForArrayWalk(const LinearBvh& bvh, double minAreaRatio)
     const GpuBvhNode& n = bvh.nodes[i];
     Seen& x = w[i];
     if (i > 0 && n.link != kLeafLink &&
-      nodeArea(n) > minAreaRatio * nodeArea(bvh.nodes[x.parent]))
+      nodeSurfaceArea(n) > minAreaRatio * nodeSurfaceArea(bvh.nodes[x.parent]))
     {
       x.kept = false;
     }

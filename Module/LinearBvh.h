@@ -93,6 +93,11 @@ LinearBvh collapseForArrayWalk(const LinearBvh& bvh, double minAreaRatio);
 /// eighth session).
 constexpr double kRendererCollapseAreaRatio = 0.6;
 
+/// A node's surface area as the builder counts it (Bvh.cxx Bounds::area: one
+/// voxel added per axis, so flat boxes still count); collapseForArrayWalk's
+/// ratio is of these.
+double nodeSurfaceArea(const GpuBvhNode& n);
+
 /// Children of interior node `i` of a linear tree, binary or collapsed: i + 1,
 /// then each child's skip index up to the node's own.
 std::vector<std::uint32_t> linearChildren(const LinearBvh& bvh, std::uint32_t i);

@@ -15,6 +15,8 @@
 #include "TestHelpers.h"
 #include "TestRays.h"
 
+#include <gtest/gtest.h>
+
 #include <glm/glm.hpp>
 
 #include <random>
@@ -77,6 +79,50 @@ inline Case blobCase(const std::string& name, std::mt19937& rng, glm::ivec3 dims
   c.bvh = ess.bvh();
   return c;
 }
+
+/// Disjoint region boxes of a random mask (30% active), through the real
+/// clustering: maskCase's boxes.
+inline std::vector<VoxelBox> randomBoxes(
+  std::mt19937& rng, glm::ivec3 regions, glm::ivec3 size, glm::ivec3 dims)
+{
+  ClusteringConfig greedy;
+  return maskCase("random", rng, regions, size, dims, 0.3, greedy).boxes;
+}
+
+/// Merged intervals: equal to `b` element for element, sorted and disjoint.
+inline void expectSame(const std::vector<Interval>& a, const std::vector<Interval>& b, const Ray& r)
+{
+  ASSERT_EQ(a.size(), b.size()) << "ray o=(" << r.origin.x << "," << r.origin.y << "," << r.origin.z
+                                << ") d=(" << r.direction.x << "," << r.direction.y << "," << r.direction.z << ")";
+  for (std::size_t i = 0; i < a.size(); ++i)
+  {
+    EXPECT_EQ(a[i].enter, b[i].enter);
+    EXPECT_EQ(a[i].exit, b[i].exit);
+    if (i)
+    {
+      EXPECT_LT(a[i - 1].exit, a[i].enter); // sorted and disjoint
+    }
+  }
+}
+
+/// `rays` random rays from `eye`: both trees' first 32 leaves enter at the
+/// same t, in the same order (two layouts of the same leaves).
+inline void expectSameEntersFromEye(const LinearBvh& a, const LinearBvh& b, glm::vec3 eye,
+  std::mt19937& rng, int rays, const std::string& what)
+{
+  std::uniform_real_distribution<float> v(-1.0f, 1.0f);
+  for (int r = 0; r < rays; ++r)
+  {
+    Ray ray{ eye, glm::normalize(glm::vec3(v(rng), v(rng), v(rng)) + 1e-3f) };
+    std::vector<Interval> la, lb;
+    firstLeaves(a, ray, 0.0f, 1e4f, 32, la);
+    firstLeaves(b, ray, 0.0f, 1e4f, 32, lb);
+    ASSERT_EQ(la.size(), lb.size()) << what << " ray " << r;
+    for (std::size_t j = 0; j < la.size(); ++j)
+      EXPECT_EQ(la[j].enter, lb[j].enter) << what << " ray " << r << " leaf " << j;
+  }
+}
+
 
 inline std::vector<Case> makeCases()
 {

@@ -8,6 +8,7 @@ set(tests
   TestActivity
   TestClustering
   TestBvh
+  TestCollapsedBvh
   TestFirstLeaves
   TestEmptySpaceSkipper
   TestExactSteps
@@ -22,5 +23,7 @@ foreach(t IN LISTS tests)
   gtest_discover_tests(${t} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 LABELS core)
 endforeach()
 target_sources(TestFirstLeaves PRIVATE BvhTestCases.h TestRays.h)
+target_sources(TestBvh PRIVATE BvhTestCases.h)
+target_sources(TestCollapsedBvh PRIVATE BvhTestCases.h)
 # The reference is n plain float additions: no fused multiply-adds.
 target_compile_options(TestExactSteps PRIVATE $<$<CXX_COMPILER_ID:GNU,Clang>:-ffp-contract=off>)

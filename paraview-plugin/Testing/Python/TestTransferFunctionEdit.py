@@ -37,6 +37,14 @@ def render(representation="BVH Volume"):
     return image, (T.stats(display) if representation == "BVH Volume" else None)
 
 
+def new_state(before, after):
+    """A new per-TF state between two statistics: computed (an activity pass
+    and a clustering) or copied from the cost model's chosen candidate."""
+    computed = (after["ActivityPasses"] > before["ActivityPasses"]
+                and after["ClusteringPasses"] > before["ClusteringPasses"])
+    return computed or after["ClustersFromCostModel"] > before["ClustersFromCostModel"]
+
+
 img1, s1 = render()
 print("TF1 (skin, 15%..25%):", T.format_stats(s1))
 c.check(s1["SkippingActive"] == 1, "TF1: skipping active")
@@ -61,10 +69,7 @@ c.check(s2["NumberOfClusters"] != s1["NumberOfClusters"],
 # the cost model chose the size on this frame (the edit came more than
 # CostModelEditInterval after the last choice, which a loaded machine's slow
 # frames make happen), copied from the chosen candidate (ClustersFromCostModel).
-computed = (s2["ActivityPasses"] > s1["ActivityPasses"]
-            and s2["ClusteringPasses"] > s1["ClusteringPasses"])
-copied = s2["ClustersFromCostModel"] > s1["ClustersFromCostModel"]
-c.check(computed or copied,
+c.check(new_state(s1, s2),
         "a new activity pass and clustering, or a state copied from the cost model "
         "(activity/clustering %s/%s -> %s/%s, copied %s -> %s)"
         % (s1["ActivityPasses"], s1["ClusteringPasses"], s2["ActivityPasses"], s2["ClusteringPasses"],
@@ -91,10 +96,7 @@ else:
     # The cost model (hardware GL's default) prices the rays, which a lower
     # peak lets go deeper: it may choose another region size for the same
     # zero set, and then the state is that size's, computed or copied.
-    computed3 = (s3["ActivityPasses"] > s2["ActivityPasses"]
-                 and s3["ClusteringPasses"] > s2["ClusteringPasses"])
-    copied3 = s3["ClustersFromCostModel"] > s2["ClustersFromCostModel"]
-    c.check(computed3 or copied3,
+    c.check(new_state(s2, s3),
             "peak edit: the cost model chose another region size (%d -> %d regions), a state of "
             "that size (activity/clustering %s/%s -> %s/%s, copied %s -> %s)"
             % (s2["NumberOfRegions"], s3["NumberOfRegions"],
